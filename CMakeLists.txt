@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(blastsph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(BLASTSPH_TESTS "Build the test suite" ON)
+option(BLASTSPH_BENCH "Build the benchmarks" ON)
+option(BLASTSPH_SANITIZE "Build with ASan and UBSan" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 QUIET)
+
+set(BLASTSPH_CORE_SOURCES
+  src/core/Error.cpp
+  src/sph/NeighborGrid.cpp
+  src/material/Jwl.cpp
+  src/material/Material.cpp
+  src/material/DruckerPrager.cpp
+  src/material/GradyKipp.cpp
+  src/physics/StressSplit.cpp
+  src/physics/ArtificialStress.cpp
+  src/physics/SolidStress.cpp
+  src/analysis/ExactRiemann.cpp
+  src/analysis/ExactDetonation.cpp
+  src/analysis/ExactCase.cpp
+  src/io/AtomicFile.cpp
+  src/io/Vtu.cpp
+  src/io/TomlTable.cpp
+  src/io/CaseReader.cpp
+  src/io/Shapes.cpp
+  src/io/Json.cpp
+  src/sim/Setup.cpp
+  src/sim/Simulation.cpp
+  src/sim/ParticleState.cpp
+  src/sim/PairForces.cpp
+  src/sim/Run.cpp
+  src/sim/Outputs.cpp
+)
+add_library(blastsph_core STATIC ${BLASTSPH_CORE_SOURCES})
+target_include_directories(blastsph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(blastsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus)
+target_compile_options(blastsph_core PRIVATE -Wall -Wextra)
+target_compile_definitions(blastsph_core PUBLIC BLASTSPH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+if(BLASTSPH_SANITIZE)
+  target_compile_options(blastsph_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(blastsph_core PUBLIC -fsanitize=address,undefined)
+endif()
+
+add_executable(blastsph app/main.cpp)
+target_link_libraries(blastsph PRIVATE blastsph_core)
+
+if(BLASTSPH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BLASTSPH_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

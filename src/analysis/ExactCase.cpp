@@ -1,0 +1,76 @@
+#include "analysis/ExactCase.hpp"
+
+#include <fmt/format.h>
+
+#include "analysis/ExactDetonation.hpp"
+#include "analysis/ExactRiemann.hpp"
+
+namespace blastsph {
+
+static void caseExtent(const CaseSpec& spec, double& lo, double& hi) {
+    lo = 1e300;
+    hi = -1e300;
+    for (const auto& r : spec.regions) {
+        Vec3 l, h;
+        r.shape.bounds(l, h);
+        lo = std::min(lo, l[0]);
+        hi = std::max(hi, h[0]);
+    }
+}
+
+static const RegionSpec& regionAt(const CaseSpec& spec, double x) {
+    const RegionSpec* found = nullptr;
+    for (const auto& r : spec.regions)
+        if (r.shape.contains(Vec3(x, 0, 0))) found = &r;  // later regions paint over earlier ones
+    if (!found) throw InputError(spec.file.string(), 0, "exact.x0", fmt::format("no region contains x = {}", x));
+    return *found;
+}
+
+static GasState gasState(const CaseSpec& spec, const RegionSpec& r) {
+    const Material& m = spec.materials[r.material];
+    const auto* g = std::get_if<IdealGas>(&m.eos);
+    if (!g) throw InputError(spec.file.string(), r.line, "exact.type", "a Riemann solution needs ideal-gas regions");
+    const double rho = r.density.value_or(m.rho0);
+    const double p = r.pressure ? *r.pressure : g->pressure(rho, r.energy.value_or(m.e0));
+    return {rho, r.velocity[0], p};
+}
+
+std::string exactSolutionCsv(const CaseSpec& spec, double t, int points) {
+    if (spec.dim != 1) throw InputError(spec.file.string(), 0, "case.dimension", "exact solutions are 1D only");
+    double lo, hi;
+    caseExtent(spec, lo, hi);
+    std::string csv = fmt::format("# exact solution ({}) at t = {}\nx,rho,p,v,Y\n", spec.exact.type, t);
+    if (spec.exact.type == "riemann") {
+        const double x0 = spec.exact.x0, eps = 1e-9 * (hi - lo);
+        const GasState L = gasState(spec, regionAt(spec, x0 - eps)), R = gasState(spec, regionAt(spec, x0 + eps));
+        const auto& g = std::get<IdealGas>(spec.materials[regionAt(spec, x0 - eps).material].eos);
+        ExactRiemann riemann(L, R, g.gamma);
+        for (int i = 0; i < points; ++i) {
+            const double x = lo + (hi - lo) * i / (points - 1);
+            const GasState s = t > 0 ? riemann.sample((x - x0) / t) : (x < x0 ? L : R);
+            csv += fmt::format("{},{},{},{},0\n", x, s.rho, s.p, s.u);
+        }
+    } else if (spec.exact.type == "detonation") {
+        const Jwl* jwl = nullptr;
+        for (const auto& m : spec.materials)
+            if (const Jwl* j = std::get_if<Jwl>(&m.eos)) jwl = j;
+        if (!jwl || spec.detonators.empty())
+            throw InputError(spec.file.string(), 0, "exact.type", "a detonation solution needs an explosive and a detonator");
+        const double xd = spec.detonators.front().position[0], td = spec.detonators.front().time;
+        TaylorWave wave(*jwl, spec.exact.end == "rigid_wall" ? DetonationEnd::RigidWall : DetonationEnd::FreeSurface);
+        // Include the region escaping past the free surface.
+        const double span = hi - lo;
+        const double xlo = spec.exact.end == "free_surface" ? lo + std::min(0.0, wave.escapeVelocity() * (t - td)) : lo;
+        for (int i = 0; i < points; ++i) {
+            const double x = xlo + (hi - xlo) * i / (points - 1);
+            const DetonationPoint s = wave.sample(x - xd, t - td);
+            csv += fmt::format("{},{},{},{},{}\n", x, s.rho, s.p, s.u, s.Y);
+        }
+        (void)span;
+    } else {
+        throw InputError(spec.file.string(), 0, "exact", "the case has no [exact] section");
+    }
+    return csv;
+}
+
+}  // namespace blastsph

@@ -1,0 +1,232 @@
+// Case-file reader: TOML -> CaseSpec (see CaseSpec.hpp and README.md "Writing a case").
+#include <cmath>
+#include <fmt/format.h>
+
+#include "io/CaseSpec.hpp"
+
+namespace blastsph {
+
+namespace fs = std::filesystem;
+
+static fs::path resolveDataFile(const TomlTable& t, const std::string& rel, const fs::path& caseDir) {
+    const fs::path p(rel);
+    if (p.is_absolute() && fs::exists(p)) return p;
+    for (const fs::path& base : {caseDir, fs::path(BLASTSPH_SOURCE_DIR), fs::path(BLASTSPH_SOURCE_DIR) / "data"})
+        if (fs::exists(base / p)) return base / p;
+    t.fail("file", "data file '" + rel + "' not found (looked next to the case file and in the data directory)");
+}
+
+static SolidModel readSolid(const TomlTable& t) {
+    SolidModel s;
+    s.E = t.positive("E");
+    s.nu = t.number("nu");
+    if (!(s.nu > -1.0 && s.nu < 0.5)) t.fail("nu", "Poisson's ratio must lie in (-1, 0.5)");
+    s.K = s.E / (3.0 * (1.0 - 2.0 * s.nu));
+    s.G = s.E / (2.0 * (1.0 + s.nu));
+    s.plasticity = t.boolean("plasticity", true);
+    s.sigmaC = t.positive("sigma_c");
+    s.sigmaT = t.positive("sigma_t");
+    if (s.sigmaT >= s.sigmaC) t.fail("sigma_t", "tensile strength must be below the compressive strength");
+    s.rateDependent = t.boolean("rate_dependent", true);
+    s.zhaoA = t.nonNegative("zhao_A", 12.9e6);
+    s.zhaoRate0 = t.positive("zhao_rate0", 0.05e6);
+    s.damage = t.boolean("damage", true);
+    s.weibullM = t.positive("weibull_m", 9.0);
+    if (t.has("weibull_k")) {
+        s.weibullK = t.positive("weibull_k");
+    } else {
+        // k V_ref (sigma_t / E)^m = 1 (physics.md section 4, Weibull defaults)
+        const double vref = t.positive("weibull_vref", 5e-5);
+        s.weibullK = 1.0 / (vref * std::pow(s.sigmaT / s.E, s.weibullM));
+    }
+    s.seed = static_cast<std::uint64_t>(t.integer("seed", 1));
+    return s;
+}
+
+static Material readMaterialBody(const TomlTable& t, Material m) {
+    const std::string type = t.string("type");
+    m.source = t.string("source", "inline");
+    m.rho0 = t.positive("rho0");
+    if (type == "jwl") {
+        Jwl j;
+        j.rho0 = m.rho0;
+        j.A = t.number("A");
+        j.B = t.number("B");
+        j.R1 = t.positive("R1");
+        j.R2 = t.positive("R2");
+        j.omega = t.positive("omega");
+        j.E0 = t.positive("E0");
+        j.Dcj = t.positive("D_cj");
+        j.Pcj = t.positive("P_cj", 0.25 * m.rho0 * j.Dcj * j.Dcj);
+        m.eos = j;
+        m.e0 = j.e0();
+    } else if (type == "ideal_gas") {
+        IdealGas g;
+        g.gamma = t.positive("gamma");
+        if (g.gamma <= 1.0) t.fail("gamma", "must be greater than 1");
+        m.eos = g;
+        m.e0 = t.nonNegative("e0", 0.0);
+    } else if (type == "rock") {
+        m.solid = readSolid(t);
+        m.eos = LinearSolid{m.solid->K, m.rho0};
+    } else {
+        t.fail("type", "unknown material type '" + type + "' (jwl, ideal_gas, rock)");
+    }
+    return m;
+}
+
+Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
+    Material m;
+    m.name = t.string("name");
+    if (t.has("file")) {
+        const fs::path path = resolveDataFile(t, t.string("file"), caseDir);
+        const toml::table data = parseTomlFile(path.string());
+        TomlTable d(data, path.string(), "", nullptr);
+        d.string("name", m.name);  // the data file's own name is informational
+        m = readMaterialBody(d, m);
+        d.finish();
+        // Switches a case may set on a material taken from a data file.
+        if (m.solid) {
+            m.solid->damage = t.boolean("damage", m.solid->damage);
+            m.solid->plasticity = t.boolean("plasticity", m.solid->plasticity);
+            m.solid->seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<long>(m.solid->seed)));
+        }
+        m.source = path.string() + " (" + m.source + ")";
+    } else {
+        m = readMaterialBody(t, m);
+    }
+    t.finish();
+    return m;
+}
+
+static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
+    RegionSpec r;
+    r.line = t.line();
+    const std::string mat = t.string("material");
+    r.material = -1;
+    for (std::size_t i = 0; i < c.materials.size(); ++i)
+        if (c.materials[i].name == mat) r.material = static_cast<int>(i);
+    if (r.material < 0) t.fail("material", "no material named '" + mat + "' is defined");
+    r.spacing = t.positive("spacing");
+    r.hFactor = t.positive("h_factor", 1.2);
+    r.shape = readShape(t.table("shape"), c.dim);
+    if (t.has("density")) r.density = t.positive("density");
+    if (t.has("pressure")) r.pressure = t.nonNegative("pressure", 0.0);
+    if (t.has("energy")) r.energy = t.nonNegative("energy", 0.0);
+    if (r.pressure && r.energy) t.fail("energy", "give either 'pressure' or 'energy', not both");
+    if (r.pressure && !std::holds_alternative<IdealGas>(c.materials[r.material].eos))
+        t.fail("pressure", "an initial pressure can only be given for an ideal gas");
+    r.velocity = t.vector("velocity", c.dim, Vec3::Zero());
+    r.latticeOrigin = t.vector("lattice_origin", c.dim, Vec3::Zero());
+    t.finish();
+    return r;
+}
+
+static void readNumerics(const TomlTable& t, NumericsSpec& n) {
+    n.cfl = t.positive("cfl", n.cfl);
+    if (n.cfl > 1.0) t.fail("cfl", "Courant number must not exceed 1");
+    n.accelerationFactor = t.positive("acceleration_factor", n.accelerationFactor);
+    n.xsphEpsilon = t.nonNegative("xsph_epsilon", n.xsphEpsilon);
+    n.alphaInitial = t.nonNegative("alpha_initial", n.alphaInitial);
+    n.alphaMin = t.nonNegative("alpha_min", n.alphaMin);
+    n.alphaMax = t.nonNegative("alpha_max", n.alphaMax);
+    if (n.alphaMax < n.alphaMin) t.fail("alpha_max", "must not be below alpha_min");
+    n.switchEll = t.positive("switch_ell", n.switchEll);
+    n.viscositySwitch = t.boolean("viscosity_switch", n.viscositySwitch);
+    n.betaOverAlpha = t.nonNegative("beta_over_alpha", n.betaOverAlpha);
+    n.hMaxFactor = t.positive("h_max_factor", n.hMaxFactor);
+    if (n.hMaxFactor < 1.0) t.fail("h_max_factor", "must be at least 1");
+    n.maxVelocity = t.positive("max_velocity", n.maxVelocity);
+    n.artificialStress = t.boolean("artificial_stress", n.artificialStress);
+    n.artificialStressEpsilon = t.nonNegative("artificial_stress_epsilon", n.artificialStressEpsilon);
+    n.artificialStressN = t.positive("artificial_stress_n", n.artificialStressN);
+    n.reorderEvery = t.integer("reorder_every", n.reorderEvery);
+    if (n.reorderEvery < 0) t.fail("reorder_every", "must not be negative");
+    n.maxSteps = t.integer("max_steps", n.maxSteps);
+    if (n.maxSteps <= 0) t.fail("max_steps", "must be positive");
+    t.finish();
+}
+
+CaseSpec readCase(const fs::path& file) {
+    CaseSpec c;
+    c.file = file;
+    const std::string fname = file.string();
+    if (!fs::exists(file)) throw InputError(fname, 0, "", "case file not found");
+    const toml::table root = parseTomlFile(fname);
+    TomlTable top(root, fname, "", &c.used);
+
+    {
+        TomlTable t = top.table("case");
+        c.name = t.string("name", file.stem().string());
+        c.dim = static_cast<int>(t.integer("dimension", 0));
+        if (c.dim < 1 || c.dim > 3) t.fail("dimension", "must be 1, 2 or 3");
+        c.endTime = t.positive("end_time");
+        t.finish();
+    }
+    for (const auto& t : top.tables("material")) {
+        Material m = readMaterial(t, file.parent_path());
+        for (const auto& other : c.materials)
+            if (other.name == m.name) t.fail("name", "material '" + m.name + "' is defined twice");
+        c.materials.push_back(std::move(m));
+    }
+    if (c.materials.empty()) top.fail("material", "at least one [[material]] is required");
+    for (const auto& t : top.tables("region")) c.regions.push_back(readRegion(t, c));
+    if (c.regions.empty()) top.fail("region", "at least one [[region]] is required");
+    for (const auto& t : top.tables("detonator")) {
+        DetonatorSpec d;
+        d.line = t.line();
+        d.position = t.vector("position", c.dim);
+        d.time = t.nonNegative("time", 0.0);
+        t.finish();
+        c.detonators.push_back(d);
+    }
+    bool hasExplosive = false;
+    for (const auto& r : c.regions) hasExplosive |= c.materials[r.material].kind() == MaterialKind::Explosive;
+    if (hasExplosive && c.detonators.empty())
+        top.fail("detonator", "the case has an explosive but no [[detonator]]");
+    for (const auto& t : top.tables("gauge")) {
+        GaugeSpec g;
+        g.name = t.string("name");
+        g.position = t.vector("position", c.dim);
+        const std::string mode = t.string("mode", "material");
+        if (mode != "material" && mode != "fixed") t.fail("mode", "must be \"material\" or \"fixed\"");
+        g.follow = mode == "material";
+        t.finish();
+        for (const auto& o : c.gauges)
+            if (o.name == g.name) t.fail("name", "gauge '" + g.name + "' is defined twice");
+        c.gauges.push_back(g);
+    }
+    {
+        auto t = *top.optionalTable("burn");
+        c.burn.nb = t.positive("n_b", c.burn.nb);
+        if (t.has("reaction_zone")) c.burn.reactionZone = t.nonNegative("reaction_zone", 0.0);
+        t.finish();
+    }
+    readNumerics(*top.optionalTable("numerics"), c.numerics);
+    {
+        auto t = *top.optionalTable("output");
+        c.output.times = t.numbers("times", {});
+        for (double x : c.output.times)
+            if (x < 0 || x > c.endTime) t.fail("times", fmt::format("output time {} lies outside [0, end_time]", x));
+        c.output.every = t.nonNegative("every", 0.0);
+        c.output.vtu = t.boolean("vtu", true);
+        c.output.profiles = t.boolean("profiles", c.dim == 1);
+        c.output.gaugeEvery = t.nonNegative("gauge_every", 0.0);
+        t.finish();
+    }
+    if (top.has("exact")) {
+        auto t = top.table("exact");
+        c.exact.type = t.string("type");
+        if (c.exact.type != "riemann" && c.exact.type != "detonation")
+            t.fail("type", "must be \"riemann\" or \"detonation\"");
+        c.exact.x0 = t.number("x0", 0.5);
+        c.exact.end = t.string("end", "free_surface");
+        if (c.exact.end != "free_surface" && c.exact.end != "rigid_wall")
+            t.fail("end", "must be \"free_surface\" or \"rigid_wall\"");
+        t.finish();
+    }
+    top.finish();
+    return c;
+}
+
+}  // namespace blastsph

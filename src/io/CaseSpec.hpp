@@ -1,0 +1,101 @@
+// A validated case: everything a run needs, with defaults filled (architecture.md "Data flow").
+// Produced by readCase() from a TOML case file; the case-file keys are documented in README.md.
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/Dim.hpp"
+#include "io/Shapes.hpp"
+#include "material/Material.hpp"
+
+namespace blastsph {
+
+struct RegionSpec {
+    int material = 0;          ///< index into CaseSpec::materials
+    Shape shape;
+    double spacing = 0;        ///< lattice spacing Delta x
+    double hFactor = 1.2;      ///< h0 = hFactor * spacing
+    std::optional<double> density;   ///< initial density (default: material rho0)
+    std::optional<double> pressure;  ///< initial pressure (ideal gas: sets e)
+    std::optional<double> energy;    ///< initial specific internal energy
+    Vec3 velocity = Vec3::Zero();
+    Vec3 latticeOrigin = Vec3::Zero();  ///< lattice points at origin + (i + 1/2) spacing
+    long line = 0;
+};
+
+struct DetonatorSpec {
+    Vec3 position = Vec3::Zero();
+    double time = 0;          ///< initiation time t_k
+    long line = 0;
+};
+
+struct GaugeSpec {
+    std::string name;
+    Vec3 position = Vec3::Zero();
+    bool follow = true;       ///< follow the nearest material point (else: fixed point, SPH-interpolated)
+};
+
+struct BurnSpec {
+    double nb = 4;                      ///< Eq. 2 multiplier
+    std::optional<double> reactionZone; ///< reaction-zone length w: Delta t_b = w / D_CJ
+};
+
+struct NumericsSpec {
+    double cfl = 0.3;                 ///< xi of Eq. 30
+    double accelerationFactor = 0.25; ///< dt <= f sqrt(h/|a|)
+    double xsphEpsilon = 0.5;
+    double alphaInitial = 1.0, alphaMin = 0.1, alphaMax = 2.0;
+    double switchEll = 0.2;           ///< tau = h/(ell c)
+    bool viscositySwitch = true;
+    double betaOverAlpha = 2.0;
+    double hMaxFactor = 4.0;          ///< h <= hMaxFactor * h0
+    double maxVelocity = 1.0e5;       ///< runaway-velocity limit, m/s
+    double artificialStressEpsilon = 0.3;
+    double artificialStressN = 4;
+    bool artificialStress = true;
+    long reorderEvery = 50;           ///< steps between storage reorderings (0 = never)
+    long maxSteps = 50'000'000;
+};
+
+struct OutputSpec {
+    std::vector<double> times;  ///< snapshot times (the end time is always written)
+    double every = 0;           ///< additional snapshots at this interval (0 = off)
+    bool vtu = true;
+    bool profiles = true;       ///< 1D CSV profiles at snapshot times
+    double gaugeEvery = 0;      ///< gauge sampling interval (0 = every step)
+};
+
+struct ExactSpec {
+    std::string type;           ///< "", "riemann", "detonation"
+    double x0 = 0.5;            ///< Riemann: initial discontinuity
+    std::string end = "free_surface";  ///< detonation: "free_surface" or "rigid_wall"
+};
+
+struct CaseSpec {
+    std::filesystem::path file;
+    std::string name;
+    int dim = 1;
+    double endTime = 0;
+    std::vector<Material> materials;
+    std::vector<RegionSpec> regions;
+    std::vector<DetonatorSpec> detonators;
+    std::vector<GaugeSpec> gauges;
+    BurnSpec burn;
+    NumericsSpec numerics;
+    OutputSpec output;
+    ExactSpec exact;
+    toml::table used;  ///< parameters actually used, defaults included (used_parameters.toml)
+};
+
+/// Read and validate a case file. Throws InputError (file, line, key) on any problem.
+CaseSpec readCase(const std::filesystem::path& file);
+
+/// Read one material table: inline parameters or `file = "data/..."` (resolved against the case
+/// directory, then the source tree's data directory).
+Material readMaterial(const TomlTable& t, const std::filesystem::path& caseDir);
+
+}  // namespace blastsph

@@ -1,0 +1,108 @@
+#include "io/Shapes.hpp"
+
+#include <fmt/format.h>
+
+namespace blastsph {
+
+bool Shape::contains(const Vec3& p) const {
+    switch (type) {
+        case Type::Segment:
+        case Type::Box:
+            return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+        case Type::Disc:
+            return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius;
+        case Type::Sphere:
+            return (p - center).squaredNorm() <= radius * radius;
+        case Type::Cylinder:
+            return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius && p.z() >= lo.z() &&
+                   p.z() <= hi.z();
+        case Type::Union:
+            for (const auto& c : children)
+                if (c.contains(p)) return true;
+            return false;
+        case Type::Difference:
+            if (!children.front().contains(p)) return false;
+            for (std::size_t i = 1; i < children.size(); ++i)
+                if (children[i].contains(p)) return false;
+            return true;
+    }
+    return false;
+}
+
+void Shape::bounds(Vec3& l, Vec3& h) const {
+    switch (type) {
+        case Type::Segment:
+        case Type::Box: l = lo; h = hi; return;
+        case Type::Disc:
+            l = center - Vec3(radius, radius, 0);
+            h = center + Vec3(radius, radius, 0);
+            return;
+        case Type::Sphere:
+            l = center - Vec3::Constant(radius);
+            h = center + Vec3::Constant(radius);
+            return;
+        case Type::Cylinder:
+            l = Vec3(center.x() - radius, center.y() - radius, lo.z());
+            h = Vec3(center.x() + radius, center.y() + radius, hi.z());
+            return;
+        case Type::Union: {
+            l = Vec3::Constant(1e300);
+            h = Vec3::Constant(-1e300);
+            for (const auto& c : children) {
+                Vec3 cl, ch;
+                c.bounds(cl, ch);
+                l = l.cwiseMin(cl);
+                h = h.cwiseMax(ch);
+            }
+            return;
+        }
+        case Type::Difference: children.front().bounds(l, h); return;
+    }
+}
+
+Shape readShape(const TomlTable& t, int dim) {
+    Shape s;
+    const std::string type = t.string("type");
+    auto needDim = [&](int d, const char* name) {
+        if (dim != d) t.fail("type", fmt::format("shape '{}' needs dimension {} (the case has {})", name, d, dim));
+    };
+    if (type == "segment") {
+        needDim(1, "segment");
+        s.type = Shape::Type::Segment;
+        s.lo = t.vector("min", 1);
+        s.hi = t.vector("max", 1);
+    } else if (type == "box") {
+        s.type = Shape::Type::Box;
+        s.lo = t.vector("min", dim);
+        s.hi = t.vector("max", dim);
+    } else if (type == "disc") {
+        needDim(2, "disc");
+        s.type = Shape::Type::Disc;
+        s.center = t.vector("center", 2);
+        s.radius = t.positive("radius");
+    } else if (type == "sphere") {
+        needDim(3, "sphere");
+        s.type = Shape::Type::Sphere;
+        s.center = t.vector("center", 3);
+        s.radius = t.positive("radius");
+    } else if (type == "cylinder") {
+        needDim(3, "cylinder");
+        s.type = Shape::Type::Cylinder;
+        s.center = t.vector("center", 2);
+        s.radius = t.positive("radius");
+        s.lo.z() = t.number("z_min");
+        s.hi.z() = t.number("z_max");
+    } else if (type == "union" || type == "difference") {
+        s.type = type == "union" ? Shape::Type::Union : Shape::Type::Difference;
+        for (const auto& c : t.tableArray("of")) s.children.push_back(readShape(c, dim));
+        if (s.children.size() < 2) t.fail("of", "needs at least two shapes");
+    } else {
+        t.fail("type", "unknown shape '" + type + "' (segment, box, disc, sphere, cylinder, union, difference)");
+    }
+    if ((s.type == Shape::Type::Box || s.type == Shape::Type::Segment) && !(s.hi.array() > s.lo.array()).head(dim).all())
+        t.fail("max", "must be greater than 'min' in every direction");
+    t.finish();
+    return s;
+}
+
+}  // namespace blastsph

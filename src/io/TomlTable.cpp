@@ -1,0 +1,242 @@
+#include "io/TomlTable.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace blastsph {
+
+TomlTable::TomlTable(const toml::table& table, std::string file, std::string path, toml::table* echo)
+    : table_(&table), file_(std::move(file)), path_(std::move(path)), echo_(echo),
+      used_(std::make_shared<std::set<std::string>>()) {}
+
+std::string TomlTable::qualified(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+long TomlTable::line() const { return static_cast<long>(table_->source().begin.line); }
+
+long TomlTable::line(std::string_view key) const {
+    if (auto* n = table_->get(key)) return static_cast<long>(n->source().begin.line);
+    return line();
+}
+
+void TomlTable::fail(std::string_view key, const std::string& message) const {
+    throw InputError(file_, line(key), qualified(key), message);
+}
+
+const toml::node* TomlTable::node(std::string_view key) const {
+    used_->insert(std::string(key));
+    return table_->get(key);
+}
+
+const toml::node& TomlTable::required(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) fail(key, "missing required key");
+    return *n;
+}
+
+void TomlTable::echo(std::string_view key, toml::node&& value) const {
+    if (!echo_) return;
+    echo_->insert_or_assign(key, std::move(value));
+}
+
+bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
+
+static double asNumber(const TomlTable& t, std::string_view key, const toml::node& n) {
+    if (auto v = n.value<double>()) {
+        if (!std::isfinite(*v)) t.fail(key, "must be a finite number");
+        return *v;
+    }
+    t.fail(key, "must be a number");
+}
+
+double TomlTable::number(std::string_view key) const {
+    const double v = asNumber(*this, key, required(key));
+    echo(key, toml::value<double>(v));
+    return v;
+}
+
+double TomlTable::number(std::string_view key, double fallback) const {
+    const toml::node* n = node(key);
+    const double v = n ? asNumber(*this, key, *n) : fallback;
+    echo(key, toml::value<double>(v));
+    return v;
+}
+
+double TomlTable::positive(std::string_view key) const {
+    const double v = number(key);
+    if (!(v > 0)) fail(key, fmt::format("must be positive (got {})", v));
+    return v;
+}
+
+double TomlTable::positive(std::string_view key, double fallback) const {
+    const double v = number(key, fallback);
+    if (!(v > 0)) fail(key, fmt::format("must be positive (got {})", v));
+    return v;
+}
+
+double TomlTable::nonNegative(std::string_view key, double fallback) const {
+    const double v = number(key, fallback);
+    if (v < 0) fail(key, fmt::format("must not be negative (got {})", v));
+    return v;
+}
+
+long TomlTable::integer(std::string_view key, long fallback) const {
+    const toml::node* n = node(key);
+    long v = fallback;
+    if (n) {
+        auto i = n->value_exact<int64_t>();
+        if (!i) fail(key, "must be an integer");
+        v = static_cast<long>(*i);
+    }
+    echo(key, toml::value<int64_t>(v));
+    return v;
+}
+
+bool TomlTable::boolean(std::string_view key, bool fallback) const {
+    const toml::node* n = node(key);
+    bool v = fallback;
+    if (n) {
+        auto b = n->value_exact<bool>();
+        if (!b) fail(key, "must be true or false");
+        v = *b;
+    }
+    echo(key, toml::value<bool>(v));
+    return v;
+}
+
+std::string TomlTable::string(std::string_view key) const {
+    auto s = required(key).value_exact<std::string>();
+    if (!s) fail(key, "must be a string");
+    echo(key, toml::value<std::string>(*s));
+    return *s;
+}
+
+std::string TomlTable::string(std::string_view key, const std::string& fallback) const {
+    if (!has(key)) {
+        used_->insert(std::string(key));
+        echo(key, toml::value<std::string>(fallback));
+        return fallback;
+    }
+    return string(key);
+}
+
+static Vec3 readVector(const TomlTable& t, std::string_view key, const toml::node& n, int dim) {
+    Vec3 r = Vec3::Zero();
+    if (dim == 1 && n.is_number()) {
+        r[0] = asNumber(t, key, n);
+        return r;
+    }
+    const toml::array* a = n.as_array();
+    if (!a || static_cast<int>(a->size()) != dim)
+        t.fail(key, fmt::format("must be an array of {} numbers (the case's dimension)", dim));
+    for (int k = 0; k < dim; ++k) r[k] = asNumber(t, key, *a->get(k));
+    return r;
+}
+
+static toml::array echoVector(const Vec3& v, int dim) {
+    toml::array a;
+    for (int k = 0; k < dim; ++k) a.push_back(v[k]);
+    return a;
+}
+
+Vec3 TomlTable::vector(std::string_view key, int dim) const {
+    const Vec3 v = readVector(*this, key, required(key), dim);
+    echo(key, echoVector(v, dim));
+    return v;
+}
+
+Vec3 TomlTable::vector(std::string_view key, int dim, const Vec3& fallback) const {
+    const toml::node* n = node(key);
+    const Vec3 v = n ? readVector(*this, key, *n, dim) : fallback;
+    echo(key, echoVector(v, dim));
+    return v;
+}
+
+std::vector<double> TomlTable::numbers(std::string_view key, std::vector<double> fallback) const {
+    const toml::node* n = node(key);
+    std::vector<double> v = std::move(fallback);
+    if (n) {
+        const toml::array* a = n->as_array();
+        if (!a) fail(key, "must be an array of numbers");
+        v.clear();
+        for (const auto& el : *a) v.push_back(asNumber(*this, key, el));
+    }
+    toml::array out;
+    for (double d : v) out.push_back(d);
+    echo(key, std::move(out));
+    return v;
+}
+
+TomlTable TomlTable::table(std::string_view key) const {
+    if (!has(key)) fail(key, "missing required table");
+    auto t = optionalTable(key);
+    if (!t) fail(key, "missing required table");
+    return *t;
+}
+
+std::optional<TomlTable> TomlTable::optionalTable(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) {
+        if (echo_) echo_->insert_or_assign(key, toml::table{});
+        if (!echo_) return std::nullopt;
+        static const toml::table empty;
+        return TomlTable(empty, file_, qualified(key), echo_->get(key)->as_table());
+    }
+    const toml::table* t = n->as_table();
+    if (!t) fail(key, "must be a table");
+    toml::table* e = nullptr;
+    if (echo_) {
+        echo_->insert_or_assign(key, toml::table{});
+        e = echo_->get(key)->as_table();
+    }
+    return TomlTable(*t, file_, qualified(key), e);
+}
+
+std::vector<TomlTable> TomlTable::tables(std::string_view key) const { return tableArray(key); }
+
+std::vector<TomlTable> TomlTable::tableArray(std::string_view key) const {
+    const toml::node* n = node(key);
+    std::vector<TomlTable> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, "must be an array of tables");
+    toml::array* e = nullptr;
+    if (echo_) {
+        echo_->insert_or_assign(key, toml::array{});
+        e = echo_->get(key)->as_array();
+    }
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::table* t = a->get(i)->as_table();
+        if (!t) fail(key, fmt::format("element {} must be a table", i));
+        toml::table* ei = nullptr;
+        if (e) {
+            e->push_back(toml::table{});
+            ei = e->back().as_table();
+        }
+        out.emplace_back(*t, file_, fmt::format("{}[{}]", qualified(key), i), ei);
+    }
+    return out;
+}
+
+void TomlTable::finish() const {
+    for (auto&& [k, v] : *table_) {
+        if (!used_->count(std::string(k.str()))) {
+            throw InputError(file_, static_cast<long>(v.source().begin.line), qualified(k.str()),
+                             "unknown key (check its spelling; see README's case-file reference)");
+        }
+    }
+}
+
+toml::table parseTomlFile(const std::string& file) {
+    try {
+        return toml::parse_file(file);
+    } catch (const toml::parse_error& err) {
+        const auto& src = err.source();
+        std::string msg = "TOML syntax error: " + std::string(err.description());
+        if (src.begin.line == 0) msg = "cannot read file: " + std::string(err.description());
+        throw InputError(file, static_cast<long>(src.begin.line), "", msg);
+    }
+}
+
+}  // namespace blastsph

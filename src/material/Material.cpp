@@ -1,0 +1,2 @@
+// Material parameters are plain structs; see Material.hpp.
+#include "material/Material.hpp"

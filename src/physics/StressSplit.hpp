@@ -1,0 +1,45 @@
+// Tensile/compressive split of the stress tensor and the damaged stress, Eqs. 9-13 of the paper
+// (following Das & Cleary 2010; physics.md section 4, "damaged stress"):
+//   sigma+ = sum_i H(sigma_i) sigma_i n_i n_i^T          (Eqs. 9, 11-13: P+ : sigma)
+//   sigma- = sigma - sigma+                               (Eq. 10)
+//   sigma_damaged = sigma- + (1 - D) sigma+
+// sigma_i, n_i are the principal stresses and unit eigenvectors of the symmetric sigma.
+// Tension is positive. Damage D in [0, 1] weakens tension only; compression is carried in full.
+// Units: stresses in Pa (any consistent unit works; the functions are homogeneous of degree 1).
+//
+// Eigen-decomposition: Eigen::SelfAdjointEigenSolver::compute (Householder tridiagonalisation +
+// implicit QL). computeDirect (closed form) was measured to lose up to ~1e-8 relative accuracy
+// for nearly degenerate principal stresses (common: sigma_yy = sigma_zz in 1D uniaxial strain and
+// in plane strain), QL stays at ~1e-15 and costs ~300 ns against ~150 ns, so QL is used.
+// Cheap exact-sign fast paths skip the decomposition for all-compressive and all-tensile stress.
+#pragma once
+#include "core/Dim.hpp"
+
+namespace blastsph {
+
+/// The two parts of sigma = tensile + compressive (Eqs. 9-10).
+struct StressSplit {
+    Mat3 tensile;      ///< sigma+, positive principal stresses with their eigenvectors (Pa)
+    Mat3 compressive;  ///< sigma- = sigma - sigma+ (Pa)
+};
+
+/// Principal stresses of a symmetric sigma, sorted descending: (sigma1 >= sigma2 >= sigma3).
+Vec3 principalStresses(const Mat3& sigma);
+
+/// Largest principal stress sigma1 (Pa) of a symmetric sigma.
+double maxPrincipalStress(const Mat3& sigma);
+
+/// Principal stresses (descending) and their unit eigenvectors (column i belongs to value i).
+void principalFrame(const Mat3& sigma, Vec3& values, Mat3& vectors);
+
+/// sigma+ of Eq. 9 (zero for a compressive sigma, sigma itself for an all-tensile one).
+Mat3 tensilePart(const Mat3& sigma);
+
+/// Eqs. 9-10: sigma+ and sigma- = sigma - sigma+ (the sum reconstructs sigma to rounding).
+StressSplit splitStress(const Mat3& sigma);
+
+/// Stress that acts in damaged rock: sigma- + (1 - D) sigma+. D is clamped to [0, 1];
+/// D = 0 returns sigma unchanged without a decomposition.
+Mat3 damagedStress(const Mat3& sigma, double D);
+
+}  // namespace blastsph

@@ -1,0 +1,157 @@
+#include "sim/Outputs.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <numeric>
+
+#include "io/AtomicFile.hpp"
+#include "physics/StressSplit.hpp"
+#include "sph/Kernel.hpp"
+
+namespace blastsph {
+
+namespace fs = std::filesystem;
+
+template <int D>
+std::vector<VtuField> particleFields(const Simulation<D>& sim) {
+    const auto& P = sim.particles();
+    const std::size_t n = P.size();
+    auto scalar = [&](const char* name, auto get) {
+        VtuField f{name, 1, std::vector<double>(n)};
+        for (std::size_t a = 0; a < n; ++a) f.data[a] = get(a);
+        return f;
+    };
+    std::vector<VtuField> out;
+    out.push_back(scalar("id", [&](std::size_t a) { return double(P.id[a]); }));
+    out.push_back(scalar("material", [&](std::size_t a) { return double(P.material[a]); }));
+    VtuField vel{"velocity", 3, std::vector<double>(3 * n)};
+    for (std::size_t a = 0; a < n; ++a) {
+        const Vec3 v = embed<D>(P.v[a]);
+        for (int k = 0; k < 3; ++k) vel.data[3 * a + k] = v[k];
+    }
+    out.push_back(std::move(vel));
+    out.push_back(scalar("density", [&](std::size_t a) { return P.rho[a]; }));
+    out.push_back(scalar("pressure", [&](std::size_t a) { return P.p[a]; }));
+    out.push_back(scalar("internal_energy", [&](std::size_t a) { return P.e[a]; }));
+    out.push_back(scalar("burn_fraction", [&](std::size_t a) { return P.burnFraction[a]; }));
+    out.push_back(scalar("smoothing_length", [&](std::size_t a) { return P.h[a]; }));
+    out.push_back(scalar("sound_speed", [&](std::size_t a) { return P.c[a]; }));
+    out.push_back(scalar("alpha", [&](std::size_t a) { return P.alpha[a]; }));
+    out.push_back(scalar("mass", [&](std::size_t a) { return P.mass[a]; }));
+    out.push_back(scalar("damage", [&](std::size_t a) { return P.damage[a]; }));
+    out.push_back(scalar("plastic_strain", [&](std::size_t a) { return P.plasticStrain[a]; }));
+    VtuField stress{"stress", 9, std::vector<double>(9 * n)};
+    VtuField principal{"principal_stress", 3, std::vector<double>(3 * n)};
+    const auto& mats = sim.spec().materials;
+    for (std::size_t a = 0; a < n; ++a) {
+        const Mat3 s = mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) stress.data[9 * a + 3 * i + j] = s(i, j);
+        const Vec3 ps = principalStresses(s);
+        for (int k = 0; k < 3; ++k) principal.data[3 * a + k] = ps[k];
+    }
+    out.push_back(std::move(stress));
+    out.push_back(std::move(principal));
+    return out;
+}
+
+template <int D>
+Outputs<D>::Outputs(fs::path dir, const Simulation<D>& sim) : dir_(std::move(dir)), pvd_(dir_ / "snapshots.pvd") {
+    fs::create_directories(dir_ / "snapshots");
+    if (D == 1 && sim.spec().output.profiles) fs::create_directories(dir_ / "profiles");
+    if (!sim.spec().gauges.empty()) fs::create_directories(dir_ / "gauges");
+    const auto& P = sim.particles();
+    for (const auto& g : sim.spec().gauges) {
+        Gauge gauge{g, -1, ""};
+        if (g.follow) {
+            double best = 1e300;
+            for (std::size_t a = 0; a < P.size(); ++a) {
+                const double d = (embed<D>(P.x[a]) - g.position).squaredNorm();
+                if (d < best) { best = d; gauge.particleId = P.id[a]; }
+            }
+        }
+        gauges_.push_back(std::move(gauge));
+    }
+}
+
+template <int D>
+void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
+    const auto& P = sim.particles();
+    const std::string base = tag.empty() ? fmt::format("snap_{:04d}", snapshotIndex_++) : tag;
+    if (sim.spec().output.vtu) {
+        std::vector<std::array<double, 3>> pts(P.size());
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const Vec3 x = embed<D>(P.x[a]);
+            pts[a] = {x[0], x[1], x[2]};
+        }
+        const std::string rel = "snapshots/" + base + ".vtu";
+        writeVtu(dir_ / rel, pts, particleFields(sim), sim.time());
+        if (tag.empty()) pvd_.add(sim.time(), rel);
+    }
+    if (D == 1 && sim.spec().output.profiles) {
+        std::vector<std::size_t> order(P.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.x[a][0] < P.x[b][0]; });
+        std::string csv = fmt::format("# t = {}\nx,rho,p,v,e,Y,h,alpha,c,material\n", sim.time());
+        for (std::size_t a : order)
+            csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", P.x[a][0], P.rho[a], P.p[a], P.v[a][0], P.e[a],
+                               P.burnFraction[a], P.h[a], P.alpha[a], P.c[a], P.material[a]);
+        writeFileAtomically(dir_ / "profiles" / (base + ".csv"), csv);
+    }
+    flushGauges();
+}
+
+template <int D>
+void Outputs<D>::sampleGauges(const Simulation<D>& sim) {
+    if (gauges_.empty()) return;
+    const double every = sim.spec().output.gaugeEvery;
+    if (every > 0 && sim.time() < lastGaugeTime_ + every * (1 - 1e-9)) return;
+    lastGaugeTime_ = sim.time();
+    const auto& P = sim.particles();
+    const auto& mats = sim.spec().materials;
+    for (auto& g : gauges_) {
+        Vec3 x, v;
+        double rho, p, Y, dmg;
+        Mat3 s;
+        if (g.spec.follow) {
+            const std::size_t a = sim.indexOf(g.particleId);
+            x = embed<D>(P.x[a]);
+            v = embed<D>(P.v[a]);
+            rho = P.rho[a]; p = P.p[a]; Y = P.burnFraction[a]; dmg = P.damage[a];
+            s = mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
+        } else {
+            // Shepard-normalised SPH interpolation at the fixed point.
+            x = g.spec.position;
+            double w = 0;
+            v.setZero(); rho = p = Y = dmg = 0; s.setZero();
+            for (std::size_t a = 0; a < P.size(); ++a) {
+                const double r = (embed<D>(P.x[a]) - x).norm();
+                const double wa = P.mass[a] / P.rho[a] * CubicSpline<D>::value(r, P.h[a]);
+                if (wa == 0) continue;
+                w += wa;
+                v += wa * embed<D>(P.v[a]);
+                rho += wa * P.rho[a]; p += wa * P.p[a]; Y += wa * P.burnFraction[a]; dmg += wa * P.damage[a];
+                s += wa * (mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity()));
+            }
+            if (w > 0) { v /= w; rho /= w; p /= w; Y /= w; dmg /= w; s /= w; }
+        }
+        g.rows += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", sim.time(), x[0], x[1], x[2], rho, p,
+                              v[0], v[1], v[2], Y, s(0, 0), s(1, 1), s(2, 2), s(0, 1), dmg);
+    }
+}
+
+template <int D>
+void Outputs<D>::flushGauges() const {
+    for (const auto& g : gauges_)
+        writeFileAtomically(dir_ / "gauges" / (g.spec.name + ".csv"),
+                            "t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage\n" + g.rows);
+}
+
+template class Outputs<1>;
+template class Outputs<2>;
+template class Outputs<3>;
+template std::vector<VtuField> particleFields<1>(const Simulation<1>&);
+template std::vector<VtuField> particleFields<2>(const Simulation<2>&);
+template std::vector<VtuField> particleFields<3>(const Simulation<3>&);
+
+}  // namespace blastsph

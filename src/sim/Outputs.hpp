@@ -1,0 +1,45 @@
+// Run outputs (README "Outputs"): VTU snapshots + PVD series, 1D CSV profiles, gauge CSV
+// histories, summary.json, used_parameters.toml. Every file is written atomically (write to a
+// temporary name, then rename), so a killed run never leaves a truncated file.
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/Vtu.hpp"
+#include "sim/Simulation.hpp"
+
+namespace blastsph {
+
+template <int D>
+class Outputs {
+public:
+    Outputs(std::filesystem::path dir, const Simulation<D>& sim);
+
+    /// Write a snapshot of the current state (VTU + PVD entry, and a CSV profile in 1D).
+    void snapshot(const Simulation<D>& sim, const std::string& tag = "");
+    /// Record one gauge row (called every step, or every output.gauge_every).
+    void sampleGauges(const Simulation<D>& sim);
+    /// Rewrite the gauge CSV files with everything recorded so far.
+    void flushGauges() const;
+    const std::filesystem::path& dir() const { return dir_; }
+
+private:
+    struct Gauge {
+        GaugeSpec spec;
+        std::int64_t particleId = -1;  ///< followed material point
+        std::string rows;
+    };
+    std::filesystem::path dir_;
+    PvdSeries pvd_;
+    std::vector<Gauge> gauges_;
+    int snapshotIndex_ = 0;
+    double lastGaugeTime_ = -1e300;
+};
+
+/// All per-particle output fields of the current state (also used for the blow-up snapshot).
+template <int D>
+std::vector<VtuField> particleFields(const Simulation<D>& sim);
+
+}  // namespace blastsph

@@ -1,0 +1,112 @@
+// Per-particle physics of a rate evaluation, dispatched once per material range:
+//  - smoothing length h = h0 (rho0/rho)^(1/d), capped at h_max (physics.md section 1);
+//  - program burn (Eqs. 1-2) and JWL pressure p = Y p_JWL (Eq. 4, floored at 0), ideal gas;
+//  - solids: p = K(rho/rho0 - 1), sigma = -p I + S, damaged stress (Eqs. 9-13), artificial stress;
+//  - local rates: viscosity switch (Eq. 24), Jaumann rate of S, damage growth.
+#include <algorithm>
+#include <cmath>
+
+#include "sim/Simulation.hpp"
+#include "physics/SolidStress.hpp"
+
+namespace blastsph {
+
+namespace {
+
+template <int D>
+struct GasStateUpdate {
+    Particles<D>& P;
+    double time, hMaxFactor;
+
+    void common(std::size_t a) const {
+        P.h[a] = std::min(P.h0[a] * std::pow(P.rho0[a] / P.rho[a], 1.0 / D), hMaxFactor * P.h0[a]);
+    }
+    void finish(std::size_t a, double p) const {
+        P.p[a] = p;
+        P.sigmaOverRho2[a] = Dim<D>::Tensor::Identity() * (-p / (P.rho[a] * P.rho[a]));
+        P.artificialStress[a].setZero();
+    }
+    void operator()(const Jwl& j, std::size_t b, std::size_t e) const {
+        for (std::size_t a = b; a < e; ++a) {
+            common(a);
+            const double dtb = P.burnInterval[a];
+            double Y = time >= P.burnTime[a] ? 1.0 : 0.0;  // Eq. 1 (zero-width reaction zone)
+            if (dtb > 0) Y = std::clamp((time - P.burnTime[a]) / dtb, 0.0, 1.0);
+            P.burnFraction[a] = std::max(P.burnFraction[a], Y);  // never decreasing
+            const double p = std::max(P.burnFraction[a] * j.pressure(P.rho[a], P.e[a]), 0.0);  // Eq. 4, p0 = 0
+            P.c[a] = std::sqrt(j.soundSpeed2(P.rho[a], P.e[a]));
+            finish(a, p);
+        }
+    }
+    void operator()(const IdealGas& g, std::size_t b, std::size_t e) const {
+        for (std::size_t a = b; a < e; ++a) {
+            common(a);
+            P.burnFraction[a] = 0;
+            P.c[a] = std::sqrt(g.soundSpeed2(P.rho[a], P.e[a]));
+            finish(a, std::max(g.pressure(P.rho[a], P.e[a]), 0.0));
+        }
+    }
+    void operator()(const LinearSolid&, std::size_t, std::size_t) const {}
+};
+
+}  // namespace
+
+template <int D>
+void Simulation<D>::updateState() {
+    const double hMax = spec_.numerics.hMaxFactor;
+    for (const auto& r : ranges_) {
+        const Material& m = spec_.materials[r.material];
+        if (m.isSolid()) {
+            solidStateUpdate<D>(P_, m, spec_.numerics, r.begin, r.end);
+            continue;
+        }
+        // Split the range into chunks so that the per-range dispatch still runs in parallel.
+        const std::size_t len = r.end - r.begin;
+        const long chunks = static_cast<long>(std::min<std::size_t>(len, 256));
+        GasStateUpdate<D> up{P_, time_, hMax};
+#pragma omp parallel for schedule(static)
+        for (long k = 0; k < chunks; ++k) {
+            const std::size_t b = r.begin + len * k / chunks, e = r.begin + len * (k + 1) / chunks;
+            std::visit([&](const auto& eos) { up(eos, b, e); }, m.eos);
+        }
+    }
+}
+
+template <int D>
+void Simulation<D>::localRates() {
+    const auto& nu = spec_.numerics;
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+        if (nu.viscositySwitch) {
+            // Eq. 24 (Morris & Monaghan 1997): decay to alpha* with tau = h/(ell c), source max(-div v, 0)
+            const double tau = P_.h[a] / (nu.switchEll * P_.c[a]);
+            P_.dalphadt[a] = -(P_.alpha[a] - nu.alphaMin) / tau + std::max(-P_.divv[a], 0.0);
+        } else {
+            P_.dalphadt[a] = 0;
+        }
+    }
+    if (!hasSolid_) return;
+    for (const auto& r : ranges_) {
+        const Material& m = spec_.materials[r.material];
+        if (m.isSolid()) solidRates<D>(P_, m, r.begin, r.end);
+    }
+}
+
+template <int D>
+void Simulation<D>::applySolidCorrections(double dt) {
+    for (const auto& r : ranges_) {
+        const Material& m = spec_.materials[r.material];
+        if (m.isSolid()) solidCorrections<D>(P_, m, dt, r.begin, r.end);
+    }
+}
+
+#define BLASTSPH_INSTANTIATE(D)                              \
+    template void Simulation<D>::updateState();              \
+    template void Simulation<D>::localRates();               \
+    template void Simulation<D>::applySolidCorrections(double);
+BLASTSPH_INSTANTIATE(1)
+BLASTSPH_INSTANTIATE(2)
+BLASTSPH_INSTANTIATE(3)
+
+}  // namespace blastsph

@@ -1,0 +1,182 @@
+#include "sim/Run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <omp.h>
+#include <sstream>
+#include <unistd.h>
+
+#include "io/AtomicFile.hpp"
+#include "io/Json.hpp"
+#include "sim/Outputs.hpp"
+#include "sim/Setup.hpp"
+
+namespace blastsph {
+
+namespace fs = std::filesystem;
+
+std::string usedParametersToml(const CaseSpec& spec) {
+    std::ostringstream s;
+    s << "# Parameters used by blastsph for " << spec.file.string() << " (defaults included)\n";
+    s << toml::toml_formatter(spec.used) << "\n";
+    return s.str();
+}
+
+static std::vector<double> snapshotTimes(const CaseSpec& spec) {
+    std::vector<double> t = spec.output.times;
+    if (spec.output.every > 0)
+        for (double x = spec.output.every; x < spec.endTime * (1 - 1e-12); x += spec.output.every) t.push_back(x);
+    t.push_back(0.0);
+    t.push_back(spec.endTime);
+    std::sort(t.begin(), t.end());
+    t.erase(std::unique(t.begin(), t.end(), [](double a, double b) { return std::abs(a - b) <= 1e-15 + 1e-12 * std::abs(b); }), t.end());
+    return t;
+}
+
+static JsonObject conservedJson(const Conserved& c) {
+    JsonObject j;
+    j.add("mass", c.mass);
+    j.add("momentum", std::vector<double>{c.momentum[0], c.momentum[1], c.momentum[2]});
+    j.add("momentum_scale", c.momentumScale);
+    j.add("kinetic_energy", c.kinetic);
+    j.add("internal_energy", c.internal);
+    j.add("total_energy", c.total());
+    return j;
+}
+
+/// Progress: a self-overwriting line on a terminal, a plain log line every 10% otherwise.
+class Progress {
+public:
+    Progress(double endTime, bool quiet) : end_(endTime), quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+    void update(double t, long steps, double particleSteps, double wall, bool force = false) {
+        if (quiet_) return;
+        const double frac = t / end_;
+        const bool due = tty_ ? wall - lastWall_ > 0.5 : frac >= nextFrac_;
+        if (!due && !force) return;
+        lastWall_ = wall;
+        while (nextFrac_ <= frac) nextFrac_ += 0.1;
+        const double rate = wall > 0 ? particleSteps / wall : 0;
+        const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
+        const std::string line = fmt::format("t = {:.4e} s ({:5.1f}%)  steps {}  {:.3g} particle-steps/s  ETA {:.0f} s",
+                                             t, 100 * frac, steps, rate, eta);
+        if (tty_) fmt::print(stderr, "\r{}\033[K{}", line, force ? "\n" : "");
+        else fmt::print(stderr, "{}\n", line);
+    }
+
+private:
+    double end_;
+    bool quiet_, tty_;
+    double lastWall_ = -1, nextFrac_ = 0;
+};
+
+template <int D>
+static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
+    using clock = std::chrono::steady_clock;
+    Simulation<D> sim(spec, setupParticles<D>(spec));  // input errors surface here, before any output
+    ensureWritableDirectory(opt.outDir);
+    RunResult res;
+    const auto t0 = clock::now();
+    auto wall = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+    writeFileAtomically(opt.outDir / "used_parameters.toml", usedParametersToml(spec));
+    Outputs<D> out(opt.outDir, sim);
+    Progress progress(spec.endTime, opt.quiet);
+    const std::vector<double> times = snapshotTimes(spec);
+    std::size_t next = 0;
+    double particleSteps = 0, pairSteps = 0;
+    Conserved start;
+    try {
+        sim.initialise();
+        start = sim.conserved();
+        out.sampleGauges(sim);
+        while (next < times.size() && times[next] <= sim.time() + 1e-15) { out.snapshot(sim); ++next; }
+        while (next < times.size()) {
+            if (sim.steps() >= spec.numerics.maxSteps)
+                throw BlowUpError(fmt::format("numerics.max_steps = {} reached at t = {:.6e} s (time step {:.3e} s)",
+                                              spec.numerics.maxSteps, sim.time(), sim.dt()));
+            sim.step(times[next] - sim.time());
+            particleSteps += static_cast<double>(sim.particles().size());
+            pairSteps += static_cast<double>(sim.pairCount());
+            out.sampleGauges(sim);
+            if (std::abs(sim.time() - times[next]) <= 1e-12 * std::max(times[next], 1e-30)) {
+                out.snapshot(sim);
+                ++next;
+            }
+            progress.update(sim.time(), sim.steps(), particleSteps, wall());
+        }
+        progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
+        res.completed = true;
+    } catch (const BlowUpError& e) {
+        res.message = e.what();
+        out.snapshot(sim, "blowup_last_state");
+        if (!opt.quiet) fmt::print(stderr, "\nblastsph: {}\nblastsph: last state written to {}\n", res.message,
+                                   (opt.outDir / "snapshots" / "blowup_last_state.vtu").string());
+    }
+    res.steps = sim.steps();
+    res.wallSeconds = wall();
+    const Conserved end = sim.conserved();
+    JsonObject j;
+    j.add("case", spec.name);
+    j.add("dimension", static_cast<long>(D));
+    j.add("status", res.completed ? "completed" : "blow-up");
+    if (!res.completed) j.add("message", res.message);
+    j.add("particles", static_cast<long>(sim.particles().size()));
+    j.add("steps", res.steps);
+    j.add("end_time", sim.time());
+    j.add("threads", static_cast<long>(omp_get_max_threads()));
+    j.add("wall_time_s", res.wallSeconds);
+    j.add("particle_steps_per_s", res.wallSeconds > 0 ? particleSteps / res.wallSeconds : 0.0);
+    j.add("pair_interactions_per_s", res.wallSeconds > 0 ? pairSteps / res.wallSeconds : 0.0);
+    j.add("start", conservedJson(start));
+    j.add("end", conservedJson(end));
+    const double de = start.total() != 0 ? (end.total() - start.total()) / std::abs(start.total()) : 0.0;
+    j.add("relative_energy_drift", de);
+    const double pscale = std::max(end.momentumScale, start.momentumScale);
+    j.add("relative_momentum_error", pscale > 0 ? (end.momentum - start.momentum).norm() / pscale : 0.0);
+    j.add("relative_mass_error", (end.mass - start.mass) / start.mass);
+    writeFileAtomically(opt.outDir / "summary.json", j.str() + "\n");
+    return res;
+}
+
+RunResult runCase(const CaseSpec& spec, const RunOptions& opt) {
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    switch (spec.dim) {
+        case 1: return runDim<1>(spec, opt);
+        case 2: return runDim<2>(spec, opt);
+        default: return runDim<3>(spec, opt);
+    }
+}
+
+template <int D>
+static std::string checkDim(const CaseSpec& spec) {
+    Simulation<D> sim(spec, setupParticles<D>(spec));
+    sim.initialise();
+    const std::size_t n = sim.particles().size();
+    const double pairs = static_cast<double>(sim.pairCount());
+    // Storage estimate: the particle arrays plus the neighbour list.
+    const double bytesPerParticle = 8.0 * (5 * D + 4 * D * D + 4 * 9 + 30) + 4.0 * pairs / std::max<std::size_t>(n, 1);
+    const double estSteps = spec.endTime / sim.dt();
+    std::string s = fmt::format("case '{}' ({}), dimension {}\n", spec.name, spec.file.string(), D);
+    s += fmt::format("particles: {}\n", n);
+    for (std::size_t k = 0; k < spec.materials.size(); ++k) {
+        std::size_t cnt = 0;
+        for (std::size_t a = 0; a < n; ++a) cnt += sim.particles().material[a] == static_cast<int>(k);
+        s += fmt::format("  material '{}': {} particles  [{}]\n", spec.materials[k].name, cnt, spec.materials[k].source);
+    }
+    s += fmt::format("neighbours per particle: {:.1f}\n", pairs / std::max<std::size_t>(n, 1));
+    s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {:.0f} (more if the time step falls)\n",
+                     sim.dt(), spec.endTime, estSteps);
+    s += fmt::format("estimated memory: {:.1f} MB ({:.0f} bytes per particle)\n", bytesPerParticle * n / 1e6, bytesPerParticle);
+    return s;
+}
+
+std::string checkCase(const CaseSpec& spec) {
+    switch (spec.dim) {
+        case 1: return checkDim<1>(spec);
+        case 2: return checkDim<2>(spec);
+        default: return checkDim<3>(spec);
+    }
+}
+
+}  // namespace blastsph

@@ -1,0 +1,104 @@
+#include "sim/Setup.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace blastsph {
+
+double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj) {
+    if (burn.reactionZone) return *burn.reactionZone / Dcj;
+    return burn.nb * spacing / (Dcj * std::sqrt(static_cast<double>(dim)));
+}
+
+template <int D>
+static void latticePoints(const RegionSpec& r, std::vector<Vec3>& out) {
+    Vec3 lo, hi;
+    r.shape.bounds(lo, hi);
+    Eigen::Vector3i i0 = Eigen::Vector3i::Zero(), i1 = Eigen::Vector3i::Zero();
+    for (int k = 0; k < D; ++k) {
+        i0[k] = static_cast<int>(std::ceil((lo[k] - r.latticeOrigin[k]) / r.spacing - 0.5 - 1e-9));
+        i1[k] = static_cast<int>(std::floor((hi[k] - r.latticeOrigin[k]) / r.spacing - 0.5 + 1e-9));
+    }
+    for (int kz = i0[2]; kz <= i1[2]; ++kz)
+        for (int ky = i0[1]; ky <= i1[1]; ++ky)
+            for (int kx = i0[0]; kx <= i1[0]; ++kx) {
+                Vec3 p = Vec3::Zero();
+                const Eigen::Vector3i idx(kx, ky, kz);
+                for (int k = 0; k < D; ++k) p[k] = r.latticeOrigin[k] + (idx[k] + 0.5) * r.spacing;
+                if (r.shape.contains(p)) out.push_back(p);
+            }
+}
+
+static double initialEnergy(const RegionSpec& r, const Material& m, double rho) {
+    if (r.energy) return *r.energy;
+    if (r.pressure) return *r.pressure / ((std::get<IdealGas>(m.eos).gamma - 1.0) * rho);
+    return m.e0;
+}
+
+template <int D>
+Particles<D> setupParticles(const CaseSpec& spec) {
+    Particles<D> P;
+    const std::string file = spec.file.string();
+    std::vector<Vec3> pts;
+    for (std::size_t ri = 0; ri < spec.regions.size(); ++ri) {
+        const RegionSpec& r = spec.regions[ri];
+        const Material& mat = spec.materials[r.material];
+        pts.clear();
+        latticePoints<D>(r, pts);
+        const double rho = r.density.value_or(mat.rho0);
+        const double e = initialEnergy(r, mat, rho);
+        const double vol = std::pow(r.spacing, D);
+        std::size_t added = 0;
+        for (const Vec3& p : pts) {
+            bool painted = false;  // a later region claims this point
+            for (std::size_t rj = ri + 1; rj < spec.regions.size() && !painted; ++rj)
+                painted = spec.regions[rj].shape.contains(p);
+            if (painted) continue;
+            const std::size_t a = P.size();
+            P.resize(a + 1);
+            P.id[a] = static_cast<std::int64_t>(a);
+            P.material[a] = r.material;
+            P.x[a] = p.template head<D>();
+            P.v[a] = r.velocity.template head<D>();
+            P.rho[a] = rho;
+            P.rho0[a] = mat.rho0;
+            P.mass[a] = rho * vol;
+            P.e[a] = e;
+            P.h0[a] = r.hFactor * r.spacing;
+            P.h[a] = P.h0[a] * std::pow(mat.rho0 / rho, 1.0 / D);
+            P.spacing[a] = r.spacing;
+            P.alpha[a] = spec.numerics.alphaInitial;
+            P.burnTime[a] = std::numeric_limits<double>::infinity();
+            if (const Jwl* j = std::get_if<Jwl>(&mat.eos)) {
+                P.burnInterval[a] = burnInterval(spec.burn, r.spacing, D, j->Dcj);
+                for (const auto& d : spec.detonators)
+                    P.burnTime[a] = std::min(P.burnTime[a], d.time + (p - d.position).norm() / j->Dcj);
+            }
+            ++added;
+        }
+        if (added == 0)
+            throw InputError(file, r.line, fmt::format("region[{}].shape", ri),
+                             "the region holds no particles (shape smaller than the spacing, or fully painted over by later regions)");
+    }
+    if (P.size() == 0) throw InputError(file, 0, "region", "the case has zero particles");
+    // Every detonator must sit in (within one spacing of) an explosive particle.
+    for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
+        const auto& d = spec.detonators[k];
+        bool inside = false;
+        for (std::size_t a = 0; a < P.size() && !inside; ++a) {
+            if (spec.materials[P.material[a]].kind() != MaterialKind::Explosive) continue;
+            inside = (embed<D>(P.x[a]) - d.position).norm() <= P.spacing[a] * (1.0 + 1e-9);
+        }
+        if (!inside)
+            throw InputError(file, d.line, fmt::format("detonator[{}].position", k),
+                             "the detonator lies outside every explosive region");
+    }
+    return P;
+}
+
+template Particles<1> setupParticles<1>(const CaseSpec&);
+template Particles<2> setupParticles<2>(const CaseSpec&);
+template Particles<3> setupParticles<3>(const CaseSpec&);
+
+}  // namespace blastsph

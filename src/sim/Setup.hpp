@@ -1,0 +1,18 @@
+// Initial particle set from the case's regions: one lattice per region (points at
+// origin + (i + 1/2) spacing inside the shape; a later region paints over earlier ones), initial
+// state from the region or material, program-burn lighting times (Eqs. 1-2), smoothing lengths.
+// Also checks what can only be checked with particles: zero particles, detonators outside any
+// explosive. Errors are InputError naming the case file, line and key.
+#pragma once
+#include "io/CaseSpec.hpp"
+#include "sph/Particles.hpp"
+
+namespace blastsph {
+
+template <int D>
+Particles<D> setupParticles(const CaseSpec& spec);
+
+/// Burn interval Delta t_b of Eq. 2 (n_b form, generalised: n_b / (D_cj sqrt(sum 1/dx_i^2))) or w/D_cj.
+double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj);
+
+}  // namespace blastsph

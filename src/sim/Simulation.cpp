@@ -1,0 +1,198 @@
+// Simulation driver: leapfrog (kick-drift-kick) integration, time step (Eqs. 30-32), storage
+// reordering, blow-up detection and conserved quantities. The physics of a rate evaluation lives in
+// ParticleState.cpp (per-particle) and PairForces.cpp (pair loops).
+#include "sim/Simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+namespace blastsph {
+
+template <int D>
+Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(spec), P_(std::move(particles)) {
+    for (const auto& m : spec_.materials) hasSolid_ |= m.isSolid();
+    rebuildRanges();
+}
+
+template <int D>
+void Simulation<D>::rebuildRanges() {
+    ranges_.clear();
+    const std::size_t n = P_.size();
+    for (std::size_t a = 0; a < n;) {
+        std::size_t b = a;
+        while (b < n && P_.material[b] == P_.material[a]) ++b;
+        ranges_.push_back({P_.material[a], a, b});
+        a = b;
+    }
+    indexOfId_.assign(n, 0);
+    for (std::size_t a = 0; a < n; ++a) indexOfId_[P_.id[a]] = a;
+}
+
+template <int D>
+void Simulation<D>::reorderByCell() {
+    // Sort storage by (material, cell): contiguous material ranges and spatial locality.
+    const auto& cell = grid_.cellOf();
+    std::vector<std::size_t> order(P_.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        if (P_.material[a] != P_.material[b]) return P_.material[a] < P_.material[b];
+        return cell[a] < cell[b];
+    });
+    P_.reorder(order);
+    rebuildRanges();
+}
+
+template <int D>
+void Simulation<D>::computeRates() {
+    updateState();
+    grid_.build(P_.x, P_.h);
+    const long every = spec_.numerics.reorderEvery;
+    if (every > 0 && steps_ % every == 0) {
+        reorderByCell();
+        grid_.build(P_.x, P_.h);
+    }
+    pairPass1();
+    if (hasSolid_) interfaceStress();
+    pairPass2();
+    localRates();
+}
+
+template <int D>
+void Simulation<D>::initialise() {
+    computeRates();
+    dt_ = stableTimeStep();
+    if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
+}
+
+template <int D>
+double Simulation<D>::stableTimeStep() const {
+    const auto& nu = spec_.numerics;
+    const std::size_t n = P_.size();
+    double dtCourant = 1e300, dtAccel = 1e300;
+#pragma omp parallel for schedule(static) reduction(min : dtCourant, dtAccel)
+    for (std::size_t a = 0; a < n; ++a) {
+        const double h = P_.h[a], c = P_.c[a];
+        double dta;
+        if (spec_.materials[P_.material[a]].isSolid()) {
+            dta = h / c;  // Eq. 32
+        } else {
+            const double beta = nu.betaOverAlpha * P_.alpha[a];
+            dta = h / (c + 1.2 * (P_.alpha[a] * c + beta * h * std::abs(P_.divv[a])));  // Eq. 31
+        }
+        dtCourant = std::min(dtCourant, dta);
+        const double acc = P_.dvdt[a].norm();
+        if (acc > 0) dtAccel = std::min(dtAccel, nu.accelerationFactor * std::sqrt(h / acc));
+    }
+    return std::min(nu.cfl * dtCourant, dtAccel);  // Eq. 30
+}
+
+template <int D>
+void Simulation<D>::kickDrift(double dt) {
+    // Half kick of every evolved field, drift of x with the XSPH velocity, then predict the
+    // full-step values at which the next rates are evaluated.
+    const double eps = spec_.numerics.xsphEpsilon;
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+        P_.vHalf[a] = P_.v[a] + 0.5 * dt * P_.dvdt[a];
+        P_.rhoHalf[a] = P_.rho[a] + 0.5 * dt * P_.drhodt[a];
+        P_.eHalf[a] = P_.e[a] + 0.5 * dt * P_.dedt[a];
+        P_.alphaHalf[a] = P_.alpha[a] + 0.5 * dt * P_.dalphadt[a];
+        P_.x[a] += dt * (P_.vHalf[a] + eps * P_.xsph[a]);
+        P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
+        P_.rho[a] = P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a];
+        P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
+        P_.alpha[a] = P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a];
+    }
+    if (hasSolid_) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t a = 0; a < n; ++a) {
+            P_.SHalf[a] = P_.S[a] + 0.5 * dt * P_.dSdt[a];
+            P_.damageRootHalf[a] = P_.damageRoot[a] + 0.5 * dt * P_.ddamageRootdt[a];
+            P_.S[a] = P_.SHalf[a] + 0.5 * dt * P_.dSdt[a];
+            P_.damageRoot[a] = P_.damageRootHalf[a] + 0.5 * dt * P_.ddamageRootdt[a];
+        }
+    }
+}
+
+template <int D>
+void Simulation<D>::kick(double dt) {
+    const std::size_t n = P_.size();
+    const auto& nu = spec_.numerics;
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+        P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
+        P_.rho[a] = P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a];
+        P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
+        P_.alpha[a] = std::clamp(P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a], nu.alphaMin, nu.alphaMax);
+    }
+    if (hasSolid_) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t a = 0; a < n; ++a) {
+            P_.S[a] = P_.SHalf[a] + 0.5 * dt * P_.dSdt[a];
+            P_.damageRoot[a] = P_.damageRootHalf[a] + 0.5 * dt * P_.ddamageRootdt[a];
+        }
+        applySolidCorrections(dt);
+    }
+}
+
+template <int D>
+void Simulation<D>::step(double maxDt) {
+    const double dt = std::min(dt_, maxDt);
+    kickDrift(dt);
+    time_ += dt;
+    ++steps_;
+    computeRates();
+    kick(dt);
+    updateState();
+    dt_ = stableTimeStep();
+    if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
+}
+
+template <int D>
+std::string Simulation<D>::findBlowUp() const {
+    const std::size_t n = P_.size();
+    const double vmax = spec_.numerics.maxVelocity;
+    std::size_t first = n;
+#pragma omp parallel for schedule(static) reduction(min : first)
+    for (std::size_t a = 0; a < n; ++a) {
+        const bool bad = !P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) ||
+                         !std::isfinite(P_.e[a]) || !(P_.rho[a] > 0) || P_.v[a].norm() > vmax;
+        if (bad) first = std::min(first, a);
+    }
+    if (first == n) return {};
+    const std::size_t a = first;
+    std::string what;
+    if (!P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) || !std::isfinite(P_.e[a]))
+        what = "a NaN or infinite value";
+    else if (!(P_.rho[a] > 0))
+        what = fmt::format("non-positive density {:.6g} kg/m^3", P_.rho[a]);
+    else
+        what = fmt::format("runaway velocity {:.6g} m/s (limit numerics.max_velocity = {:.6g})", P_.v[a].norm(), vmax);
+    const Vec3 x = embed<D>(P_.x[a]);
+    return fmt::format("blow-up at t = {:.6e} s (step {}): particle {} (material '{}') at x = ({:.6g}, {:.6g}, {:.6g}) m has {}",
+                       time_, steps_, P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what);
+}
+
+template <int D>
+Conserved Simulation<D>::conserved() const {
+    // Serial, fixed-order sums: identical for any thread count.
+    Conserved c;
+    for (std::size_t a = 0; a < P_.size(); ++a) {
+        const double m = P_.mass[a];
+        c.mass += m;
+        c.momentum += m * embed<D>(P_.v[a]);
+        c.momentumScale += m * P_.v[a].norm();
+        c.kinetic += 0.5 * m * P_.v[a].squaredNorm();
+        c.internal += m * P_.e[a];
+    }
+    return c;
+}
+
+template class Simulation<1>;
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace blastsph

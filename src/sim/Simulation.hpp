@@ -1,0 +1,80 @@
+// One SPH simulation in D dimensions: the step sequence of architecture.md.
+//   neighbour grid -> particle state (EOS, burn fraction, damaged stress, artificial stress)
+//   -> pair pass 1 (drho/dt Eq. 19, grad v, XSPH, interface stress Eqs. 25-27)
+//   -> pair pass 2 (dv/dt Eqs. 20/28, de/dt Eq. 21, viscosity Eqs. 22-23)
+//   -> rates of alpha (Eq. 24), S (Jaumann), damage -> leapfrog (kick-drift-kick)
+//   -> time step (Eqs. 30-32, |div v| as corrected in physics.md).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/CaseSpec.hpp"
+#include "sph/NeighborGrid.hpp"
+#include "sph/Particles.hpp"
+
+namespace blastsph {
+
+struct Conserved {
+    double mass = 0;
+    Vec3 momentum = Vec3::Zero();
+    double kinetic = 0, internal = 0;
+    double momentumScale = 0;  ///< sum of m|v|, the scale for momentum round-off
+    double total() const { return kinetic + internal; }
+};
+
+struct MaterialRange {
+    int material;
+    std::size_t begin, end;
+};
+
+template <int D>
+class Simulation {
+public:
+    using Vec = typename Dim<D>::Vec;
+    using Tensor = typename Dim<D>::Tensor;
+
+    Simulation(const CaseSpec& spec, Particles<D> particles);
+
+    /// Evaluate all rates at the current state and time (called once before the first step).
+    void initialise();
+    /// Advance by one step of at most maxDt. Throws BlowUpError on an unphysical state.
+    void step(double maxDt);
+
+    double time() const { return time_; }
+    double dt() const { return dt_; }
+    long steps() const { return steps_; }
+    std::size_t pairCount() const { return grid_.totalPairs(); }
+    const Particles<D>& particles() const { return P_; }
+    Particles<D>& particles() { return P_; }
+    const CaseSpec& spec() const { return spec_; }
+    Conserved conserved() const;
+    /// Index of the particle with the given original id (after reorderings).
+    std::size_t indexOf(std::int64_t id) const { return indexOfId_[id]; }
+    /// Check the state; returns an empty string if fine, else a description of the first bad particle.
+    std::string findBlowUp() const;
+
+private:
+    void computeRates();
+    void reorderByCell();
+    void updateState();
+    void pairPass1();
+    void interfaceStress();
+    void pairPass2();
+    void localRates();
+    double stableTimeStep() const;
+    void kickDrift(double dt);
+    void kick(double dt);
+    void rebuildRanges();
+    void applySolidCorrections(double dt);
+
+    const CaseSpec& spec_;
+    Particles<D> P_;
+    NeighborGrid<D> grid_;
+    std::vector<MaterialRange> ranges_;
+    std::vector<std::size_t> indexOfId_;
+    bool hasSolid_ = false;
+    double time_ = 0, dt_ = 0;
+    long steps_ = 0;
+};
+
+}  // namespace blastsph

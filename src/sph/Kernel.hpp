@@ -1,0 +1,45 @@
+// Cubic B-spline kernel, Eq. 18 of the paper, support 2h.
+//   W(s,h) = G_d * { 2/3 - s^2 + s^3/2  (0<=s<1);  (2-s)^3/6  (1<=s<2);  0 }
+// with s = r/h and G_d = 1/h (1D), 15/(7 pi h^2) (2D), 3/(2 pi h^3) (3D; physics.md section 1
+// corrects the paper's 1/(2 pi h^3)).
+#pragma once
+#include <cmath>
+#include <numbers>
+
+namespace blastsph {
+
+template <int D>
+struct CubicSpline {
+    static constexpr double support = 2.0;  ///< in units of h
+
+    static constexpr double norm() {
+        if constexpr (D == 1) return 1.0;
+        else if constexpr (D == 2) return 15.0 / (7.0 * std::numbers::pi);
+        else return 3.0 / (2.0 * std::numbers::pi);
+    }
+    static double hPow(double h) {
+        if constexpr (D == 1) return h;
+        else if constexpr (D == 2) return h * h;
+        else return h * h * h;
+    }
+    /// W(r, h)
+    static double value(double r, double h) {
+        const double s = r / h;
+        double w;
+        if (s < 1.0) w = 2.0 / 3.0 - s * s + 0.5 * s * s * s;
+        else if (s < 2.0) { const double t = 2.0 - s; w = t * t * t / 6.0; }
+        else return 0.0;
+        return norm() / hPow(h) * w;
+    }
+    /// dW/dr (r, h); the gradient is (x_ab / r) dW/dr.
+    static double derivative(double r, double h) {
+        const double s = r / h;
+        double dw;
+        if (s < 1.0) dw = -2.0 * s + 1.5 * s * s;
+        else if (s < 2.0) { const double t = 2.0 - s; dw = -0.5 * t * t; }
+        else return 0.0;
+        return norm() / (hPow(h) * h) * dw;
+    }
+};
+
+}  // namespace blastsph

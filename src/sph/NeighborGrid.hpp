@@ -1,0 +1,46 @@
+// Cell-list neighbour search, O(N), rebuilt every step (architecture.md "Neighbour grid").
+// Cells are cubes of side >= 2 max(h); particles are counting-sorted into cells (stable, so the
+// result does not depend on the thread count). Neighbour lists are stored in CSR form and hold
+// every b != a with r_ab < 2 h_ab, h_ab = (h_a + h_b)/2 (Eq. 15 with k = 2).
+// The grid reads positions and smoothing lengths only (a narrow interface): ghost or halo
+// particles can be appended to those arrays later.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/Dim.hpp"
+
+namespace blastsph {
+
+template <int D>
+class NeighborGrid {
+public:
+    using Vec = typename Dim<D>::Vec;
+
+    /// Build cells and neighbour lists for positions x with smoothing lengths h.
+    void build(const std::vector<Vec>& x, const std::vector<double>& h);
+
+    /// Neighbours of particle a: [begin(a), end(a)) into indices().
+    const std::uint32_t* begin(std::size_t a) const { return list_.data() + offset_[a]; }
+    const std::uint32_t* end(std::size_t a) const { return list_.data() + offset_[a + 1]; }
+    std::size_t count(std::size_t a) const { return offset_[a + 1] - offset_[a]; }
+    std::size_t totalPairs() const { return list_.size(); }
+
+    /// Linear cell index of every particle after the last build (for storage reordering).
+    const std::vector<std::int64_t>& cellOf() const { return cellOf_; }
+
+private:
+    template <class F>
+    void forCandidates(std::size_t a, const std::vector<Vec>& x, F&& f) const;
+
+    double cell_ = 0;
+    Vec origin_;
+    Eigen::Matrix<std::int64_t, D, 1> dims_;
+    std::vector<std::int64_t> cellOf_;
+    std::vector<std::int64_t> cellStart_;
+    std::vector<std::uint32_t> sorted_;
+    std::vector<std::size_t> offset_;
+    std::vector<std::uint32_t> list_;
+};
+
+}  // namespace blastsph

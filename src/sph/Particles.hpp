@@ -1,0 +1,86 @@
+// Particle storage: struct of arrays, one contiguous std::vector per field (architecture.md).
+// Evolved fields (x, v, rho, e, S, alpha, damage) have a "half-step" copy used by the leapfrog
+// integrator (sim/Leapfrog). All fields are permuted together by reorder() so that storage can be
+// sorted by (material, cell) for memory locality; `id` keeps each particle's original index.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/Dim.hpp"
+
+namespace blastsph {
+
+template <int D>
+struct Particles {
+    using Vec = typename Dim<D>::Vec;
+    using Tensor = typename Dim<D>::Tensor;
+
+    // identity and constants
+    std::vector<std::int64_t> id;     ///< original index (stable across reordering)
+    std::vector<int> material;        ///< index into the case's material list
+    std::vector<double> mass;         ///< kg (per unit length/area in 1D/2D)
+    std::vector<double> rho0;         ///< initial density
+    std::vector<double> h0;           ///< initial smoothing length
+    std::vector<double> spacing;      ///< initial particle spacing (Delta d of Eq. 29)
+    std::vector<double> burnTime;     ///< program-burn lighting time t_b (explosives), else +inf
+    std::vector<double> burnInterval; ///< Delta t_b of Eq. 2
+
+    // evolved state
+    std::vector<Vec> x, v;
+    std::vector<double> rho, e, alpha;
+    std::vector<Mat3> S;              ///< deviatoric stress (solids), 3x3
+    std::vector<double> damage;       ///< tensile damage D in [0,1] (= damageRoot^3)
+    std::vector<double> damageRoot;   ///< evolved variable D^(1/3) of the Grady-Kipp growth law
+    std::vector<double> plasticStrain;///< accumulated plastic strain
+
+    // leapfrog half-step copies
+    std::vector<Vec> vHalf;
+    std::vector<double> rhoHalf, eHalf, alphaHalf, damageRootHalf;
+    std::vector<Mat3> SHalf;
+
+    // derived state (recomputed from the evolved state every evaluation)
+    std::vector<double> h, p, c, burnFraction;
+    std::vector<Tensor> sigmaOverRho2;     ///< sigma/rho^2 as used in Eq. 20 (DxD block)
+    std::vector<Tensor> artificialStress;  ///< R of Gray et al. (solids), DxD block
+    std::vector<Mat3> stress;              ///< full damaged stress (solids), for output
+    std::vector<Tensor> interfaceSigmaOverRho2; ///< sigma~/rho^2 (Eqs. 25-27) for gas next to rock
+    std::vector<std::uint8_t> touchesRock;      ///< gas particle with rock neighbours
+
+    // time derivatives
+    std::vector<Vec> dvdt, xsph;
+    std::vector<double> drhodt, dedt, dalphadt, ddamageRootdt, divv;
+    std::vector<Tensor> gradv;
+    std::vector<Mat3> dSdt;
+
+    std::size_t size() const { return x.size(); }
+
+    /// Apply f to every per-particle array (used to resize and permute them together).
+    template <class F>
+    void forEachArray(F&& f) {
+        f(id); f(material); f(mass); f(rho0); f(h0); f(spacing); f(burnTime); f(burnInterval);
+        f(x); f(v); f(rho); f(e); f(alpha); f(S); f(damage); f(damageRoot); f(plasticStrain);
+        f(vHalf); f(rhoHalf); f(eHalf); f(alphaHalf); f(damageRootHalf); f(SHalf);
+        f(h); f(p); f(c); f(burnFraction); f(sigmaOverRho2); f(artificialStress); f(stress);
+        f(interfaceSigmaOverRho2); f(touchesRock);
+        f(dvdt); f(xsph); f(drhodt); f(dedt); f(dalphadt); f(ddamageRootdt); f(divv); f(gradv); f(dSdt);
+    }
+
+    /// Resize every array to n (new entries value-initialised / zero).
+    void resize(std::size_t n) {
+        forEachArray([n](auto& a) {
+            using T = typename std::decay_t<decltype(a)>::value_type;
+            if constexpr (std::is_arithmetic_v<T>) a.resize(n, T(0));
+            else a.resize(n, T::Zero());
+        });
+    }
+
+    /// Permute all arrays: new[i] = old[order[i]].
+    void reorder(const std::vector<std::size_t>& order) {
+        forEachArray([&order](auto& a) {
+            auto old = a;
+            for (std::size_t i = 0; i < order.size(); ++i) a[i] = old[order[i]];
+        });
+    }
+};
+
+}  // namespace blastsph

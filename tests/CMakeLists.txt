@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per model/unit (style.md: one test file per model).
+set(BLASTSPH_UNIT_TESTS
+  test_kernel
+  test_neighbors
+  test_jwl
+  test_exact_riemann
+  test_exact_detonation
+  test_vtu
+  test_case_reader
+  test_drucker_prager
+  test_grady_kipp
+  test_stress_split
+  test_artificial_stress
+)
+foreach(t ${BLASTSPH_UNIT_TESTS})
+  add_executable(${t} unit/${t}.cpp)
+  target_link_libraries(${t} PRIVATE blastsph_core GTest::gtest_main)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+# Whole cases against exact solutions and the paper's numbers.
+set(BLASTSPH_VERIFICATION_TESTS
+  verify_sod
+  verify_tnt_1d
+  verify_bad_input
+)
+foreach(t ${BLASTSPH_VERIFICATION_TESTS})
+  add_executable(${t} verification/${t}.cpp)
+  target_link_libraries(${t} PRIVATE blastsph_core GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE BLASTSPH_EXE="$<TARGET_FILE:blastsph>")
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS verification TIMEOUT 900)
+endforeach()

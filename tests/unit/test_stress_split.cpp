@@ -1,0 +1,156 @@
+// Tests of the tensile/compressive stress split and damaged stress (paper Eqs. 9-13,
+// physics.md section 4 "damaged stress"). Tension positive; stresses in Pa.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "physics/StressSplit.hpp"
+
+using namespace blastsph;
+
+namespace {
+
+Mat3 rotation(std::mt19937_64& g) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    Vec3 axis(n(g), n(g), n(g));
+    const double angle = 3.0 * n(g);
+    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+Mat3 rotatedDiagonal(const Mat3& Q, const Vec3& d) { return Q * d.asDiagonal() * Q.transpose(); }
+
+// Principal values of a symmetric matrix that is expected to be negative semidefinite etc.
+double maxEig(const Mat3& m) { return principalStresses(m)(0); }
+double minEig(const Mat3& m) { return principalStresses(m)(2); }
+
+}  // namespace
+
+TEST(StressSplit, PrincipalStressesOfRotatedDiagonal) {
+    std::mt19937_64 g(1);
+    for (int it = 0; it < 200; ++it) {
+        const Mat3 Q = rotation(g);
+        const Vec3 d(3.0e6, -1.0e6, 2.0e6);
+        const Vec3 p = principalStresses(rotatedDiagonal(Q, d));
+        EXPECT_NEAR(p(0), 3.0e6, 1e-8);
+        EXPECT_NEAR(p(1), 2.0e6, 1e-8);
+        EXPECT_NEAR(p(2), -1.0e6, 1e-8);
+        EXPECT_NEAR(maxPrincipalStress(rotatedDiagonal(Q, d)), 3.0e6, 1e-8);
+    }
+}
+
+TEST(StressSplit, PrincipalFrameEigenvectors) {
+    std::mt19937_64 g(2);
+    for (int it = 0; it < 200; ++it) {
+        const Mat3 Q = rotation(g);
+        const Mat3 s = rotatedDiagonal(Q, Vec3(-5.0e8, 7.0e6, 1.0e6));
+        Vec3 lam;
+        Mat3 n;
+        principalFrame(s, lam, n);
+        EXPECT_GE(lam(0), lam(1));
+        EXPECT_GE(lam(1), lam(2));
+        EXPECT_LT((n.transpose() * n - Mat3::Identity()).norm(), 1e-13);
+        for (int i = 0; i < 3; ++i) EXPECT_LT((s * n.col(i) - lam(i) * n.col(i)).norm(), 1e-13 * s.norm());
+        // descending order: column 0 is the sigma1 = 7 MPa direction = Q e_y
+        EXPECT_NEAR(std::abs(n.col(0).dot(Q.col(1))), 1.0, 1e-12);
+    }
+}
+
+TEST(StressSplit, NearlyDegeneratePrincipalStressesAreAccurate) {
+    // sigma_yy = sigma_zz as in uniaxial strain; and a 1e-9 relative splitting, where the
+    // closed-form solver loses ~1e-8 relative accuracy.
+    std::mt19937_64 g(3);
+    for (int it = 0; it < 500; ++it) {
+        const Mat3 Q = rotation(g);
+        const double split = (it % 2) ? 0.0 : 1e-9;
+        const Vec3 d(1.0e9, 1.0e9 * (1.0 + split), -2.0e9);
+        const Mat3 s = rotatedDiagonal(Q, d);
+        const Vec3 p = principalStresses(s);
+        EXPECT_NEAR(p(0), 1.0e9 * (1.0 + split), 1e-13 * 2e9);
+        EXPECT_NEAR(p(1), 1.0e9, 1e-13 * 2e9);
+        EXPECT_NEAR(p(2), -2.0e9, 1e-13 * 2e9);
+        const Mat3 plusExact = rotatedDiagonal(Q, Vec3(d(0), d(1), 0.0));
+        EXPECT_LT((tensilePart(s) - plusExact).norm(), 1e-13 * s.norm());
+    }
+}
+
+TEST(StressSplit, SplitReconstructsSigma) {
+    std::mt19937_64 g(4);
+    std::normal_distribution<double> n(0.0, 1.0e7);
+    for (int it = 0; it < 1000; ++it) {
+        Mat3 a;
+        for (int k = 0; k < 9; ++k) a.data()[k] = n(g);
+        const Mat3 s = 0.5 * (a + a.transpose()) - ((it % 3) * 1.0e7) * Mat3::Identity();
+        const StressSplit sp = splitStress(s);
+        EXPECT_LT((sp.tensile + sp.compressive - s).norm(), 1e-14 * s.norm());
+        // sigma+ is positive semidefinite, sigma- negative semidefinite, and they are orthogonal
+        // (they share eigenvectors with disjoint support).
+        EXPECT_GE(minEig(sp.tensile), -1e-13 * s.norm());
+        EXPECT_LE(maxEig(sp.compressive), 1e-13 * s.norm());
+        EXPECT_NEAR((sp.tensile.cwiseProduct(sp.compressive)).sum(), 0.0, 1e-13 * s.squaredNorm());
+        // tensile part = sum of positive principal stresses with eigenvectors: its trace is the
+        // sum of the positive principal stresses
+        const Vec3 p = principalStresses(s);
+        EXPECT_NEAR(sp.tensile.trace(), p.cwiseMax(0.0).sum(), 1e-13 * s.norm());
+        EXPECT_NEAR(sp.compressive.trace(), p.cwiseMin(0.0).sum(), 1e-13 * s.norm());
+    }
+}
+
+TEST(StressSplit, PureCompressionAndPureTension) {
+    std::mt19937_64 g(5);
+    const Mat3 Q = rotation(g);
+    const Mat3 c = rotatedDiagonal(Q, Vec3(-1.0e6, -2.0e6, -3.0e9));
+    EXPECT_EQ(tensilePart(c), Mat3::Zero());
+    EXPECT_LT((damagedStress(c, 1.0) - c).norm(), 1e-15 * c.norm());
+    const Mat3 t = rotatedDiagonal(Q, Vec3(1.0e6, 2.0e6, 3.0e6));
+    EXPECT_LT((tensilePart(t) - t).norm(), 1e-15 * t.norm());
+    EXPECT_LT(damagedStress(t, 1.0).norm(), 1e-15 * t.norm());
+    // hydrostatic pressure and zero stress
+    EXPECT_EQ(tensilePart(-1.0e9 * Mat3::Identity()), Mat3::Zero());
+    EXPECT_EQ(tensilePart(Mat3::Zero()), Mat3::Zero());
+}
+
+TEST(StressSplit, TinyTensionNextToLargeCompressionIsKept) {
+    // Principal stresses (-1, -1e-10, +1e-10) GPa: near the sign test's margins the split
+    // must still be exact to rounding (no false "all compressive" shortcut).
+    std::mt19937_64 g(6);
+    for (int it = 0; it < 200; ++it) {
+        const Mat3 Q = rotation(g);
+        const Vec3 d(-1.0e9, -1.0e-1, 1.0e-1);
+        const Mat3 plus = tensilePart(rotatedDiagonal(Q, d));
+        const Mat3 expected = rotatedDiagonal(Q, Vec3(0.0, 0.0, 1.0e-1));
+        EXPECT_LT((plus - expected).norm(), 1e-6);  // absolute, Pa: ~1e-15 of |sigma|
+    }
+}
+
+TEST(StressSplit, FullDamageRemovesTensionKeepsCompression) {
+    std::mt19937_64 g(7);
+    for (int it = 0; it < 300; ++it) {
+        const Mat3 Q = rotation(g);
+        const Vec3 d(4.0e6, -2.0e7, 1.0e6);
+        const Mat3 s = rotatedDiagonal(Q, d);
+        const Mat3 s1 = damagedStress(s, 1.0);
+        // no tension left
+        EXPECT_LE(maxEig(s1), 1e-13 * s.norm());
+        // compression untouched: the compressive principal stress and its direction survive
+        EXPECT_LT((s1 - rotatedDiagonal(Q, Vec3(0.0, -2.0e7, 0.0))).norm(), 1e-13 * s.norm());
+        EXPECT_LT((s1 * Q.col(1) - (-2.0e7) * Q.col(1)).norm(), 1e-13 * s.norm());
+        // D clamped above 1
+        EXPECT_LT((damagedStress(s, 3.0) - s1).norm(), 1e-15 * s.norm());
+    }
+}
+
+TEST(StressSplit, PartialDamageScalesTensileOnly) {
+    std::mt19937_64 g(8);
+    const Mat3 Q = rotation(g);
+    const Mat3 s = rotatedDiagonal(Q, Vec3(4.0e6, -2.0e7, 1.0e6));
+    const Mat3 sd = damagedStress(s, 0.25);
+    const Vec3 p = principalStresses(sd);
+    EXPECT_NEAR(p(0), 0.75 * 4.0e6, 1e-7);
+    EXPECT_NEAR(p(1), 0.75 * 1.0e6, 1e-7);
+    EXPECT_NEAR(p(2), -2.0e7, 1e-7);
+    // D = 0 (and negative D, clamped) leaves sigma unchanged
+    EXPECT_EQ(damagedStress(s, 0.0), s);
+    EXPECT_EQ(damagedStress(s, -0.5), s);
+}
