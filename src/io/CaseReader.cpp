@@ -124,6 +124,9 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
 
 static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.cfl = t.positive("cfl", n.cfl);
+    const std::string cont = t.string("continuity", "paper");
+    if (cont != "paper" && cont != "volume") t.fail("continuity", "must be \"paper\" (Eq. 19) or \"volume\"");
+    n.volumeContinuity = cont == "volume";
     if (n.cfl > 1.0) t.fail("cfl", "Courant number must not exceed 1");
     n.accelerationFactor = t.positive("acceleration_factor", n.accelerationFactor);
     n.xsphEpsilon = t.nonNegative("xsph_epsilon", n.xsphEpsilon);

@@ -1,6 +1,7 @@
 // The SPH pair loops, gather style: each particle a loops over its own neighbours b and writes only
 // its own results (no atomics; identical for any thread count). Kernel W(r, h_ab), h_ab = (h_a+h_b)/2.
 //  pass 1: drho_a/dt = sum_b m_b (v_a - v_b) . grad_a W_ab                          (Eq. 19)
+//          or, numerics.continuity = "volume": rho_a sum_b (m_b/rho_b) (v_a - v_b) . grad_a W_ab
 //          grad v_a  = sum_b (m_b/rho_b) (v_b - v_a) (x) grad_a W_ab
 //          XSPH      = sum_b (m_b/rho_ab) (v_b - v_a) W_ab                           (section 3.3)
 //          gas next to rock: Shepard-interpolated rock stress sigma^_b                (Eq. 25)
@@ -19,16 +20,24 @@ namespace blastsph {
 
 template <int D>
 void Simulation<D>::pairPass1() {
+    if (hasSolid_) pairPass1Impl<true>();
+    else pairPass1Impl<false>();
+}
+
+template <int D>
+template <bool Solids>
+void Simulation<D>::pairPass1Impl() {
     using K = CubicSpline<D>;
     const std::size_t n = P_.size();
     std::vector<std::uint8_t> isSolid(spec_.materials.size());
     for (std::size_t k = 0; k < isSolid.size(); ++k) isSolid[k] = spec_.materials[k].isSolid();
-    const bool solids = hasSolid_;
+    constexpr bool solids = Solids;
+    const bool volumeForm = spec_.numerics.volumeContinuity;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a];
-        const bool gasA = !isSolid[P_.material[a]];
+        const bool gasA = !Solids || !isSolid[P_.material[a]];
         double drho = 0;
         Tensor gradv = Tensor::Zero();
         Vec xsph = Vec::Zero();
@@ -39,20 +48,21 @@ void Simulation<D>::pairPass1() {
             const Vec xab = xa - P_.x[b];
             const double r = xab.norm();
             const double hab = 0.5 * (ha + P_.h[b]);
-            const Vec gradW = xab * (K::derivative(r, hab) / r);
+            double W, dW;
+            K::valueAndDerivative(r, hab, W, dW);
+            const Vec gradW = xab * (dW / r);
             const Vec vba = P_.v[b] - va;
             const double mb = P_.mass[b], rhob = P_.rho[b];
             drho -= mb * vba.dot(gradW);
             gradv += (mb / rhob) * vba * gradW.transpose();
-            const double W = K::value(r, hab);
             xsph += (mb / (0.5 * (rhoa + rhob))) * W * vba;
-            if (solids && gasA && isSolid[P_.material[b]]) {
+            if (solids && gasA && isSolid[P_.material[b]]) {  // compiled out without solids
                 const double w = (mb / rhob) * W;
                 rockSum += w * P_.stress[b];
                 rockWeight += w;
             }
         }
-        P_.drhodt[a] = drho;
+        P_.drhodt[a] = volumeForm ? -rhoa * gradv.trace() : drho;
         P_.gradv[a] = gradv;
         P_.divv[a] = gradv.trace();
         P_.xsph[a] = xsph;
@@ -77,29 +87,38 @@ void Simulation<D>::interfaceStress() {
 
 template <int D>
 void Simulation<D>::pairPass2() {
+    if (hasSolid_) pairPass2Impl<true>();
+    else pairPass2Impl<false>();
+}
+
+template <int D>
+template <bool Solids>
+void Simulation<D>::pairPass2Impl() {
     using K = CubicSpline<D>;
     const auto& nu = spec_.numerics;
     const std::size_t n = P_.size();
     std::vector<std::uint8_t> isSolid(spec_.materials.size());
     for (std::size_t k = 0; k < isSolid.size(); ++k) isSolid[k] = spec_.materials[k].isSolid();
-    const bool useR = hasSolid_ && nu.artificialStress;
+    const bool useR = Solids && nu.artificialStress;
     const double nR = nu.artificialStressN;
     const double betaOverAlpha = nu.betaOverAlpha;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        const bool solidA = isSolid[P_.material[a]];
-        const bool ifaceA = !solidA && hasSolid_ && P_.touchesRock[a];
+        const bool solidA = Solids && isSolid[P_.material[a]];
+        const bool ifaceA = Solids && !solidA && P_.touchesRock[a];
         Vec acc = Vec::Zero();
         double dedt = 0;
         for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
             const std::size_t b = *it;
-            const bool solidB = isSolid[P_.material[b]];
+            const bool solidB = Solids && isSolid[P_.material[b]];
             const Vec xab = xa - P_.x[b];
             const double r = xab.norm();
             const double hab = 0.5 * (ha + P_.h[b]);
-            const Vec gradW = xab * (K::derivative(r, hab) / r);
+            double W, dW;
+            K::valueAndDerivative(r, hab, W, dW);
+            const Vec gradW = xab * (dW / r);
             const Vec vab = va - P_.v[b];
             // Monaghan artificial viscosity, Eqs. 22-23 with beta = 2 alpha
             double Pi = 0;
@@ -111,15 +130,15 @@ void Simulation<D>::pairPass2() {
                 Pi = (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) / rhobar;
             }
             // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
-            const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
-            const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
+            const Tensor& sa = (Solids && ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
+            const Tensor& sb = (Solids && !solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
                                                                          : P_.sigmaOverRho2[b];
             Tensor T = sa + sb;
             T.diagonal().array() -= Pi;
             if (useR && (solidA || solidB)) {
                 // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
                 const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
-                const double f = K::value(r, hab) / K::value(dd, hab);
+                const double f = W / K::value(dd, hab);
                 T += (P_.artificialStress[a] + P_.artificialStress[b]) * std::pow(f, nR);
             }
             const Vec TgradW = T * gradW;

@@ -62,11 +62,11 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             P.x[a] = p.template head<D>();
             P.v[a] = r.velocity.template head<D>();
             P.rho[a] = rho;
-            P.rho0[a] = mat.rho0;
+            P.rho0[a] = rho;  // reference for h = h0 (rho0/rho)^(1/d): the initial density
             P.mass[a] = rho * vol;
             P.e[a] = e;
             P.h0[a] = r.hFactor * r.spacing;
-            P.h[a] = P.h0[a] * std::pow(mat.rho0 / rho, 1.0 / D);
+            P.h[a] = P.h0[a];
             P.spacing[a] = r.spacing;
             P.alpha[a] = spec.numerics.alphaInitial;
             P.burnTime[a] = std::numeric_limits<double>::infinity();

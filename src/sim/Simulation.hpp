@@ -58,6 +58,8 @@ private:
     void reorderByCell();
     void updateState();
     void pairPass1();
+    template <bool Solids> void pairPass1Impl();
+    template <bool Solids> void pairPass2Impl();
     void interfaceStress();
     void pairPass2();
     void localRates();

@@ -31,6 +31,22 @@ struct CubicSpline {
         else return 0.0;
         return norm() / hPow(h) * w;
     }
+    /// W and dW/dr together (one division), for the pair loops.
+    static void valueAndDerivative(double r, double h, double& W, double& dW) {
+        const double hinv = 1.0 / h;
+        const double s = r * hinv;
+        const double g = norm() * hPow(hinv);
+        if (s < 1.0) {
+            W = g * (2.0 / 3.0 - s * s + 0.5 * s * s * s);
+            dW = g * hinv * (-2.0 * s + 1.5 * s * s);
+        } else if (s < 2.0) {
+            const double t = 2.0 - s;
+            W = g * t * t * t / 6.0;
+            dW = -0.5 * g * hinv * t * t;
+        } else {
+            W = dW = 0;
+        }
+    }
     /// dW/dr (r, h); the gradient is (x_ab / r) dW/dr.
     static double derivative(double r, double h) {
         const double s = r / h;

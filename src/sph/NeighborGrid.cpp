@@ -12,11 +12,11 @@ void NeighborGrid<D>::forCandidates(std::size_t a, const std::vector<Vec>& x, F&
     for (int k = 0; k < D; ++k)
         c[k] = std::clamp<std::int64_t>(
             static_cast<std::int64_t>(std::floor((x[a][k] - origin_[k]) / cell_)), 0, dims_[k] - 1);
-    // Loop over the 3^D block of cells around c, in a fixed order.
+    // Loop over the block of cells within `reach_` cells of c, in a fixed order.
     Eigen::Matrix<std::int64_t, D, 1> lo, hi;
     for (int k = 0; k < D; ++k) {
-        lo[k] = std::max<std::int64_t>(c[k] - 1, 0);
-        hi[k] = std::min<std::int64_t>(c[k] + 1, dims_[k] - 1);
+        lo[k] = std::max<std::int64_t>(c[k] - reach_, 0);
+        hi[k] = std::min<std::int64_t>(c[k] + reach_, dims_[k] - 1);
     }
     auto visitCell = [&](std::int64_t lin) {
         for (std::int64_t s = cellStart_[lin]; s < cellStart_[lin + 1]; ++s) f(sorted_[s]);
@@ -45,8 +45,11 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         hmax = std::max(hmax, h[a]);
     }
     if (n == 0) { offset_.assign(1, 0); list_.clear(); return; }
-    cell_ = 2.0 * hmax;
-    // Keep the cell count bounded (a few escaping particles must not create a huge grid).
+    // Cells of side hmax, searched two cells around (support 2 h_ab <= 2 hmax): fewer candidates
+    // than 2hmax cells searched one around. Widen the cells if there would be too many of them
+    // (a few escaping particles must not create a huge grid).
+    reach_ = 2;
+    cell_ = hmax;
     const double maxCells = 4.0 * static_cast<double>(n) + 64.0;
     for (;;) {
         double total = 1;
@@ -81,28 +84,35 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         std::vector<std::int64_t> fill(cellStart_.begin(), cellStart_.end() - 1);
         for (std::size_t a = 0; a < n; ++a) sorted_[fill[cellOf_[a]]++] = static_cast<std::uint32_t>(a);
     }
-    // Two passes: count, then fill (each particle writes only its own slots).
-    offset_.assign(n + 1, 0);
+    // One pass over fixed chunks of particles (the partition does not depend on the thread
+    // count), each into its own buffer; then the buffers are concatenated in chunk order.
     auto isNeighbor = [&](std::size_t a, std::size_t b) {
         if (a == b) return false;
         const double hab = 0.5 * (h[a] + h[b]);
         return (x[a] - x[b]).squaredNorm() < 4.0 * hab * hab;
     };
-#pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) {
-        std::size_t cnt = 0;
-        forCandidates(a, x, [&](std::uint32_t b) { cnt += isNeighbor(a, b); });
-        offset_[a + 1] = cnt;
+    const std::size_t chunkSize = 512;
+    const std::size_t nChunks = (n + chunkSize - 1) / chunkSize;
+    chunkLists_.resize(nChunks);
+    offset_.assign(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t ch = 0; ch < nChunks; ++ch) {
+        auto& buf = chunkLists_[ch];
+        buf.clear();
+        const std::size_t a0 = ch * chunkSize, a1 = std::min(n, a0 + chunkSize);
+        for (std::size_t a = a0; a < a1; ++a) {
+            const std::size_t before = buf.size();
+            forCandidates(a, x, [&](std::uint32_t b) {
+                if (isNeighbor(a, b)) buf.push_back(b);
+            });
+            offset_[a + 1] = buf.size() - before;
+        }
     }
     for (std::size_t a = 0; a < n; ++a) offset_[a + 1] += offset_[a];
     list_.resize(offset_[n]);
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) {
-        std::size_t k = offset_[a];
-        forCandidates(a, x, [&](std::uint32_t b) {
-            if (isNeighbor(a, b)) list_[k++] = b;
-        });
-    }
+    for (std::size_t ch = 0; ch < nChunks; ++ch)
+        std::copy(chunkLists_[ch].begin(), chunkLists_[ch].end(), list_.begin() + offset_[ch * chunkSize]);
 }
 
 template class NeighborGrid<1>;

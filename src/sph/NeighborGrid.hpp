@@ -1,5 +1,5 @@
 // Cell-list neighbour search, O(N), rebuilt every step (architecture.md "Neighbour grid").
-// Cells are cubes of side >= 2 max(h); particles are counting-sorted into cells (stable, so the
+// Cells are cubes of side >= max(h), searched two cells around; particles are counting-sorted into cells (stable, so the
 // result does not depend on the thread count). Neighbour lists are stored in CSR form and hold
 // every b != a with r_ab < 2 h_ab, h_ab = (h_a + h_b)/2 (Eq. 15 with k = 2).
 // The grid reads positions and smoothing lengths only (a narrow interface): ghost or halo
@@ -34,6 +34,8 @@ private:
     void forCandidates(std::size_t a, const std::vector<Vec>& x, F&& f) const;
 
     double cell_ = 0;
+    int reach_ = 2;
+    std::vector<std::vector<std::uint32_t>> chunkLists_;
     Vec origin_;
     Eigen::Matrix<std::int64_t, D, 1> dims_;
     std::vector<std::int64_t> cellOf_;

@@ -19,7 +19,7 @@ struct Particles {
     std::vector<std::int64_t> id;     ///< original index (stable across reordering)
     std::vector<int> material;        ///< index into the case's material list
     std::vector<double> mass;         ///< kg (per unit length/area in 1D/2D)
-    std::vector<double> rho0;         ///< initial density
+    std::vector<double> rho0;         ///< initial density of the particle (reference for h)
     std::vector<double> h0;           ///< initial smoothing length
     std::vector<double> spacing;      ///< initial particle spacing (Delta d of Eq. 29)
     std::vector<double> burnTime;     ///< program-burn lighting time t_b (explosives), else +inf

@@ -1,1 +1,582 @@
+// Tests of the case-file reader (io/CaseReader.cpp, io/TomlTable.cpp) and of the input checks of
+// the particle set-up (sim/Setup.cpp): valid cases with their documented defaults, and one case per
+// class of input error, each of which must throw InputError naming the file, the line and the key.
+#include "core/Error.hpp"
+#include "io/CaseSpec.hpp"
+#include "sim/Setup.hpp"
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace blastsph;
+
+namespace {
+
+class CaseReaderTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() / fmt::format("blastsph_test_case_reader_{}_{}", ::getpid(), info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    fs::path write(const std::string& name, const std::string& text) const {
+        const fs::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << text;
+        return p;
+    }
+    fs::path dir_;
+};
+
+/// 1-based line of the first line of `text` containing `marker` (0 if none).
+long lineOf(const std::string& text, const std::string& marker) {
+    std::istringstream in(text);
+    std::string l;
+    for (long n = 1; std::getline(in, l); ++n)
+        if (l.find(marker) != std::string::npos) return n;
+    return 0;
+}
+
+/// Calls f, which must throw InputError; returns it (fails the test otherwise).
+InputError expectInputError(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e;
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
+        return InputError("", 0, "", "wrong exception");
+    }
+    ADD_FAILURE() << "expected InputError, nothing was thrown";
+    return InputError("", 0, "", "nothing thrown");
+}
+
+/// The error names file, line and key in its fields and in its message.
+void expectNames(const InputError& e, const fs::path& file, long line, const std::string& key) {
+    EXPECT_EQ(e.file(), file.string()) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find(fmt::format("{}:{}", file.string(), line)), std::string::npos) << what;
+    if (!key.empty()) EXPECT_NE(what.find("'" + key + "'"), std::string::npos) << what;
+}
+
+// A minimal valid 1D TNT case (material from the data directory), no [numerics], no [burn].
+const std::string kTnt = R"([case]
+name = "mini"
+dimension = 1
+end_time = 1e-6
+
+[[material]]
+name = "tnt"
+file = "data/explosives/tnt.toml"
+
+[[region]]
+material = "tnt"
+spacing = 1e-3
+shape = { type = "segment", min = 0.0, max = 0.02 }
+
+[[detonator]]
+position = 0.0
+)";
+
+// A minimal valid gas case with an inline material, for the error classes.
+const std::string kGasHead = R"([case]
+name = "gas"
+dimension = 1
+end_time = 1e-3
+
+[[material]]
+name = "air"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.2
+)";
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Valid cases
+
+TEST_F(CaseReaderTest, DefaultsAreFilled) {
+    const fs::path f = write("mini.toml", kTnt);
+    const CaseSpec c = readCase(f);
+    EXPECT_EQ(c.name, "mini");
+    EXPECT_EQ(c.dim, 1);
+    EXPECT_DOUBLE_EQ(c.endTime, 1e-6);
+    EXPECT_DOUBLE_EQ(c.numerics.cfl, 0.3);
+    EXPECT_DOUBLE_EQ(c.numerics.xsphEpsilon, 0.5);
+    EXPECT_DOUBLE_EQ(c.numerics.alphaInitial, 1.0);
+    EXPECT_DOUBLE_EQ(c.numerics.alphaMin, 0.1);
+    EXPECT_DOUBLE_EQ(c.numerics.alphaMax, 2.0);
+    EXPECT_DOUBLE_EQ(c.numerics.betaOverAlpha, 2.0);
+    EXPECT_DOUBLE_EQ(c.numerics.switchEll, 0.2);
+    EXPECT_DOUBLE_EQ(c.numerics.hMaxFactor, 4.0);
+    EXPECT_DOUBLE_EQ(c.numerics.accelerationFactor, 0.25);
+    EXPECT_TRUE(c.numerics.viscositySwitch);
+    EXPECT_DOUBLE_EQ(c.burn.nb, 4.0);
+    EXPECT_FALSE(c.burn.reactionZone.has_value());
+    ASSERT_EQ(c.regions.size(), 1u);
+    EXPECT_DOUBLE_EQ(c.regions[0].hFactor, 1.2);
+    EXPECT_DOUBLE_EQ(c.regions[0].spacing, 1e-3);
+    EXPECT_FALSE(c.regions[0].density.has_value());
+    EXPECT_EQ(c.regions[0].line, lineOf(kTnt, "[[region]]"));
+    ASSERT_EQ(c.detonators.size(), 1u);
+    EXPECT_DOUBLE_EQ(c.detonators[0].time, 0.0);
+    EXPECT_EQ(c.detonators[0].line, lineOf(kTnt, "[[detonator]]"));
+    EXPECT_TRUE(c.output.vtu);
+    EXPECT_TRUE(c.output.profiles);  // 1D default
+    EXPECT_TRUE(c.exact.type.empty());
+}
+
+TEST_F(CaseReaderTest, UsedTableHoldsDefaults) {
+    const CaseSpec c = readCase(write("mini.toml", kTnt));
+    const toml::table& u = c.used;
+    EXPECT_EQ(u["numerics"]["cfl"].value<double>(), 0.3);
+    EXPECT_EQ(u["numerics"]["xsph_epsilon"].value<double>(), 0.5);
+    EXPECT_EQ(u["numerics"]["alpha_initial"].value<double>(), 1.0);
+    EXPECT_EQ(u["numerics"]["alpha_min"].value<double>(), 0.1);
+    EXPECT_EQ(u["numerics"]["alpha_max"].value<double>(), 2.0);
+    EXPECT_EQ(u["numerics"]["h_max_factor"].value<double>(), 4.0);
+    EXPECT_EQ(u["burn"]["n_b"].value<double>(), 4.0);
+    EXPECT_EQ(u["case"]["end_time"].value<double>(), 1e-6);
+    EXPECT_EQ(u["case"]["dimension"].value<int64_t>(), 1);
+    EXPECT_EQ(u["region"][0]["h_factor"].value<double>(), 1.2);
+    EXPECT_EQ(u["region"][0]["spacing"].value<double>(), 1e-3);
+    EXPECT_EQ(u["detonator"][0]["time"].value<double>(), 0.0);
+    EXPECT_EQ(u["material"][0]["name"].value<std::string>(), "tnt");
+}
+
+TEST_F(CaseReaderTest, GivenValuesOverrideDefaults) {
+    const std::string text = kTnt + R"(
+[numerics]
+cfl = 0.25
+xsph_epsilon = 0.0
+alpha_min = 0.05
+h_max_factor = 3.0
+
+[burn]
+n_b = 6
+)";
+    const CaseSpec c = readCase(write("over.toml", text));
+    EXPECT_DOUBLE_EQ(c.numerics.cfl, 0.25);
+    EXPECT_DOUBLE_EQ(c.numerics.xsphEpsilon, 0.0);
+    EXPECT_DOUBLE_EQ(c.numerics.alphaMin, 0.05);
+    EXPECT_DOUBLE_EQ(c.numerics.alphaMax, 2.0);
+    EXPECT_DOUBLE_EQ(c.numerics.hMaxFactor, 3.0);
+    EXPECT_DOUBLE_EQ(c.burn.nb, 6.0);
+    EXPECT_EQ(c.used["numerics"]["cfl"].value<double>(), 0.25);
+    EXPECT_EQ(c.used["burn"]["n_b"].value<double>(), 6.0);
+}
+
+TEST_F(CaseReaderTest, MaterialFromDataDirectoryResolves) {
+    const CaseSpec c = readCase(write("mini.toml", kTnt));
+    ASSERT_EQ(c.materials.size(), 1u);
+    const Material& m = c.materials[0];
+    EXPECT_EQ(m.name, "tnt");  // the case's name, not the data file's
+    EXPECT_EQ(m.kind(), MaterialKind::Explosive);
+    EXPECT_DOUBLE_EQ(m.rho0, 1630.0);
+    const Jwl* j = std::get_if<Jwl>(&m.eos);
+    ASSERT_NE(j, nullptr);
+    EXPECT_DOUBLE_EQ(j->rho0, 1630.0);
+    EXPECT_DOUBLE_EQ(j->A, 371.2e9);
+    EXPECT_DOUBLE_EQ(j->B, 3.231e9);
+    EXPECT_DOUBLE_EQ(j->R1, 4.15);
+    EXPECT_DOUBLE_EQ(j->R2, 0.95);
+    EXPECT_DOUBLE_EQ(j->omega, 0.30);
+    EXPECT_DOUBLE_EQ(j->E0, 7.0e9);
+    EXPECT_DOUBLE_EQ(j->Dcj, 6930.0);
+    EXPECT_DOUBLE_EQ(m.e0, 7.0e9 / 1630.0);
+    EXPECT_NE(m.source.find("tnt.toml"), std::string::npos) << m.source;
+    EXPECT_NE(m.source.find("Dobratz"), std::string::npos) << m.source;
+}
+
+TEST_F(CaseReaderTest, MaterialFileNextToCaseResolvesAndRockParses) {
+    write("mygas.toml", "name = \"my gas\"\ntype = \"ideal_gas\"\ngamma = 1.667\nrho0 = 0.5\ne0 = 100.0\n");
+    const std::string text = R"([case]
+dimension = 2
+end_time = 1e-3
+
+[[material]]
+name = "g"
+file = "mygas.toml"
+
+[[material]]
+name = "rock"
+file = "data/rocks/paper_rock.toml"
+damage = false
+
+[[region]]
+material = "g"
+spacing = 0.1
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
+)";
+    const fs::path f = write("two.toml", text);
+    const CaseSpec c = readCase(f);
+    EXPECT_EQ(c.name, "two");  // default: the file's stem
+    ASSERT_EQ(c.materials.size(), 2u);
+    const IdealGas* g = std::get_if<IdealGas>(&c.materials[0].eos);
+    ASSERT_NE(g, nullptr);
+    EXPECT_DOUBLE_EQ(g->gamma, 1.667);
+    EXPECT_DOUBLE_EQ(c.materials[0].rho0, 0.5);
+    EXPECT_DOUBLE_EQ(c.materials[0].e0, 100.0);
+    EXPECT_NE(c.materials[0].source.find((dir_ / "mygas.toml").string()), std::string::npos) << c.materials[0].source;
+    const Material& r = c.materials[1];
+    ASSERT_TRUE(r.solid.has_value());
+    EXPECT_EQ(r.kind(), MaterialKind::Solid);
+    EXPECT_DOUBLE_EQ(r.rho0, 2261.0);
+    EXPECT_DOUBLE_EQ(r.solid->E, 17.83e9);
+    EXPECT_NEAR(r.solid->K, 17.83e9 / (3 * (1 - 2 * 0.271)), 1.0);
+    EXPECT_NEAR(r.solid->G, 17.83e9 / (2 * (1 + 0.271)), 1.0);
+    EXPECT_FALSE(r.solid->damage);  // the case's switch wins over the data file
+    EXPECT_TRUE(r.solid->plasticity);
+    EXPECT_EQ(c.dim, 2);
+    EXPECT_FALSE(c.output.profiles);  // not 1D
+}
+
+TEST_F(CaseReaderTest, InlineMaterial) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+density = 2.0
+energy = 3.0
+velocity = 5.0
+shape = { type = "segment", min = 0.0, max = 1.0 }
+)";
+    const CaseSpec c = readCase(write("gas.toml", text));
+    ASSERT_EQ(c.materials.size(), 1u);
+    EXPECT_EQ(c.materials[0].name, "air");
+    EXPECT_EQ(c.materials[0].source, "inline");
+    EXPECT_EQ(c.materials[0].kind(), MaterialKind::Gas);
+    EXPECT_DOUBLE_EQ(std::get<IdealGas>(c.materials[0].eos).gamma, 1.4);
+    EXPECT_DOUBLE_EQ(c.materials[0].rho0, 1.2);
+    EXPECT_DOUBLE_EQ(c.materials[0].e0, 0.0);
+    EXPECT_EQ(c.regions[0].density, 2.0);
+    EXPECT_EQ(c.regions[0].energy, 3.0);
+    EXPECT_DOUBLE_EQ(c.regions[0].velocity[0], 5.0);
+    EXPECT_TRUE(c.detonators.empty());
+    const Particles<1> P = setupParticles<1>(c);
+    ASSERT_EQ(P.size(), 100u);
+    EXPECT_DOUBLE_EQ(P.rho[0], 2.0);
+    EXPECT_DOUBLE_EQ(P.e[0], 3.0);
+    EXPECT_NEAR(P.mass[0], 2.0 * 0.01, 1e-15);
+}
+
+TEST(CaseReaderExamples, ShippedCasesParse) {
+    const fs::path src(BLASTSPH_SOURCE_DIR);
+    const CaseSpec tnt = readCase(src / "cases" / "tnt_1d.toml");
+    EXPECT_EQ(tnt.name, "tnt_1d");
+    EXPECT_EQ(tnt.dim, 1);
+    EXPECT_DOUBLE_EQ(tnt.endTime, 14.4e-6);
+    EXPECT_DOUBLE_EQ(tnt.regions.at(0).hFactor, 2.0);
+    EXPECT_DOUBLE_EQ(tnt.burn.nb, 4.0);
+    EXPECT_EQ(tnt.exact.type, "detonation");
+    EXPECT_EQ(tnt.output.times.size(), 3u);
+    ASSERT_EQ(tnt.gauges.size(), 1u);
+    EXPECT_EQ(tnt.gauges[0].name, "x50mm");
+    const Particles<1> P = setupParticles<1>(tnt);
+    EXPECT_EQ(P.size(), 4000u);  // 0.1 m / 2.5e-5 m
+
+    const CaseSpec sod = readCase(src / "cases" / "sod.toml");
+    EXPECT_EQ(sod.regions.size(), 2u);
+    EXPECT_EQ(sod.regions[1].pressure, 0.1);
+    EXPECT_EQ(sod.exact.type, "riemann");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Error classes: each throws InputError with file, line and key.
+
+TEST_F(CaseReaderTest, TomlSyntaxError) {
+    const std::string text = kGasHead + "\n[[region]]\nmaterial = \"air\"\nspacing = = 0.01\n";
+    const fs::path f = write("syntax.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "spacing = ="), "");
+    EXPECT_NE(std::string(e.what()).find("syntax"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, UnterminatedArrayIsASyntaxError) {
+    const std::string text = "[case]\ndimension = 1\nend_time = 1.0\ntimes = [0.1, 0.2\n[[material]]\n";
+    const fs::path f = write("syntax2.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    EXPECT_EQ(e.file(), f.string());
+    // The error is at (or right after) the unterminated array.
+    EXPECT_GE(e.line(), lineOf(text, "times ="));
+    EXPECT_LE(e.line(), lineOf(text, "[[material]]"));
+}
+
+TEST_F(CaseReaderTest, UnknownKey) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "segment", min = 0.0, max = 1.0 }
+
+[numerics]
+cfl = 0.3
+cfll = 0.3
+)";
+    const fs::path f = write("unknown.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "cfll"), "numerics.cfll");
+    EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, UnknownKeyInRegionAndTopLevel) {
+    {
+        const std::string text = kGasHead + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nspcing = 0.01\n"
+                                            "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+        const fs::path f = write("unknown_region.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "spcing"), "region[0].spcing");
+    }
+    {
+        const std::string text = kGasHead + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
+                                            "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n\n[outputs]\nvtu = false\n";
+        const fs::path f = write("unknown_top.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "[outputs]"), "outputs");
+    }
+}
+
+TEST_F(CaseReaderTest, MissingKey) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+shape = { type = "segment", min = 0.0, max = 1.0 }
+)";
+    const fs::path f = write("missing.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    // The key is absent: the line is the region's.
+    expectNames(e, f, lineOf(text, "[[region]]"), "region[0].spacing");
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, MissingEndTime) {
+    const std::string text = "[case]\ndimension = 1\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.0\n";
+    const fs::path f = write("missing_end.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "[case]"), "case.end_time");
+}
+
+TEST_F(CaseReaderTest, NegativeDensity) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+density = -1
+shape = { type = "segment", min = 0.0, max = 1.0 }
+)";
+    const fs::path f = write("negative.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "density = -1"), "region[0].density");
+    EXPECT_NE(std::string(e.what()).find("positive"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, NegativeMaterialDensity) {
+    std::string text = kGasHead;
+    text.replace(text.find("rho0 = 1.2"), 10, "rho0 = -1.2");
+    text += "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+    const fs::path f = write("negative_rho0.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "rho0 = -1.2"), "material[0].rho0");
+}
+
+TEST_F(CaseReaderTest, DetonatorOutsideExplosive) {
+    std::string text = kTnt;
+    text.replace(text.find("position = 0.0"), 14, "position = 0.5");
+    const fs::path f = write("detonator.toml", text);
+    const CaseSpec c = readCase(f);  // only the set-up can see it
+    const InputError e = expectInputError([&] { setupParticles<1>(c); });
+    expectNames(e, f, lineOf(text, "[[detonator]]"), "detonator[0].position");
+    EXPECT_NE(std::string(e.what()).find("detonator"), std::string::npos) << e.what();
+    // The same case with the detonator inside is accepted.
+    std::string ok = kTnt;
+    ok.replace(ok.find("position = 0.0"), 14, "position = 0.0105");
+    EXPECT_NO_THROW(setupParticles<1>(readCase(write("detonator_ok.toml", ok))));
+}
+
+TEST_F(CaseReaderTest, DetonatorInGasNotExplosive) {
+    // Two regions: TNT on [0, 0.02], gas on [0.02, 0.04]; a detonator in the gas is outside.
+    std::string text = kTnt;
+    text.replace(text.find("position = 0.0"), 14, "position = 0.03");
+    text += R"(
+[[material]]
+name = "air"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.2
+
+[[region]]
+material = "air"
+spacing = 1e-3
+shape = { type = "segment", min = 0.02, max = 0.04 }
+)";
+    const fs::path f = write("detonator_gas.toml", text);
+    const CaseSpec c = readCase(f);
+    expectNames(expectInputError([&] { setupParticles<1>(c); }), f, lineOf(text, "[[detonator]]"), "detonator[0].position");
+}
+
+TEST_F(CaseReaderTest, ZeroParticles) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "segment", min = 0.0, max = 0.004 }
+)";
+    const fs::path f = write("zero.toml", text);
+    const CaseSpec c = readCase(f);
+    const InputError e = expectInputError([&] { setupParticles<1>(c); });
+    expectNames(e, f, lineOf(text, "[[region]]"), "region[0].shape");
+    EXPECT_NE(std::string(e.what()).find("no particles"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, ZeroParticles2D) {
+    const std::string text = R"([case]
+dimension = 2
+end_time = 1e-3
+
+[[material]]
+name = "air"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.2
+
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
+
+[[region]]
+material = "air"
+spacing = 0.1
+shape = { type = "disc", center = [0.5, 0.5], radius = 0.02 }
+)";
+    const fs::path f = write("zero2.toml", text);
+    const CaseSpec c = readCase(f);
+    // The second region's lattice (spacing 0.1, points at 0.05 + 0.1 i) has no point within 0.02
+    // of (0.5, 0.5) (the nearest, (0.45, 0.45), is 0.0707 away): the key names the second region.
+    const long second = lineOf(text, "spacing = 0.1") - 2;
+    expectNames(expectInputError([&] { setupParticles<2>(c); }), f, second, "region[1].shape");
+}
+
+TEST_F(CaseReaderTest, WrongVectorLength) {
+    const std::string text = R"([case]
+dimension = 2
+end_time = 1e-3
+
+[[material]]
+name = "air"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.2
+
+[[region]]
+material = "air"
+spacing = 0.01
+velocity = [1.0, 2.0, 3.0]
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
+)";
+    const fs::path f = write("veclen.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "velocity"), "region[0].velocity");
+    EXPECT_NE(std::string(e.what()).find("array of 2 numbers"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, WrongVectorLengthInShape) {
+    const std::string text = R"([case]
+dimension = 3
+end_time = 1e-3
+
+[[material]]
+name = "air"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.2
+
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0, 1.0] }
+)";
+    const fs::path f = write("veclen_shape.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "shape ="), "region[0].shape.min");
+}
+
+TEST_F(CaseReaderTest, UnknownMaterialName) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "steel"
+spacing = 0.01
+shape = { type = "segment", min = 0.0, max = 1.0 }
+)";
+    const fs::path f = write("material.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "steel"), "region[0].material");
+    EXPECT_NE(std::string(e.what()).find("steel"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, UnknownShapeType) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "hexagon", min = 0.0, max = 1.0 }
+)";
+    const fs::path f = write("shape.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "hexagon"), "region[0].shape.type");
+    EXPECT_NE(std::string(e.what()).find("hexagon"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, UnknownMaterialType) {
+    std::string text = kGasHead;
+    text.replace(text.find("\"ideal_gas\""), 11, "\"plasma\"");
+    text += "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+    const fs::path f = write("mattype.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "plasma"), "material[0].type");
+}
+
+TEST_F(CaseReaderTest, MissingDataFile) {
+    const std::string text = R"([case]
+dimension = 1
+end_time = 1e-3
+
+[[material]]
+name = "x"
+file = "data/explosives/no_such_explosive.toml"
+)";
+    const fs::path f = write("nodata.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "no_such"), "material[0].file");
+}
+
+TEST_F(CaseReaderTest, ErrorInDataFileNamesTheDataFile) {
+    const std::string data = "name = \"bad\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.0\ngama = 1.3\n";
+    const fs::path d = write("bad_gas.toml", data);
+    const std::string text = "[case]\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"g\"\nfile = \"bad_gas.toml\"\n";
+    const fs::path f = write("usesbad.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), d, lineOf(data, "gama"), "gama");
+}
+
+TEST_F(CaseReaderTest, CaseFileNotFound) {
+    const fs::path f = dir_ / "does_not_exist.toml";
+    const InputError e = expectInputError([&] { readCase(f); });
+    EXPECT_EQ(e.file(), f.string());
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos) << e.what();
+}
+
+TEST_F(CaseReaderTest, ExplosiveWithoutDetonator) {
+    std::string text = kTnt;
+    text.erase(text.find("[[detonator]]"));
+    const fs::path f = write("nodet.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    EXPECT_EQ(e.file(), f.string());
+    EXPECT_EQ(e.key(), "detonator");
+}

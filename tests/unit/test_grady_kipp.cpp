@@ -215,3 +215,12 @@ TEST(GradyKipp, DamageIsMonotoneAndBounded) {
     }
     EXPECT_GT(D, 0.5);
 }
+
+TEST(GradyKipp, DamageNeverDecreasesThroughRounding) {
+    // A step too small to move D^(1/3) must not lose D to the cbrt/cube round trip.
+    const double cl = 3143.0, Rs = 0.48e-3;
+    for (int i = 1; i < 1000; ++i) {
+        const double D = i / 1000.0;
+        ASSERT_GE(advanceDamage(D, 4, 4, cl, Rs, 1e-300), D) << D;
+    }
+}

@@ -1,1 +1,255 @@
+// Tests of the cell-list neighbour search (sph/NeighborGrid.hpp) against brute force.
+// Neighbours of a: every b != a with |x_a - x_b| < 2 h_ab, h_ab = (h_a + h_b)/2.
+#include "sph/NeighborGrid.hpp"
+
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <omp.h>
+#include <random>
+#include <set>
+#include <vector>
+
+using namespace blastsph;
+
+namespace {
+
+template <int D>
+using Vec = typename Dim<D>::Vec;
+
+template <int D>
+struct Cloud {
+    std::vector<Vec<D>> x;
+    std::vector<double> h;
+};
+
+/// Seeded random cloud in [0, L]^D, h uniform in [hmin, 2 hmin], plus far-away outliers.
+template <int D>
+Cloud<D> randomCloud(std::uint64_t seed, std::size_t n, double L, double hmin, std::size_t outliers) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> ux(0.0, L), uh(hmin, 2.0 * hmin), uo(-1.0, 1.0);
+    Cloud<D> c;
+    for (std::size_t a = 0; a < n; ++a) {
+        Vec<D> p;
+        for (int k = 0; k < D; ++k) p[k] = ux(rng);
+        c.x.push_back(p);
+        c.h.push_back(uh(rng));
+    }
+    // Outliers far away in every direction (escaping gas), some with a huge h, some in a clump
+    // so that they have neighbours of their own.
+    for (std::size_t o = 0; o < outliers; ++o) {
+        Vec<D> p;
+        for (int k = 0; k < D; ++k) p[k] = 1e3 * L * uo(rng);
+        c.x.push_back(p);
+        c.h.push_back(o % 3 == 0 ? 5.0 * hmin : uh(rng));
+    }
+    for (std::size_t o = 0; o < 6; ++o) {
+        Vec<D> p = Vec<D>::Constant(-500.0 * L);
+        p[0] += 0.5 * hmin * static_cast<double>(o);
+        c.x.push_back(p);
+        c.h.push_back(hmin);
+    }
+    // Mix the outliers into the storage (not only at the end): permute x and h together.
+    std::vector<std::size_t> perm(c.x.size());
+    for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+    std::shuffle(perm.begin(), perm.end(), std::mt19937_64(seed + 1));
+    Cloud<D> s;
+    for (std::size_t i : perm) {
+        s.x.push_back(c.x[i]);
+        s.h.push_back(c.h[i]);
+    }
+    return s;
+}
+
+template <int D>
+std::vector<std::set<std::uint32_t>> bruteForce(const Cloud<D>& c) {
+    const std::size_t n = c.x.size();
+    std::vector<std::set<std::uint32_t>> out(n);
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = 0; b < n; ++b) {
+            if (a == b) continue;
+            const double hab = 0.5 * (c.h[a] + c.h[b]);
+            if ((c.x[a] - c.x[b]).norm() < 2.0 * hab) out[a].insert(static_cast<std::uint32_t>(b));
+        }
+    return out;
+}
+
+template <int D>
+std::vector<std::vector<std::uint32_t>> lists(const NeighborGrid<D>& g, std::size_t n) {
+    std::vector<std::vector<std::uint32_t>> out(n);
+    for (std::size_t a = 0; a < n; ++a) out[a].assign(g.begin(a), g.end(a));
+    return out;
+}
+
+template <int D>
+void expectEqualsBruteForce(const Cloud<D>& c, const NeighborGrid<D>& g) {
+    const std::size_t n = c.x.size();
+    const auto ref = bruteForce(c);
+    std::size_t total = 0, withNeighbours = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        std::vector<std::uint32_t> got(g.begin(a), g.end(a));
+        ASSERT_EQ(got.size(), g.count(a));
+        // no self, no duplicates
+        EXPECT_EQ(std::count(got.begin(), got.end(), static_cast<std::uint32_t>(a)), 0) << "self in list of " << a;
+        const std::set<std::uint32_t> gs(got.begin(), got.end());
+        EXPECT_EQ(gs.size(), got.size()) << "duplicate neighbour of " << a;
+        EXPECT_EQ(gs, ref[a]) << "neighbour set of particle " << a << " (D = " << D << ") differs from brute force";
+        if (::testing::Test::HasFailure()) return;  // one particle's report is enough
+        total += got.size();
+        withNeighbours += !got.empty();
+    }
+    EXPECT_EQ(g.totalPairs(), total);
+    // The cloud is dense enough to be a real test: most particles have neighbours.
+    EXPECT_GT(withNeighbours, n / 2);
+}
+
+template <int D>
+void randomCloudTest(std::uint64_t seed, double hmin) {
+    const Cloud<D> c = randomCloud<D>(seed, 2000, 1.0, hmin, 15);
+    NeighborGrid<D> g;
+    g.build(c.x, c.h);
+    expectEqualsBruteForce(c, g);
+}
+
+}  // namespace
+
+// hmin chosen so that a particle has some tens of neighbours on average.
+TEST(NeighborGrid, RandomCloudMatchesBruteForce1D) {
+    randomCloudTest<1>(11, 2e-3);
+    randomCloudTest<1>(12, 1e-2);
+}
+TEST(NeighborGrid, RandomCloudMatchesBruteForce2D) {
+    randomCloudTest<2>(21, 0.02);
+    randomCloudTest<2>(22, 0.05);
+}
+TEST(NeighborGrid, RandomCloudMatchesBruteForce3D) {
+    randomCloudTest<3>(31, 0.06);
+    randomCloudTest<3>(32, 0.12);
+}
+
+// A cloud with no outliers and wide variation of h (factor 2) at the grid's scale, many runs.
+TEST(NeighborGrid, ManySeedsMatchBruteForce2D) {
+    for (std::uint64_t seed = 100; seed < 110; ++seed) {
+        std::mt19937_64 rng(seed);
+        std::uniform_real_distribution<double> ux(-3.0, 2.0), uh(0.05, 0.1);
+        Cloud<2> c;
+        for (int a = 0; a < 800; ++a) {
+            c.x.push_back(Vec<2>(ux(rng), 0.2 * ux(rng)));
+            c.h.push_back(uh(rng));
+        }
+        NeighborGrid<2> g;
+        g.build(c.x, c.h);
+        expectEqualsBruteForce(c, g);
+        if (HasFailure()) FAIL() << "seed " << seed;
+    }
+}
+
+// Square lattice, spacing dx, h = 1.2 dx: 2h = 2.4 dx, so an interior particle has the 20 lattice
+// points with i^2 + j^2 < 5.76, (i, j) != (0, 0).
+TEST(NeighborGrid, Lattice2D) {
+    const double dx = 0.01;
+    const int n = 30;
+    Cloud<2> c;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            c.x.push_back(Vec<2>((i + 0.5) * dx, (j + 0.5) * dx));
+            c.h.push_back(1.2 * dx);
+        }
+    NeighborGrid<2> g;
+    g.build(c.x, c.h);
+    expectEqualsBruteForce(c, g);
+    const std::size_t interior = 15 * n + 15;
+    EXPECT_EQ(g.count(interior), 20u);
+    EXPECT_EQ(g.count(0), 7u);  // corner: (1,0),(2,0),(0,1),(0,2),(1,1),(2,1),(1,2)
+}
+
+// Cubic lattice, h = 1.3 dx: 2h = 2.6 dx, interior neighbours: i^2+j^2+k^2 < 6.76 minus self.
+TEST(NeighborGrid, Lattice3D) {
+    const double dx = 0.02;
+    const int n = 12;
+    Cloud<3> c;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                c.x.push_back(Vec<3>((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx));
+                c.h.push_back(1.3 * dx);
+            }
+    NeighborGrid<3> g;
+    g.build(c.x, c.h);
+    expectEqualsBruteForce(c, g);
+    int expected = 0;
+    for (int k = -3; k <= 3; ++k)
+        for (int j = -3; j <= 3; ++j)
+            for (int i = -3; i <= 3; ++i) expected += (i * i + j * j + k * k) > 0 && (i * i + j * j + k * k) < 6.76;
+    const std::size_t interior = 6 + n * (6 + n * 6);
+    EXPECT_EQ(static_cast<int>(g.count(interior)), expected);
+}
+
+// 1D lattice with a uniform h: interior particles have 2 * floor(2h/dx) neighbours.
+TEST(NeighborGrid, Lattice1D) {
+    const double dx = 2.5e-5;
+    Cloud<1> c;
+    for (int i = 0; i < 1000; ++i) {
+        c.x.push_back(Vec<1>((i + 0.5) * dx));
+        c.h.push_back(2.1 * dx);
+    }
+    NeighborGrid<1> g;
+    g.build(c.x, c.h);
+    expectEqualsBruteForce(c, g);
+    EXPECT_EQ(g.count(500), 8u);  // |i| <= 4 < 4.2
+    EXPECT_EQ(g.count(0), 4u);
+}
+
+TEST(NeighborGrid, PairsAreSymmetric) {
+    const Cloud<3> c = randomCloud<3>(77, 2000, 1.0, 0.08, 10);
+    NeighborGrid<3> g;
+    g.build(c.x, c.h);
+    for (std::size_t a = 0; a < c.x.size(); ++a)
+        for (const std::uint32_t* p = g.begin(a); p != g.end(a); ++p) {
+            const std::uint32_t b = *p;
+            ASSERT_NE(std::find(g.begin(b), g.end(b), static_cast<std::uint32_t>(a)), g.end(b))
+                << a << " lists " << b << " but not the reverse";
+        }
+}
+
+TEST(NeighborGrid, RepeatedBuildsAreIdentical) {
+    const Cloud<3> c = randomCloud<3>(5, 2000, 1.0, 0.07, 12);
+    NeighborGrid<3> g1;
+    g1.build(c.x, c.h);
+    const auto first = lists(g1, c.x.size());
+    const auto cells = g1.cellOf();
+    // Same object rebuilt (after a build of something else in between), a fresh object, and
+    // different thread counts: the lists, in order, must not change.
+    const Cloud<3> other = randomCloud<3>(6, 500, 2.0, 0.2, 3);
+    g1.build(other.x, other.h);
+    g1.build(c.x, c.h);
+    EXPECT_EQ(lists(g1, c.x.size()), first);
+    EXPECT_EQ(g1.cellOf(), cells);
+    NeighborGrid<3> g2;
+    g2.build(c.x, c.h);
+    EXPECT_EQ(lists(g2, c.x.size()), first);
+    const int saved = omp_get_max_threads();
+    for (int t : {1, 2, 3, 7}) {
+        omp_set_num_threads(t);
+        NeighborGrid<3> g3;
+        g3.build(c.x, c.h);
+        EXPECT_EQ(lists(g3, c.x.size()), first) << t << " threads";
+    }
+    omp_set_num_threads(saved);
+}
+
+TEST(NeighborGrid, EmptyAndSingle) {
+    NeighborGrid<2> g;
+    g.build({}, {});
+    EXPECT_EQ(g.totalPairs(), 0u);
+    g.build({Vec<2>(0.3, 0.4)}, {0.1});
+    EXPECT_EQ(g.count(0), 0u);
+    EXPECT_EQ(g.totalPairs(), 0u);
+    // Two coincident particles are neighbours of each other.
+    g.build({Vec<2>(0.3, 0.4), Vec<2>(0.3, 0.4)}, {0.1, 0.1});
+    EXPECT_EQ(g.count(0), 1u);
+    EXPECT_EQ(g.count(1), 1u);
+    EXPECT_EQ(*g.begin(0), 1u);
+    EXPECT_EQ(*g.begin(1), 0u);
+}

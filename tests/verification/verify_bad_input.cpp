@@ -1,1 +1,200 @@
+// Bad input through the command line: `blastsph run bad.toml -o OUTDIR` must exit with code 1,
+// print one error on stderr that names the case file, the line and the key, and leave no output
+// behind (OUTDIR is not created). One case per class of input error; a valid case is the control
+// (exit 0, OUTDIR created), so that the checks can tell the two apart.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+long lineOf(const std::string& text, const std::string& marker) {
+    std::istringstream in(text);
+    std::string l;
+    for (long n = 1; std::getline(in, l); ++n)
+        if (l.find(marker) != std::string::npos) return n;
+    return 0;
+}
+
+std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+struct CliResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+
+/// Runs BLASTSPH_EXE with the arguments, stdout and stderr captured in files under `dir`.
+CliResult runCli(const fs::path& dir, const std::string& args) {
+    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+    const std::string cmd = fmt::format("{} {} >{} 2>{}", quote(BLASTSPH_EXE), args, quote(out.string()), quote(err.string()));
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    if (status != -1 && WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
+    r.out = readFile(out);
+    r.err = readFile(err);
+    return r;
+}
+
+struct BadCase {
+    const char* name;
+    const char* text;    ///< case file
+    const char* marker;  ///< text on the line the error must name
+    const char* key;     ///< key the error must name ("" for a TOML syntax error)
+};
+
+// Common parts.
+#define GAS_HEAD \
+    "[case]\n"                 \
+    "name = \"bad\"\n"         \
+    "dimension = 1\n"          \
+    "end_time = 1e-3\n"        \
+    "\n"                       \
+    "[[material]]\n"           \
+    "name = \"air\"\n"         \
+    "type = \"ideal_gas\"\n"   \
+    "gamma = 1.4\n"            \
+    "rho0 = 1.2\n"             \
+    "\n"
+
+#define GAS_REGION \
+    "[[region]]\n"             \
+    "material = \"air\"\n"     \
+    "spacing = 0.01\n"         \
+    "pressure = 1e5\n"         \
+    "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n"
+
+const BadCase kCases[] = {
+    {"TomlSyntax", GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = = 0.01\n", "spacing = =", ""},
+    {"UnknownKey", GAS_HEAD GAS_REGION "\n[numerics]\ncfll = 0.3\n", "cfll", "numerics.cfll"},
+    {"MissingKey", GAS_HEAD "[[region]]\nmaterial = \"air\"\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
+     "[[region]]", "region[0].spacing"},
+    {"NegativeDensity",
+     GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\ndensity = -1\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
+     "density = -1", "region[0].density"},
+    {"DetonatorOutsideExplosive",
+     "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-6\n\n"
+     "[[material]]\nname = \"tnt\"\nfile = \"data/explosives/tnt.toml\"\n\n"
+     "[[region]]\nmaterial = \"tnt\"\nspacing = 1e-3\nshape = { type = \"segment\", min = 0.0, max = 0.02 }\n\n"
+     "[[detonator]]\nposition = 0.5\n",
+     "[[detonator]]", "detonator[0].position"},
+    {"ZeroParticles",
+     GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 0.004 }\n",
+     "[[region]]", "region[0].shape"},
+    {"WrongVectorLength",
+     "[case]\nname = \"bad\"\ndimension = 2\nend_time = 1e-3\n\n"
+     "[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.2\n\n"
+     "[[region]]\nmaterial = \"air\"\nspacing = 0.01\nvelocity = [1.0, 2.0, 3.0]\n"
+     "shape = { type = \"box\", min = [0.0, 0.0], max = [1.0, 1.0] }\n",
+     "velocity", "region[0].velocity"},
+    {"UnknownMaterialName",
+     GAS_HEAD "[[region]]\nmaterial = \"steel\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
+     "steel", "region[0].material"},
+    {"UnknownShapeType",
+     GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"hexagon\", min = 0.0, max = 1.0 }\n",
+     "hexagon", "region[0].shape.type"},
+};
+
+class BadInputCli : public ::testing::TestWithParam<BadCase> {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_{}", ::getpid(), GetParam().name);
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path dir_;
+};
+
+}  // namespace
+
+TEST_P(BadInputCli, ExitsWithOneNamesFileLineKeyAndLeavesNoOutput) {
+    const BadCase& bc = GetParam();
+    const std::string text = bc.text;
+    const fs::path file = dir_ / "bad.toml";
+    std::ofstream(file, std::ios::binary) << text;
+    const fs::path outDir = dir_ / "out" / "run";  // neither exists
+    const long line = lineOf(text, bc.marker);
+    ASSERT_GT(line, 0) << "test case error: marker not found";
+
+    const CliResult r = runCli(dir_, fmt::format("run {} -o {}", quote(file.string()), quote(outDir.string())));
+    std::cout << "[" << bc.name << "] exit " << r.exitCode << ", stderr: " << r.err;
+
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find(fmt::format("{}:{}", file.string(), line)), std::string::npos)
+        << "stderr does not name file:line " << file.string() << ":" << line << "\n" << r.err;
+    if (*bc.key) EXPECT_NE(r.err.find(fmt::format("'{}'", bc.key)), std::string::npos) << "stderr does not name the key\n" << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+    // One error message, not a cascade or a progress log.
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(outDir)) << "output directory was created";
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "output parent directory was created";
+    EXPECT_FALSE(fs::exists(fs::current_path() / "out" / "bad")) << "default output directory was created";
+}
+
+INSTANTIATE_TEST_SUITE_P(ErrorClasses, BadInputCli, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
+
+// `check` reports the same errors with the same exit code.
+TEST(BadInputCliCheck, CheckSubcommandReportsTheSameError) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_check", ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string text = GAS_HEAD GAS_REGION "\n[numerics]\ncfll = 0.3\n";
+    const fs::path file = dir / "bad.toml";
+    std::ofstream(file, std::ios::binary) << text;
+    const CliResult r = runCli(dir, "check " + quote(file.string()));
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find(fmt::format("{}:{}: key 'numerics.cfll'", file.string(), lineOf(text, "cfll"))), std::string::npos) << r.err;
+    fs::remove_all(dir);
+}
+
+TEST(BadInputCliCheck, MissingCaseFile) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_missing", ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {}", quote((dir / "nope.toml").string()), quote(outDir.string())));
+    std::cout << "[MissingCaseFile] exit " << r.exitCode << ", stderr: " << r.err;
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find((dir / "nope.toml").string()), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(outDir));
+    fs::remove_all(dir);
+}
+
+// Control: the same set-up with a valid case succeeds and writes its output directory.
+TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_control", ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path file = dir / "good.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
+    const fs::path outDir = dir / "out" / "run";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 2", quote(file.string()), quote(outDir.string())));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(fs::is_directory(outDir));
+    EXPECT_TRUE(fs::exists(outDir / "summary.json"));
+    EXPECT_TRUE(fs::exists(outDir / "used_parameters.toml"));
+    fs::remove_all(dir);
+}
