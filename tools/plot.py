@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from plotlib import (JWL, find_exe, jwl_params, load_case, material_table,  # noqa: E402
                      read_gauges, read_profiles, run_exact)
-from plotlib.style import colors, plt, savefig  # noqa: E402
+from plotlib.style import colors, plt, savefig, tab_colors  # noqa: E402
 
 GPa = 1e-9
 MM = 1e3
@@ -325,7 +325,222 @@ def plot_gauges(args):
     savefig(fig, out / "gauges.png")
 
 
-KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges}
+
+# ---------------------------------------------------------------------------------------------
+# 2D helpers
+
+def _case_gauges(case, gauges):
+    """Gauge names in the case's [[gauge]] order (those with a CSV), then any other CSVs."""
+    names = [g["name"] for g in case.get("gauge", []) if g.get("name") in gauges]
+    return names + [n for n in gauges if n not in names]
+
+
+def _name_list(arg, default):
+    return [s.strip() for s in arg.split(",") if s.strip()] if arg else list(default)
+
+
+def _speed(g):
+    return np.sqrt(g["vx"] ** 2 + g["vy"] ** 2 + g["vz"] ** 2)
+
+
+def _box_regions(case):
+    """(min, max) of every box region of the case (2D), for gauge depths and map views."""
+    out = []
+    for r in case.get("region", []):
+        sh = r.get("shape", {})
+        if sh.get("type") == "box":
+            out.append((np.asarray(sh["min"], float), np.asarray(sh["max"], float)))
+    return out
+
+
+def _time_list(arg, default):
+    """Times from a comma-separated list in µs (values > 1e-3 taken as µs, else as s)."""
+    if not arg:
+        return list(default)
+    vals = [float(x) for x in arg.split(",") if x.strip()]
+    return [v * 1e-6 if v > 1e-3 else v for v in vals]
+
+
+def _panel_grid(n, ncols=4, w=3.6, h=3.4):
+    ncols = min(ncols, n)
+    nrows = -(-n // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(w * ncols, h * nrows), squeeze=False)
+    return fig, axes
+
+
+# ---------------------------------------------------------------------------------------------
+# slab_2d: Figs. 9-11 of the paper (2D TNT slab, section 4.2)
+
+def plot_slab_2d(args):
+    from plotlib.maps import (arrival_time, fit_line, load_snapshot, particle_map, particle_size,
+                              pick_snapshots, snapshot_index)
+    run, case_path, out = Path(args.run_dir), Path(args.case), Path(args.out)
+    case = load_case(case_path)
+    try:
+        eos = JWL.from_table(jwl_params(case, case_path))
+        cj = eos.cj()
+    except (KeyError, FileNotFoundError) as exc:
+        print(f"note: no CJ reference ({exc})")
+        cj = None
+    gauges = read_gauges(run)
+    if not gauges:
+        raise SystemExit(f"{run}: no gauges")
+    order = _case_gauges(case, gauges)
+    centre = [n for n in _name_list(args.centre_gauges, order[:3]) if n in gauges]
+    surface = [n for n in _name_list(args.surface_gauge, order[3:4]) if n in gauges]
+    case_g = {g["name"]: np.asarray(g["position"], float) for g in case.get("gauge", [])}
+    dets = [np.asarray(d["position"], float) for d in case.get("detonator", [])]
+    det = dets[0] if dets else np.zeros(2)
+    boxes = _box_regions(case)
+    spacing = min((float(r["spacing"]) for r in case.get("region", []) if "spacing" in r), default=np.nan)
+    cs = tab_colors(len(order))
+    col = {n: c for n, c in zip(order, cs)}
+
+    def gpos(n):
+        """Initial gauge position: the case's, else the first CSV row."""
+        if n in case_g:
+            return case_g[n][:2]
+        return np.array([gauges[n]["x"][0], gauges[n]["y"][0]])
+
+    # ---- metrics
+    metrics = {"run": str(run), "case": str(case_path), "cj": cj, "gauges": {}}
+    for n in order:
+        g = gauges[n]
+        sp = _speed(g)
+        ip, iv = int(np.argmax(g["p"])), int(np.argmax(sp))
+        pos = gpos(n)
+        m = {"position_mm": (pos * MM).tolist(),
+             "particle_initial_position_mm": [float(g["x"][0] * MM), float(g["y"][0] * MM)],
+             "distance_from_detonator_mm": float(np.linalg.norm(pos - det[:2]) * MM),
+             "p_max_GPa": float(g["p"][ip] * GPa), "t_pmax_us": float(g["t"][ip] * US),
+             "speed_max": float(sp[iv]), "t_speed_max_us": float(g["t"][iv] * US),
+             "t_arrival_half_peak_us": arrival_time(g["t"], g["p"], 0.5) * US}
+        if boxes:
+            lo, hi = boxes[0]
+            x0 = np.array([g["x"][0], g["y"][0]])
+            depth = float(np.min(np.concatenate([x0 - lo[:2], hi[:2] - x0])))
+            m["depth_below_nearest_face_mm"] = depth * MM
+            if np.isfinite(spacing):
+                m["depth_below_nearest_face_dx"] = depth / spacing
+        metrics["gauges"][n] = m
+    d = np.array([metrics["gauges"][n]["distance_from_detonator_mm"] / MM for n in centre])
+    ta = np.array([metrics["gauges"][n]["t_arrival_half_peak_us"] / US for n in centre])
+    fit = fit_line(ta, d)  # distance = a + D t
+    metrics["front_speed"] = {"gauges": centre, "distance_mm": (d * MM).tolist(),
+                              "arrival_us": (ta * US).tolist(), "D_fit_m_per_s": fit["b"],
+                              "D_fit_stderr": fit["b_stderr"], "intercept_mm": fit["a"] * MM,
+                              "residual_rms_mm": fit["residual_rms"] * MM,
+                              "method": "least-squares line distance(t_arrival), t_arrival = first time p >= p_max/2"}
+    if len(centre) >= 1:
+        metrics["peak_speed_last_centre_gauge"] = {"gauge": centre[-1],
+                                                   "speed_max": metrics["gauges"][centre[-1]]["speed_max"]}
+    if cj:
+        metrics["front_speed"]["D_cj_python"] = cj["D"]
+
+    # ---- Fig. 9: p and |v| at the centre-line gauges
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
+    for n in centre:
+        g, m = gauges[n], metrics["gauges"][n]
+        lab = f"{n} ({m['distance_from_detonator_mm']:.0f} mm): peak {m['p_max_GPa']:.2f} GPa"
+        axes[0].plot(g["t"] * US, g["p"] * GPa, "-", color=col[n], label=lab)
+        axes[1].plot(g["t"] * US, _speed(g), "-", color=col[n],
+                     label=f"{n}: peak {m['speed_max']:.0f} m/s")
+    if cj:
+        axes[0].axhline(cj["p"] * GPa, color="0.4", ls="--", lw=1, label=f"$P_{{CJ}}$ = {cj['p'] * GPa:.2f} GPa")
+        axes[1].axhline(cj["u"], color="0.4", ls="--", lw=1, label=f"$u_{{CJ}}$ = {cj['u']:.0f} m/s")
+    axes[0].set_ylabel("pressure (GPa)")
+    axes[1].set_ylabel("particle speed |v| (m/s)")
+    for ax in axes:
+        ax.set_xlabel("t (µs)")
+        ax.legend(loc="upper left")
+        ax.set_ylim(bottom=0)
+    fs = metrics["front_speed"]
+    if np.isfinite(fs["D_fit_m_per_s"]):
+        axes[0].set_title(f"centre-line gauges; front speed from arrival times: {fs['D_fit_m_per_s']:.0f} m/s"
+                          + (f" ($D_{{CJ}}$ = {cj['D']:.0f})" if cj else ""))
+    axes[1].set_title("particle speed at the centre-line gauges")
+    fig.suptitle(f"{case['case'].get('name', '')}: gauge histories on the centre line (Fig. 9)", fontsize=11)
+    fig.tight_layout()
+    savefig(fig, out / "fig9_gauges.png")
+
+    # ---- Fig. 10: p at the surface gauge (centre-line gauge at the same height for comparison)
+    if surface:
+        fig, ax = plt.subplots(figsize=(7, 4.4))
+        for n in surface:
+            g, m = gauges[n], metrics["gauges"][n]
+            depth = ""
+            if "depth_below_nearest_face_mm" in m:
+                depth = f", {m['depth_below_nearest_face_mm']:.3g} mm"
+                if "depth_below_nearest_face_dx" in m:
+                    depth += f" = {m['depth_below_nearest_face_dx']:.2g} dx"
+                depth += " inside the free surface"
+            ax.plot(g["t"] * US, g["p"] * GPa, "-", color=col[n], lw=1.6,
+                    label=f"{n}{depth}: peak {m['p_max_GPa']:.2f} GPa at {m['t_pmax_us']:.2f} µs")
+            same = [c for c in centre if abs(gpos(c)[1] - gpos(n)[1]) < 1e-9]
+            for c in same:
+                ax.plot(gauges[c]["t"] * US, gauges[c]["p"] * GPa, "-", color=col[c], lw=0.9, alpha=0.5,
+                        label=f"{c} (centre line, same height), for comparison")
+        ax.set_xlabel("t (µs)")
+        ax.set_ylabel("pressure (GPa)")
+        ax.set_ylim(bottom=0)
+        ax.legend(loc="upper left")
+        ax.set_title(f"{case['case'].get('name', '')}: pressure at the free lateral surface (Fig. 10)")
+        fig.tight_layout()
+        savefig(fig, out / "fig10_surface_gauge.png")
+    else:
+        print("note: no surface gauge: fig10 skipped")
+
+    # ---- Fig. 11: pressure maps
+    index = snapshot_index(run)
+    sel = [s for s in pick_snapshots(index, _time_list(args.times, [0.72e-6, 4.27e-6, 11.3e-6, 14.6e-6]),
+                                     label="fig11: ") if s]
+    if sel:
+        snaps = [load_snapshot(p) for _, _, p in sel]
+        vmax = max(float(np.max(d_["pressure"])) for _, d_ in snaps) * GPa
+        if args.pmax:
+            vmax = args.pmax
+        if boxes:
+            lo = np.min([b[0] for b in boxes], axis=0) * MM
+            hi = np.max([b[1] for b in boxes], axis=0) * MM
+        else:
+            lo = np.min([pts.min(axis=0) for pts, _ in snaps], axis=0)[:2] * MM
+            hi = np.max([pts.max(axis=0) for pts, _ in snaps], axis=0)[:2] * MM
+        marg = args.map_margin * float(np.min(hi[:2] - lo[:2]))
+        width = (hi[0] - lo[0]) + 2 * marg
+        height = (hi[1] - lo[1]) + 2 * marg
+        pw = max(1.6, min(4.5, 9.0 * width / height))
+        fig, axes = plt.subplots(1, len(sel), figsize=(pw * len(sel) + 1.2, 9.0), squeeze=False,
+                                 sharey=True)
+        coll = None
+        for ax, (w, t, _), (pts, d_) in zip(axes[0], sel, snaps):
+            size = particle_size(d_) * MM
+            coll = particle_map(ax, pts[:, 0] * MM, pts[:, 1] * MM, d_["pressure"] * GPa, size,
+                                cmap="turbo", vmin=0.0, vmax=vmax)
+            ax.set_xlim(lo[0] - marg, hi[0] + marg)
+            ax.set_ylim(lo[1] - marg, hi[1] + marg)
+            if dets:
+                ax.plot([det[0] * MM], [det[1] * MM], "w*", ms=7, mec="k", mew=0.5)
+            ax.set_title(f"t = {t * US:.3g} µs\npeak {np.max(d_['pressure']) * GPa:.1f} GPa")
+            ax.set_xlabel("x (mm)")
+        axes[0][0].set_ylabel("y (mm)")
+        cb = fig.colorbar(coll, ax=list(axes[0]), fraction=0.04, pad=0.02)
+        cb.set_label("pressure (GPa)")
+        fig.suptitle(f"{case['case'].get('name', '')}: particle pressure (Fig. 11)", fontsize=11)
+        savefig(fig, out / "fig11_pressure_maps.png")
+        metrics["maps"] = [{"t_wanted_us": w * US, "t_us": t * US, "p_max_GPa": float(np.max(d_["pressure"]) * GPa),
+                            "burnt_particles": int(np.sum(d_["burn_fraction"] > 0)),
+                            "particles": int(len(d_["pressure"]))}
+                           for (w, t, _), (_, d_) in zip(sel, snaps)]
+    else:
+        print("note: no snapshots near the Fig. 11 times: fig11 skipped")
+
+    (out / "slab_2d_metrics.json").parent.mkdir(parents=True, exist_ok=True)
+    (out / "slab_2d_metrics.json").write_text(json.dumps(metrics, indent=2))
+    print(json.dumps({k: v for k, v in metrics.items() if k != "cj"}, indent=2))
+
+
+KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
+         "rock_2d": plot_rock_2d}
 
 
 def main(argv=None):
@@ -335,10 +550,22 @@ def main(argv=None):
     ap.add_argument("case", help="the case file the run used (CASE.toml)")
     ap.add_argument("--exe", help="blastsph executable (default: <repo>/build/blastsph)")
     ap.add_argument("--out", help="output directory (default RUN_DIR/plots)")
-    ap.add_argument("--times", help="comma-separated profile times to plot (s); default the case's [output] times")
+    ap.add_argument("--times", help="comma-separated profile times to plot (s); default the case's [output] times. "
+                    "slab_2d (Fig. 11) and rock_2d (Fig. 14): map times, in µs (values > 1e-3) or s")
     ap.add_argument("--window", type=float, default=2e-3,
                     help="tnt_1d Fig. 6: length behind the burn front whose particles are shown (m)")
     ap.add_argument("--xrange", type=float, nargs=2, default=(0.0, 1.0), help="sod: x range plotted")
+    ap.add_argument("--centre-gauges", help="slab_2d: gauges on the centre line (default: the case's first three)")
+    ap.add_argument("--surface-gauge", help="slab_2d: the free-surface gauge (default: the case's fourth)")
+    ap.add_argument("--pmax", type=float, help="slab_2d Fig. 11: top of the pressure colour scale (GPa)")
+    ap.add_argument("--map-margin", type=float, default=0.5,
+                    help="slab_2d Fig. 11: view = the initial slab plus this many slab widths on each side")
+    ap.add_argument("--damage-times", help="rock_2d Fig. 15: damage-map times (µs; default 124.9,167.3,213.4,340)")
+    ap.add_argument("--explosive-times", help="rock_2d Fig. 13: explosive pressure-map times (µs; default 0.5,1.28)")
+    ap.add_argument("--stress-lim", type=float,
+                    help="rock_2d Fig. 14: fixed +- limit of the stress colour scales (MPa; default per panel, "
+                         "the 99th percentile of |sigma|)")
+    ap.add_argument("--line-y", type=float, help="rock_2d Fig. 16: y of the gauge line (m; default the hole centre)")
     args = ap.parse_args(argv)
     if args.out is None:
         args.out = str(Path(args.run_dir) / "plots")

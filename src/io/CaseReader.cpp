@@ -141,6 +141,10 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     if (n.hMaxFactor < 1.0) t.fail("h_max_factor", "must be at least 1");
     n.maxVelocity = t.positive("max_velocity", n.maxVelocity);
     n.artificialStress = t.boolean("artificial_stress", n.artificialStress);
+    const std::string iface = t.string("interface_form", "density_product");
+    if (iface != "density_product" && iface != "paper")
+        t.fail("interface_form", "must be \"density_product\" or \"paper\" (Eq. 28 as printed)");
+    n.interfaceProductForm = iface == "density_product";
     n.artificialStressEpsilon = t.nonNegative("artificial_stress_epsilon", n.artificialStressEpsilon);
     n.artificialStressN = t.positive("artificial_stress_n", n.artificialStressN);
     n.reorderEvery = t.integer("reorder_every", n.reorderEvery);

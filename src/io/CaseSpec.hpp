@@ -58,6 +58,7 @@ struct NumericsSpec {
     double artificialStressEpsilon = 0.3;
     double artificialStressN = 4;
     bool artificialStress = true;
+    bool interfaceProductForm = true; ///< gas-rock pairs: (sigma_a + sigma~_b)/(rho_a rho_b) (else Eq. 28 as printed)
     long reorderEvery = 50;           ///< steps between storage reorderings (0 = never)
     long maxSteps = 50'000'000;
 };

@@ -3,49 +3,135 @@
 #include <algorithm>
 #include <cmath>
 
+#include "material/DruckerPrager.hpp"
+#include "physics/ArtificialStress.hpp"
+#include "physics/StressSplit.hpp"
+
 namespace blastsph {
 
+namespace {
+
 template <int D>
-void solidStateUpdate(Particles<D>& P, const Material& m, const NumericsSpec& nu, std::size_t begin, std::size_t end) {
-    const SolidModel& s = *m.solid;
-    const LinearSolid& eos = std::get<LinearSolid>(m.eos);
-    (void)nu;
+double smoothingLength(const Particles<D>& P, std::size_t a, double hMaxFactor) {
+    double ratio = P.rho0[a] / P.rho[a];
+    if constexpr (D == 2) ratio = std::sqrt(ratio);
+    if constexpr (D == 3) ratio = std::cbrt(ratio);
+    return std::min(P.h0[a] * ratio, hMaxFactor * P.h0[a]);
+}
+
+/// Undamaged stress -p I + S from the current density and deviator.
+template <int D>
+Mat3 undamagedStress(const Particles<D>& P, const LinearSolid& eos, std::size_t a) {
+    return -eos.pressure(P.rho[a]) * Mat3::Identity() + P.S[a];
+}
+
+}  // namespace
+
+template <int D>
+void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end) {
+    const SolidModel& s = *ctx.material.solid;
+    const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
+    const auto& nu = ctx.numerics;
+    const bool damage = s.damage && ctx.flaws;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
-        P.h[a] = P.h0[a] * std::pow(P.rho0[a] / P.rho[a], 1.0 / D);
+        P.h[a] = smoothingLength(P, a, nu.hMaxFactor);
         const double p = eos.pressure(P.rho[a]);
         P.p[a] = p;
         P.c[a] = s.pWaveSpeed(P.rho[a]);
-        const Mat3 sigma = -p * Mat3::Identity() + P.S[a];
+        const Mat3 sigma0 = -p * Mat3::Identity() + P.S[a];
+        const Mat3 sigma = damage ? damagedStress(sigma0, P.damage[a]) : sigma0;  // Eqs. 9-13
         P.stress[a] = sigma;
-        P.sigmaOverRho2[a] = sigma.template topLeftCorner<D, D>() / (P.rho[a] * P.rho[a]);
-        P.artificialStress[a].setZero();
+        const double rho2 = P.rho[a] * P.rho[a];
+        P.sigmaOverRho2[a] = sigma.template topLeftCorner<D, D>() / rho2;
+        if (nu.artificialStress)
+            P.artificialStress[a] = artificialStress(sigma, P.rho[a], nu.artificialStressEpsilon).template topLeftCorner<D, D>();
+        else
+            P.artificialStress[a].setZero();
     }
 }
 
 template <int D>
-void solidRates(Particles<D>& P, const Material& m, std::size_t begin, std::size_t end) {
-    const double G = m.solid->G;
+void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end) {
+    const SolidModel& s = *ctx.material.solid;
+    const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
+    const double G = s.G;
+    const bool damage = s.damage && ctx.flaws;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         const Mat3 L = embedTensor<D>(P.gradv[a]);  // L_ij = dv_i/dx_j
         const Mat3 epsDot = 0.5 * (L + L.transpose());
         const Mat3 omega = 0.5 * (L - L.transpose());
         const Mat3& S = P.S[a];
+        // Jaumann rate (physics.md section 4)
         P.dSdt[a] = 2.0 * G * (epsDot - epsDot.trace() / 3.0 * Mat3::Identity()) + S * omega.transpose() + omega * S;
         P.ddamageRootdt[a] = 0;
+        if (damage && P.flawSlot[a] >= 0) {
+            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E);
+            const int nAct = ctx.flaws->activeFlaws(static_cast<std::size_t>(P.flawSlot[a]), eps);
+            const int nTot = ctx.flaws->flawCount(static_cast<std::size_t>(P.flawSlot[a]));
+            if (nAct > 0 && P.damage[a] < static_cast<double>(nAct) / nTot)
+                P.ddamageRootdt[a] = damageRate(nAct, P.c[a], P.h[a]);  // Grady-Kipp growth
+        }
     }
 }
 
 template <int D>
-void solidCorrections(Particles<D>& P, const Material& m, double dt, std::size_t begin, std::size_t end) {
-    (void)P; (void)m; (void)dt; (void)begin; (void)end;
+void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::size_t begin, std::size_t end) {
+    (void)dt;
+    const SolidModel& s = *ctx.material.solid;
+    const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
+    const bool damage = s.damage && ctx.flaws;
+    const DruckerPrager yieldStatic = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = begin; a < end; ++a) {
+        if (s.plasticity) {
+            DruckerPrager yield = yieldStatic;
+            if (s.rateDependent) {
+                // Zhao (2000): loading rate = E * effective strain rate
+                const Mat3 L = embedTensor<D>(P.gradv[a]);
+                const Mat3 epsDot = 0.5 * (L + L.transpose());
+                const double rate = s.E * std::sqrt(2.0 / 3.0 * epsDot.squaredNorm());
+                yield = DruckerPrager::fromStrengths(zhaoCompressiveStrength(s.sigmaC, rate, s.zhaoA, s.zhaoRate0), s.sigmaT);
+            }
+            // Return mapping on the undamaged state; an apex return changes only S (the pressure
+            // stays the equation of state's, see docs/design.md).
+            double p = eos.pressure(P.rho[a]);
+            P.plasticStrain[a] += yield.returnMap(P.S[a], p, s.G, s.K);
+        }
+        if (damage && P.flawSlot[a] >= 0) {
+            // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995)
+            const std::size_t slot = static_cast<std::size_t>(P.flawSlot[a]);
+            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E);
+            const int nAct = ctx.flaws->activeFlaws(slot, eps);
+            const double cap = std::min(1.0, static_cast<double>(nAct) / ctx.flaws->flawCount(slot));
+            const double root = std::max(P.damageRoot[a], 0.0);
+            const double Dnew = std::max(P.damage[a], std::min(root * root * root, cap));
+            P.damage[a] = std::min(Dnew, 1.0);
+            P.damageRoot[a] = std::cbrt(P.damage[a]);
+        }
+    }
 }
 
-#define BLASTSPH_INSTANTIATE(D)                                                                              \
-    template void solidStateUpdate<D>(Particles<D>&, const Material&, const NumericsSpec&, std::size_t, std::size_t); \
-    template void solidRates<D>(Particles<D>&, const Material&, std::size_t, std::size_t);                  \
-    template void solidCorrections<D>(Particles<D>&, const Material&, double, std::size_t, std::size_t);
+template <int D>
+FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s) {
+    std::vector<std::size_t> members;
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (P.material[a] == mat) members.push_back(a);
+    std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
+    double volume = 0;
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        P.flawSlot[members[k]] = static_cast<int>(k);
+        volume += std::pow(P.spacing[members[k]], 3);
+    }
+    return FlawTable::assign(members.size(), volume, Weibull{s.weibullK, s.weibullM}, s.seed);
+}
+
+#define BLASTSPH_INSTANTIATE(D)                                                                             \
+    template void solidStateUpdate<D>(Particles<D>&, const SolidContext&, std::size_t, std::size_t);       \
+    template void solidRates<D>(Particles<D>&, const SolidContext&, std::size_t, std::size_t);             \
+    template void solidCorrections<D>(Particles<D>&, const SolidContext&, double, std::size_t, std::size_t); \
+    template FlawTable assignFlaws<D>(Particles<D>&, int, const SolidModel&);
 BLASTSPH_INSTANTIATE(1)
 BLASTSPH_INSTANTIATE(2)
 BLASTSPH_INSTANTIATE(3)

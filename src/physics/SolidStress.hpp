@@ -1,25 +1,40 @@
 // Solid (rock) stress per particle, physics.md section 4:
-//  state:  p = K (rho/rho0 - 1); sigma = -p I + S (3x3, plane strain in 2D, uniaxial strain in 1D);
+//  state:  p = K (rho/rho0 - 1); sigma = -p I + S (3x3: plane strain in 2D, uniaxial strain in 1D);
 //          acting stress sigma- + (1 - D) sigma+ (Eqs. 9-13); artificial stress R (Gray et al. 2001);
 //          sound speed c = sqrt((K + 4G/3)/rho).
 //  rates:  Jaumann rate dS/dt = 2G(eps_dot - tr(eps_dot) I/3) + S Omega^T + Omega S;
-//          Grady-Kipp damage growth d(D^(1/3))/dt = n_act c_g / R_s.
-//  after each kick: Drucker-Prager return mapping, damage monotone and capped at n_act/n_tot.
+//          Grady-Kipp growth d(D^(1/3))/dt = n_act c_g / R_s, c_g = 0.4 c_l, R_s = h, n_act the
+//          particle's flaws with activation strain <= sigma1/E (undamaged sigma1).
+//  after each kick: Drucker-Prager return mapping (rate-dependent sigma_c of Zhao 2000), damage
+//          monotone and capped at n_act/n_tot.
 #pragma once
 #include <cstddef>
 
 #include "io/CaseSpec.hpp"
+#include "material/GradyKipp.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
 
-template <int D>
-void solidStateUpdate(Particles<D>& P, const Material& m, const NumericsSpec& nu, std::size_t begin, std::size_t end);
+struct SolidContext {
+    const Material& material;
+    const FlawTable* flaws;  ///< null when damage is off
+    const NumericsSpec& numerics;
+};
 
 template <int D>
-void solidRates(Particles<D>& P, const Material& m, std::size_t begin, std::size_t end);
+void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end);
 
 template <int D>
-void solidCorrections(Particles<D>& P, const Material& m, double dt, std::size_t begin, std::size_t end);
+void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end);
+
+template <int D>
+void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::size_t begin, std::size_t end);
+
+/// Flaws for the particles of solid material `mat` (Benz & Asphaug assignment, seeded); sets
+/// P.flawSlot of those particles (in order of their ids, so the result does not depend on storage
+/// order). The Weibull volume of a particle is spacing^3 (see docs/design.md).
+template <int D>
+FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s);
 
 }  // namespace blastsph

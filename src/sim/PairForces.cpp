@@ -10,7 +10,11 @@
 //  pass 2: dv_a/dt = sum_b m_b T_ab grad_a W_ab,  de_a/dt = 1/2 sum_b m_b (v_b - v_a).(T_ab grad_a W_ab)
 //          T_ab = sigma_a/rho_a^2 + sigma_b/rho_b^2 - Pi_ab I + (R_a + R_b) f_ab^n  (Eqs. 20-23, 28-29)
 //          For a gas-rock pair each side uses sigma~ for the gas particle, so that the pair force is
-//          equal and opposite (physics.md section 6).
+//          equal and opposite (physics.md section 6). By default (numerics.interface_form =
+//          "density_product") a gas-rock pair uses (sigma_a + sigma~_b)/(rho_a rho_b) in place of
+//          sigma_a/rho_a^2 + sigma~_b/rho_b^2: with expanded products (rho_gas << rho_rock) the printed
+//          form scales the traction on the rock by rho_rock/rho_gas and drives it to runaway speeds
+//          (docs/design.md). "paper" keeps Eq. 28 as printed.
 #include <cmath>
 
 #include "sim/Simulation.hpp"
@@ -100,6 +104,7 @@ void Simulation<D>::pairPass2Impl() {
     std::vector<std::uint8_t> isSolid(spec_.materials.size());
     for (std::size_t k = 0; k < isSolid.size(); ++k) isSolid[k] = spec_.materials[k].isSolid();
     const bool useR = Solids && nu.artificialStress;
+    const bool productForm = nu.interfaceProductForm;
     const double nR = nu.artificialStressN;
     const double betaOverAlpha = nu.betaOverAlpha;
 #pragma omp parallel for schedule(static)
@@ -133,7 +138,14 @@ void Simulation<D>::pairPass2Impl() {
             const Tensor& sa = (Solids && ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
             const Tensor& sb = (Solids && !solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
                                                                          : P_.sigmaOverRho2[b];
-            Tensor T = sa + sb;
+            Tensor T;
+            if (Solids && productForm && solidA != solidB) {
+                // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
+                const double q = rhoa / P_.rho[b];
+                T = sa * q + sb / q;
+            } else {
+                T = sa + sb;
+            }
             T.diagonal().array() -= Pi;
             if (useR && (solidA || solidB)) {
                 // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)

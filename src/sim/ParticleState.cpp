@@ -19,7 +19,10 @@ struct GasStateUpdate {
     double time, hMaxFactor;
 
     void common(std::size_t a) const {
-        P.h[a] = std::min(P.h0[a] * std::pow(P.rho0[a] / P.rho[a], 1.0 / D), hMaxFactor * P.h0[a]);
+        double ratio = P.rho0[a] / P.rho[a];
+        if constexpr (D == 2) ratio = std::sqrt(ratio);
+        if constexpr (D == 3) ratio = std::cbrt(ratio);
+        P.h[a] = std::min(P.h0[a] * ratio, hMaxFactor * P.h0[a]);
     }
     void finish(std::size_t a, double p) const {
         P.p[a] = p;
@@ -52,12 +55,18 @@ struct GasStateUpdate {
 }  // namespace
 
 template <int D>
+SolidContext Simulation<D>::solidContext(int material) const {
+    const FlawTable* f = flaws_[material].numParticles() > 0 ? &flaws_[material] : nullptr;
+    return SolidContext{spec_.materials[material], f, spec_.numerics};
+}
+
+template <int D>
 void Simulation<D>::updateState() {
     const double hMax = spec_.numerics.hMaxFactor;
     for (const auto& r : ranges_) {
         const Material& m = spec_.materials[r.material];
         if (m.isSolid()) {
-            solidStateUpdate<D>(P_, m, spec_.numerics, r.begin, r.end);
+            solidStateUpdate<D>(P_, solidContext(r.material), r.begin, r.end);
             continue;
         }
         // Split the range into chunks so that the per-range dispatch still runs in parallel.
@@ -89,7 +98,7 @@ void Simulation<D>::localRates() {
     if (!hasSolid_) return;
     for (const auto& r : ranges_) {
         const Material& m = spec_.materials[r.material];
-        if (m.isSolid()) solidRates<D>(P_, m, r.begin, r.end);
+        if (m.isSolid()) solidRates<D>(P_, solidContext(r.material), r.begin, r.end);
     }
 }
 
@@ -97,12 +106,13 @@ template <int D>
 void Simulation<D>::applySolidCorrections(double dt) {
     for (const auto& r : ranges_) {
         const Material& m = spec_.materials[r.material];
-        if (m.isSolid()) solidCorrections<D>(P_, m, dt, r.begin, r.end);
+        if (m.isSolid()) solidCorrections<D>(P_, solidContext(r.material), dt, r.begin, r.end);
     }
 }
 
 #define BLASTSPH_INSTANTIATE(D)                              \
     template void Simulation<D>::updateState();              \
+    template SolidContext Simulation<D>::solidContext(int) const; \
     template void Simulation<D>::localRates();               \
     template void Simulation<D>::applySolidCorrections(double);
 BLASTSPH_INSTANTIATE(1)

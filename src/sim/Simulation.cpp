@@ -12,7 +12,13 @@ namespace blastsph {
 
 template <int D>
 Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(spec), P_(std::move(particles)) {
-    for (const auto& m : spec_.materials) hasSolid_ |= m.isSolid();
+    flaws_.resize(spec_.materials.size());
+    for (std::size_t a = 0; a < P_.size(); ++a) P_.flawSlot[a] = -1;
+    for (std::size_t k = 0; k < spec_.materials.size(); ++k) {
+        const Material& m = spec_.materials[k];
+        hasSolid_ |= m.isSolid();
+        if (m.isSolid() && m.solid->damage) flaws_[k] = assignFlaws<D>(P_, static_cast<int>(k), *m.solid);
+    }
     rebuildRanges();
 }
 

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "io/CaseSpec.hpp"
+#include "material/GradyKipp.hpp"
+#include "physics/SolidStress.hpp"
 #include "sph/NeighborGrid.hpp"
 #include "sph/Particles.hpp"
 
@@ -72,7 +74,10 @@ private:
     const CaseSpec& spec_;
     Particles<D> P_;
     NeighborGrid<D> grid_;
+    SolidContext solidContext(int material) const;
+
     std::vector<MaterialRange> ranges_;
+    std::vector<FlawTable> flaws_;  ///< per material (empty unless a solid with damage)
     std::vector<std::size_t> indexOfId_;
     bool hasSolid_ = false;
     double time_ = 0, dt_ = 0;
