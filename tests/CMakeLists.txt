@@ -26,6 +26,12 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_sod
   verify_tnt_1d
   verify_bad_input
+  verify_threads
+  verify_slab_2d
+  verify_rock_waves
+  verify_rock_strength
+  verify_interface
+  verify_rock_blast
 )
 foreach(t ${BLASTSPH_VERIFICATION_TESTS})
   add_executable(${t} verification/${t}.cpp)

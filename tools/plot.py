@@ -510,7 +510,8 @@ def plot_slab_2d(args):
         height = (hi[1] - lo[1]) + 2 * marg
         pw = max(1.6, min(4.5, 9.0 * width / height))
         fig, axes = plt.subplots(1, len(sel), figsize=(pw * len(sel) + 1.2, 9.0), squeeze=False,
-                                 sharey=True)
+                                 sharey=True, gridspec_kw={"wspace": 0.12})
+        from matplotlib.ticker import MaxNLocator
         coll = None
         for ax, (w, t, _), (pts, d_) in zip(axes[0], sel, snaps):
             size = particle_size(d_) * MM
@@ -522,6 +523,7 @@ def plot_slab_2d(args):
                 ax.plot([det[0] * MM], [det[1] * MM], "w*", ms=7, mec="k", mew=0.5)
             ax.set_title(f"t = {t * US:.3g} µs\npeak {np.max(d_['pressure']) * GPa:.1f} GPa")
             ax.set_xlabel("x (mm)")
+            ax.xaxis.set_major_locator(MaxNLocator(nbins=3, symmetric=lo[0] < 0 < hi[0]))
         axes[0][0].set_ylabel("y (mm)")
         cb = fig.colorbar(coll, ax=list(axes[0]), fraction=0.04, pad=0.02)
         cb.set_label("pressure (GPa)")
@@ -537,6 +539,305 @@ def plot_slab_2d(args):
     (out / "slab_2d_metrics.json").parent.mkdir(parents=True, exist_ok=True)
     (out / "slab_2d_metrics.json").write_text(json.dumps(metrics, indent=2))
     print(json.dumps({k: v for k, v in metrics.items() if k != "cj"}, indent=2))
+
+
+# ---------------------------------------------------------------------------------------------
+# rock_2d: Figs. 13-17 of the paper (rock blast, section 4.3)
+
+def _inplane_principal(d_):
+    """In-plane (x-y) principal stresses (sigma1 >= sigma2) from the stress tensor (row-major 3x3).
+
+    Falls back to the first and last of principal_stress (the 3D set, which includes sigma_zz in
+    plane strain) when the full tensor is absent.
+    """
+    if "stress" in d_ and np.ndim(d_["stress"]) == 2 and d_["stress"].shape[1] == 9:
+        s = d_["stress"]
+        sxx, syy, sxy = s[:, 0], s[:, 4], 0.5 * (s[:, 1] + s[:, 3])
+        c, r = 0.5 * (sxx + syy), np.sqrt((0.5 * (sxx - syy)) ** 2 + sxy ** 2)
+        return c + r, c - r
+    ps = d_["principal_stress"]
+    return ps[:, 0], ps[:, -1]
+
+
+def _explosive_materials(index, case):
+    """Material indices that burn: burn_fraction > 0 somewhere (the last snapshot first, since Y
+    never decreases; then the others). Fallback: the positions of JWL materials in the case."""
+    from plotlib.maps import load_snapshot
+    for _, p in reversed(index):
+        _, d_ = load_snapshot(p)
+        if "burn_fraction" in d_ and "material" in d_:
+            burnt = d_["burn_fraction"] > 0
+            if burnt.any():
+                return sorted({int(round(m)) for m in np.unique(d_["material"][burnt])})
+    ids = []
+    for i, m in enumerate(case.get("material", [])):
+        try:
+            if material_table(case, None, m.get("name")).get("type") == "jwl":
+                ids.append(i)
+        except (KeyError, FileNotFoundError):
+            pass
+    if ids:
+        print(f"note: no particle has burnt yet; explosive materials from the case: {ids}")
+    return ids
+
+
+def plot_rock_2d(args):
+    from matplotlib.colors import Normalize
+    from plotlib.maps import load_snapshot, particle_map, particle_size, pick_snapshots, snapshot_index
+    run, case_path, out = Path(args.run_dir), Path(args.case), Path(args.out)
+    case = load_case(case_path) if case_path.exists() else {}
+    name = case.get("case", {}).get("name", run.name)
+    index = snapshot_index(run)
+    gauges = read_gauges(run) if (run / "gauges").is_dir() else {}
+    if not index and not gauges:
+        raise SystemExit(f"{run}: no snapshots and no gauges")
+    metrics = {"run": str(run), "case": str(case_path), "snapshots": len(index)}
+    MPa = 1e-6
+
+    expl = _explosive_materials(index, case) if index else []
+    metrics["explosive_materials"] = expl
+    print(f"explosive material index(es): {expl}")
+
+    def split(d_):
+        is_ex = np.isin(np.rint(d_["material"]).astype(int), expl) if expl else np.zeros(len(d_["material"]), bool)
+        return is_ex, ~is_ex
+
+    # geometry from the first snapshot: hole centre, radius, rock extent, spacing
+    geo = None
+    if index:
+        pts0, d0 = load_snapshot(index[0][1])
+        is_ex0, is_rk0 = split(d0)
+        dx0 = float(np.median(particle_size(d0)))
+        if is_ex0.any():
+            c = pts0[is_ex0, :2].mean(axis=0)
+            r_hole = float(np.max(np.linalg.norm(pts0[is_ex0, :2] - c, axis=1))) + 0.5 * dx0
+        else:
+            dets = case.get("detonator", [])
+            c = np.asarray(dets[0]["position"], float)[:2] if dets else pts0[:, :2].mean(axis=0)
+            r_hole = 0.0
+        rk = pts0[is_rk0, :2] if is_rk0.any() else pts0[:, :2]
+        geo = {"centre": c, "r_hole": r_hole, "dx": dx0, "lo": rk.min(axis=0) - 0.5 * dx0,
+               "hi": rk.max(axis=0) + 0.5 * dx0}
+        metrics["geometry"] = {"centre_mm": (c * MM).tolist(), "hole_radius_mm": r_hole * MM,
+                               "spacing_mm": dx0 * MM, "rock_min_mm": (geo["lo"] * MM).tolist(),
+                               "rock_max_mm": (geo["hi"] * MM).tolist(), "from_snapshot_t_us": index[0][0] * US}
+
+    def title(t, w):
+        return f"t = {t * US:.4g} µs" + ("" if abs(t - w) <= 1e-3 * w else f" (wanted {w * US:g})")
+
+    # ---- Fig. 13: explosive pressure at 0.5 and 1.28 µs
+    sel = [s for s in pick_snapshots(index, _time_list(args.explosive_times, [0.5e-6, 1.28e-6]),
+                                     label="fig13: ") if s]
+    if sel and expl:
+        snaps = [load_snapshot(p) for _, _, p in sel]
+        vmax = max(float(np.max(d_["pressure"][split(d_)[0]], initial=0.0)) for _, d_ in snaps) * GPa
+        fig, axes = plt.subplots(1, len(sel), figsize=(4.6 * len(sel) + 1, 4.4), squeeze=False)
+        coll = None
+        metrics["fig13"] = []
+        for ax, (w, t, _), (pts, d_) in zip(axes[0], sel, snaps):
+            is_ex, is_rk = split(d_)
+            size = particle_size(d_) * MM
+            ex_pts = pts[is_ex, :2]
+            half = max(float(np.max(np.abs(ex_pts - geo["centre"]))) if len(ex_pts) else 0.0,
+                       geo["r_hole"]) * 1.35 + 2 * geo["dx"]
+            near = is_rk & np.all(np.abs(pts[:, :2] - geo["centre"]) < half, axis=1)
+            particle_map(ax, pts[near, 0] * MM, pts[near, 1] * MM, np.zeros(near.sum()), size[near],
+                         cmap="Greys", vmin=0, vmax=4, order=None)
+            coll = particle_map(ax, pts[is_ex, 0] * MM, pts[is_ex, 1] * MM, d_["pressure"][is_ex] * GPa,
+                                size[is_ex], cmap="turbo", vmin=0.0, vmax=vmax or 1.0)
+            ax.set_xlim((geo["centre"][0] - half) * MM, (geo["centre"][0] + half) * MM)
+            ax.set_ylim((geo["centre"][1] - half) * MM, (geo["centre"][1] + half) * MM)
+            pmax = float(np.max(d_["pressure"][is_ex], initial=0.0))
+            ax.set_title(f"{title(t, w)}: explosive peak {pmax * GPa:.2f} GPa")
+            ax.set_xlabel("x (mm)")
+            ax.set_ylabel("y (mm)")
+            metrics["fig13"].append({"t_us": t * US, "explosive_p_max_GPa": pmax * GPa})
+        cb = fig.colorbar(coll, ax=list(axes[0]), fraction=0.04, pad=0.02)
+        cb.set_label("explosive pressure (GPa)")
+        fig.suptitle(f"{name}: pressure of the explosive particles (Fig. 13; rock in grey)", fontsize=11)
+        savefig(fig, out / "fig13_explosive_pressure.png")
+    elif not expl:
+        print("note: no explosive material identified: fig13 skipped")
+    else:
+        print("note: no snapshots near the Fig. 13 times: fig13 skipped")
+
+    def rock_panel(ax, pts, d_, values, cmap, norm, label, fig):
+        is_ex, is_rk = split(d_)
+        size = particle_size(d_) * MM
+        if is_ex.any():
+            particle_map(ax, pts[is_ex, 0] * MM, pts[is_ex, 1] * MM, np.zeros(is_ex.sum()), size[is_ex],
+                         cmap="Greys", vmin=0, vmax=4, order=None)
+        coll = particle_map(ax, pts[is_rk, 0] * MM, pts[is_rk, 1] * MM, values[is_rk], size[is_rk],
+                            cmap=cmap, norm=norm, order="abs")
+        ax.set_xlim(geo["lo"][0] * MM, geo["hi"][0] * MM)
+        ax.set_ylim(geo["lo"][1] * MM, geo["hi"][1] * MM)
+        cb = fig.colorbar(coll, ax=ax, fraction=0.046, pad=0.03,
+                          extend="both" if label.startswith("σ") else "neither")
+        cb.set_label(label)
+        return coll
+
+    def stress_norm(v):
+        lim = args.stress_lim if args.stress_lim else float(np.percentile(np.abs(v), 99)) if v.size else 1.0
+        return Normalize(-max(lim, 1e-6), max(lim, 1e-6))
+
+    # ---- Fig. 14: sigma1, sigma2, damage at 4 times
+    sel = [s for s in pick_snapshots(index, _time_list(args.times, [4.14e-6, 17.7e-6, 26.9e-6, 97.9e-6]),
+                                     label="fig14: ") if s]
+    metrics["fig14"] = []
+    if sel:
+        fig, axes = plt.subplots(len(sel), 3, figsize=(14, 4.1 * len(sel)), squeeze=False)
+        for row, (w, t, p) in zip(axes, sel):
+            pts, d_ = load_snapshot(p)
+            _, is_rk = split(d_)
+            s1, s2 = _inplane_principal(d_)
+            s1, s2 = s1 * MPa, s2 * MPa
+            dmg = d_.get("damage", np.zeros(len(s1)))
+            rock_panel(row[0], pts, d_, s1, "RdBu_r", stress_norm(s1[is_rk]), "σ1 (MPa)", fig)
+            rock_panel(row[1], pts, d_, s2, "RdBu_r", stress_norm(s2[is_rk]), "σ2 (MPa)", fig)
+            rock_panel(row[2], pts, d_, dmg, "magma_r", Normalize(0, 1), "damage D", fig)
+            row[0].set_title(f"{title(t, w)}: major principal stress σ1")
+            row[1].set_title("minor principal stress σ2 (in plane)")
+            row[2].set_title(f"damage: {np.mean(dmg[is_rk] > 0.5) * 100:.1f}% of rock with D > 0.5")
+            for ax in row:
+                ax.set_xlabel("x (mm)")
+            row[0].set_ylabel("y (mm)")
+            metrics["fig14"].append({
+                "t_us": t * US, "sigma1_max_MPa": float(s1[is_rk].max(initial=-np.inf)),
+                "sigma2_min_MPa": float(s2[is_rk].min(initial=np.inf)),
+                "damage_mean": float(dmg[is_rk].mean()) if is_rk.any() else float("nan"),
+                "damaged_fraction_D_gt_0.5": float(np.mean(dmg[is_rk] > 0.5)) if is_rk.any() else float("nan")})
+        fig.suptitle(f"{name}: in-plane principal stresses (tension > 0; colour limits ±99th percentile of "
+                     f"|σ| unless --stress-lim) and damage in the rock (Fig. 14; explosive in grey)", fontsize=11)
+        fig.tight_layout()
+        savefig(fig, out / "fig14_stress_damage.png")
+    else:
+        print("note: no snapshots near the Fig. 14 times: fig14 skipped")
+
+    # ---- Fig. 15: damage at later times
+    sel = [s for s in pick_snapshots(index, _time_list(args.damage_times, [124.9e-6, 167.3e-6, 213.4e-6, 340e-6]),
+                                     label="fig15: ") if s]
+    metrics["fig15"] = []
+    if sel:
+        fig, axes = plt.subplots(1, len(sel), figsize=(4.6 * len(sel), 4.3), squeeze=False)
+        for ax, (w, t, p) in zip(axes[0], sel):
+            pts, d_ = load_snapshot(p)
+            _, is_rk = split(d_)
+            dmg = d_.get("damage", np.zeros(len(pts)))
+            rock_panel(ax, pts, d_, dmg, "magma_r", Normalize(0, 1), "damage D", fig)
+            ax.set_title(title(t, w))
+            ax.set_xlabel("x (mm)")
+            ax.set_ylabel("y (mm)")
+            metrics["fig15"].append({"t_us": t * US, "damage_mean": float(dmg[is_rk].mean()) if is_rk.any() else float("nan"),
+                                     "damaged_fraction_D_gt_0.5": float(np.mean(dmg[is_rk] > 0.5)) if is_rk.any() else float("nan")})
+        fig.suptitle(f"{name}: damage in the rock (Fig. 15)", fontsize=11)
+        fig.tight_layout()
+        savefig(fig, out / "fig15_damage.png")
+    else:
+        print("note: no snapshots near the Fig. 15 times: fig15 skipped")
+
+    # ---- Fig. 16: peak pressure along the gauge line y = y_c, from the hole wall to the free face
+    case_g = {g["name"]: np.asarray(g["position"], float)[:2] for g in case.get("gauge", [])}
+    gnames = _case_gauges(case, gauges) if gauges else []
+    if geo is not None:
+        yl = args.line_y if args.line_y is not None else float(geo["centre"][1])
+        x_wall = float(geo["centre"][0] + geo["r_hole"])
+        x_face = float(geo["hi"][0])
+        dx = geo["dx"]
+        edges = np.arange(x_wall, x_face + dx, dx)
+        nb = len(edges) - 1
+        peak_rk = np.full(nb, np.nan)
+        ex_edges = np.arange(float(geo["centre"][0]) - 0.5 * dx, x_wall + dx, dx)
+        peak_ex = np.full(len(ex_edges) - 1, np.nan)
+        for t, p in index:
+            pts, d_ = load_snapshot(p)
+            is_ex, is_rk = split(d_)
+            on = np.abs(pts[:, 1] - yl) <= d_["smoothing_length"]
+            for sel_m, ed, pk in ((on & is_rk, edges, peak_rk), (on & is_ex, ex_edges, peak_ex)):
+                if not sel_m.any() or len(ed) < 2:
+                    continue
+                b = np.digitize(pts[sel_m, 0], ed) - 1
+                ok = (b >= 0) & (b < len(ed) - 1)
+                if ok.any():
+                    vals = np.full(len(ed) - 1, -np.inf)
+                    np.maximum.at(vals, b[ok], d_["pressure"][sel_m][ok])
+                    vals[~np.isfinite(vals)] = np.nan
+                    np.fmax(pk, vals, out=pk)
+        fig, ax = plt.subplots(figsize=(8, 4.8))
+        xc = 0.5 * (edges[:-1] + edges[1:])
+        r0 = float(geo["centre"][0])
+        ax.plot((xc - r0) * MM, peak_rk * MPa, "o-", ms=3, color="tab:brown",
+                label=f"rock particles within h of y = {yl * MM:g} mm: max over {len(index)} snapshots")
+        if np.isfinite(peak_ex).any():
+            xe = 0.5 * (ex_edges[:-1] + ex_edges[1:])
+            ax.plot((xe - r0) * MM, peak_ex * MPa, "s-", ms=3, color="tab:red",
+                    label="explosive particles (inside the hole)")
+        ax.axvline(geo["r_hole"] * MM, color="0.5", ls=":", lw=1)
+        ax.text(geo["r_hole"] * MM, ax.get_ylim()[1] if False else 0, " hole wall", rotation=90, va="bottom",
+                fontsize=8, color="0.4")
+        gpk = {}
+        for n in gnames:
+            g = gauges[n]
+            pos = case_g.get(n, np.array([g["x"][0], g["y"][0]]))
+            if abs(pos[1] - yl) > 2 * dx:
+                continue
+            gpk[n] = {"distance_mm": float((pos[0] - r0) * MM), "p_max_MPa": float(np.max(g["p"]) * MPa),
+                      "sxx_min_MPa": float(np.min(g["sxx"]) * MPa) if "sxx" in g else float("nan")}
+            ax.plot([(pos[0] - r0) * MM], [np.max(g["p"]) * MPa], "k*", ms=11)
+            ax.annotate(f"{n}: {np.max(g['p']) * MPa:.0f} MPa", ((pos[0] - r0) * MM, np.max(g["p"]) * MPa),
+                        textcoords="offset points", xytext=(6, 6), fontsize=8)
+        ax.plot([], [], "k*", ms=9, label="gauges: max p of the full history (CSV)")
+        if np.nanmax(np.concatenate([peak_rk, peak_ex, [1.0]])) > 0:
+            ax.set_yscale("log")
+        ax.set_xlabel("distance from the hole centre along the line (mm)")
+        ax.set_ylabel("peak pressure (MPa)")
+        ax.set_xlim(0, (x_face - r0) * MM * 1.02)
+        ax.legend(loc="upper right")
+        ax.set_title(f"{name}: peak pressure from the hole wall to the free face (Fig. 16)\n"
+                     "snapshot peaks miss maxima between snapshots; the gauge stars do not")
+        fig.tight_layout()
+        savefig(fig, out / "fig16_peak_pressure_line.png")
+        metrics["fig16"] = {"line_y_mm": yl * MM, "x_from_centre_mm": ((xc - r0) * MM).tolist(),
+                            "rock_peak_p_MPa": [None if not np.isfinite(v) else float(v * MPa) for v in peak_rk],
+                            "explosive_peak_p_GPa": float(np.nanmax(peak_ex) * GPa) if np.isfinite(peak_ex).any() else None,
+                            "gauges": gpk}
+    else:
+        print("note: no snapshots: fig16 skipped")
+
+    # ---- Fig. 17: sxx and syy at the gauges
+    if gnames:
+        fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), sharex=True)
+        cs = tab_colors(len(gnames))
+        metrics["gauges"] = {}
+        for n, c in zip(gnames, cs):
+            g = gauges[n]
+            pos = case_g.get(n, np.array([g["x"][0], g["y"][0]]))
+            r = float(np.linalg.norm(pos - geo["centre"])) if geo is not None else float("nan")
+            lab = f"{n} (r = {r * MM:.1f} mm)" if np.isfinite(r) else n
+            for ax, key in zip(axes, ("sxx", "syy")):
+                ax.plot(g["t"] * US, g[key] * MPa, "-", color=c, lw=1.1, label=lab)
+            i1, i2, i3 = int(np.argmin(g["sxx"])), int(np.argmax(g["syy"])), int(np.argmin(g["syy"]))
+            metrics["gauges"][n] = {"r_mm": r * MM, "sxx_min_MPa": float(g["sxx"][i1] * MPa),
+                                    "t_sxx_min_us": float(g["t"][i1] * US),
+                                    "syy_max_MPa": float(g["syy"][i2] * MPa), "t_syy_max_us": float(g["t"][i2] * US),
+                                    "syy_min_MPa": float(g["syy"][i3] * MPa), "p_max_MPa": float(np.max(g["p"]) * MPa),
+                                    "damage_end": float(g["damage"][-1]) if "damage" in g else float("nan")}
+        axes[0].set_ylabel("σxx (MPa), tension > 0")
+        axes[1].set_ylabel("σyy (MPa), tension > 0")
+        axes[0].set_title("(a) σxx (radial on the gauge line)")
+        axes[1].set_title("(b) σyy (tangential on the gauge line)")
+        for ax in axes:
+            ax.set_xlabel("t (µs)")
+            ax.axhline(0, color="0.3", lw=0.6)
+            ax.legend(loc="lower right")
+        fig.suptitle(f"{name}: stress histories at the gauges (Fig. 17)", fontsize=11)
+        fig.tight_layout()
+        savefig(fig, out / "fig17_gauge_stress.png")
+    else:
+        print("note: no gauges: fig17 skipped")
+
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "rock_2d_metrics.json").write_text(json.dumps(metrics, indent=2, default=float))
+    print(json.dumps({k: v for k, v in metrics.items() if k != "fig16"}, indent=2, default=float))
 
 
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,

@@ -1,0 +1,321 @@
+#!/usr/bin/python3
+"""Benchmark a blastsph case on 1 and 2 threads: speed, peak memory, thread reproducibility.
+
+Usage:
+    /usr/bin/python3 tools/bench.py --exe build/blastsph [--case cases/tnt_slab_2d.toml]
+        [--end-time 2e-6] [--threads 1,2] [--repeat 1] [--out docs/benchmarks_raw.json]
+
+What it does:
+  * writes a temporary copy of the case with end_time shortened (default 2e-6 s) and VTU
+    output off ([output] vtu = false); material data-file paths are made absolute so the copy
+    works from /tmp;
+  * runs ``blastsph run COPY -o DIR -q --threads N`` for each thread count under
+    ``/usr/bin/time -v`` (peak RSS = "Maximum resident set size"); with --repeat R each
+    thread count is run R times and the fastest run is reported (all are kept in the JSON);
+  * reads each run's summary.json (particles, steps, wall_time_s, particle_steps_per_s,
+    pair_interactions_per_s, energy drift);
+  * compares the gauge CSV files of the runs byte for byte (1- vs 2-thread bitwise identity);
+  * prints a summary and a markdown table row for docs/benchmarks.md, and writes the JSON.
+
+Timings depend on the load of the machine: the JSON records the load average before and
+after. Memory is the peak RSS of the whole process (executable, libraries and buffers
+included), so bytes per particle overstates the per-particle storage for small cases;
+``blastsph check``'s own estimate is recorded next to it.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import filecmp
+import hashlib
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from plotlib import find_exe, load_case, read_summary, repo_root, write_case  # noqa: E402
+
+_RSS_RE = re.compile(r"Maximum resident set size \(kbytes\):\s*(\d+)")
+_ELAPSED_RE = re.compile(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\):\s*([0-9:.]+)")
+_CHECK_MEM_RE = re.compile(r"estimated memory:\s*([0-9.eE+-]+)\s*MB\s*\(([0-9.eE+-]+)\s*bytes per particle\)")
+
+
+def _elapsed_s(s):
+    parts = [float(x) for x in s.split(":")]
+    sec = 0.0
+    for p in parts:
+        sec = sec * 60 + p
+    return sec
+
+
+def machine_info():
+    info = {"hostname": platform.node(), "platform": platform.platform(), "python": platform.python_version(),
+            "cpu_count": os.cpu_count()}
+    try:
+        info["nproc"] = int(subprocess.run(["nproc"], capture_output=True, text=True, check=True).stdout)
+    except (OSError, subprocess.CalledProcessError, ValueError):
+        info["nproc"] = len(os.sched_getaffinity(0))
+    models = []
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                models.append(line.split(":", 1)[1].strip())
+    except OSError:
+        pass
+    info["cpu_model"] = models[0] if models else platform.processor() or "unknown"
+    info["cpu_models_distinct"] = sorted(set(models))
+    try:
+        mem = Path("/proc/meminfo").read_text().splitlines()[0]
+        info["mem_total_kB"] = int(mem.split()[1])
+    except (OSError, IndexError, ValueError):
+        pass
+    return info
+
+
+def exe_info(exe):
+    st = Path(exe).stat()
+    out = {"path": str(exe), "size_bytes": st.st_size,
+           "mtime": _dt.datetime.fromtimestamp(st.st_mtime).isoformat(timespec="seconds")}
+    try:
+        h = hashlib.sha256(Path(exe).read_bytes()).hexdigest()
+        out["sha256"] = h[:16]
+    except OSError:
+        pass
+    return out
+
+
+def git_info():
+    root = repo_root()
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip() != ""
+        return {"commit": head, "dirty_worktree": dirty}
+    except (OSError, subprocess.CalledProcessError):
+        return {}
+
+
+def make_case_copy(case_path, end_time, dest):
+    case = load_case(case_path)
+    case.setdefault("case", {})["end_time"] = float(end_time)
+    out = case.setdefault("output", {})
+    out["vtu"] = False
+    if "times" in out:  # output times past the end are pointless (and harmless); keep the rest
+        out["times"] = [t for t in out["times"] if float(t) <= end_time] or [float(end_time)]
+    header = (f"benchmark copy of {Path(case_path).resolve()} written by tools/bench.py:\n"
+              f"end_time = {end_time:g} s, [output] vtu = false")
+    return write_case(case, dest, case_path=case_path, header=header)
+
+
+def check_estimate(exe, case_copy):
+    res = subprocess.run([str(exe), "check", str(case_copy)], capture_output=True, text=True)
+    m = _CHECK_MEM_RE.search(res.stdout + res.stderr)
+    out = {"returncode": res.returncode}
+    if m:
+        out["estimated_memory_MB"] = float(m.group(1))
+        out["estimated_bytes_per_particle"] = float(m.group(2))
+    return out
+
+
+def run_once(exe, case_copy, out_dir, threads, use_time):
+    cmd = [str(exe), "run", str(case_copy), "-o", str(out_dir), "-q", "--threads", str(threads)]
+    if use_time:
+        cmd = ["/usr/bin/time", "-v"] + cmd
+    t0 = time.perf_counter()
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if res.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stdout[-3000:]}{res.stderr[-3000:]}")
+    rec = {"threads": threads, "command": " ".join(cmd), "process_wall_s": wall}
+    m = _RSS_RE.search(res.stderr)
+    if m:
+        rec["peak_rss_bytes"] = int(m.group(1)) * 1024
+    m = _ELAPSED_RE.search(res.stderr)
+    if m:
+        rec["time_elapsed_s"] = _elapsed_s(m.group(1))
+    s = read_summary(out_dir)
+    rec["summary"] = s
+    return rec
+
+
+def gauge_files(run_dir):
+    return {p.name: p for p in sorted((Path(run_dir) / "gauges").glob("*.csv"))}
+
+
+def compare_gauges(a, b):
+    ga, gb = gauge_files(a), gauge_files(b)
+    names = sorted(set(ga) | set(gb))
+    per = {}
+    for n in names:
+        if n not in ga or n not in gb:
+            per[n] = "missing in one run"
+        else:
+            per[n] = "identical" if filecmp.cmp(ga[n], gb[n], shallow=False) else "different"
+    identical = bool(names) and all(v == "identical" for v in per.values())
+    return {"files": per, "bitwise_identical": identical, "compared": len(names)}
+
+
+def first_difference(a, b, name):
+    """Where two gauge CSVs first differ (line number, both lines), for the report."""
+    la = Path(a, "gauges", name).read_text().splitlines()
+    lb = Path(b, "gauges", name).read_text().splitlines()
+    for i, (x, y) in enumerate(zip(la, lb)):
+        if x != y:
+            return {"line": i + 1, "a": x, "b": y}
+    if len(la) != len(lb):
+        return {"line": min(len(la), len(lb)) + 1, "a_lines": len(la), "b_lines": len(lb)}
+    return None
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", help="blastsph executable (default: <repo>/build/blastsph)")
+    ap.add_argument("--case", default=str(repo_root() / "cases" / "tnt_slab_2d.toml"))
+    ap.add_argument("--end-time", type=float, default=2e-6, help="shortened end time (s), default 2e-6")
+    ap.add_argument("--threads", default="1,2", help="comma-separated thread counts (default 1,2)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs per thread count; the fastest is reported")
+    ap.add_argument("--out", default=str(repo_root() / "docs" / "benchmarks_raw.json"),
+                    help="JSON written here (default docs/benchmarks_raw.json; '-' for none)")
+    ap.add_argument("--workdir", help="where the case copy and runs go (default a fresh temporary directory)")
+    ap.add_argument("--keep", action="store_true", help="keep the work directory")
+    args = ap.parse_args(argv)
+
+    exe = find_exe(args.exe)
+    case_path = Path(args.case).resolve()
+    threads = [int(x) for x in args.threads.split(",") if x.strip()]
+    use_time = Path("/usr/bin/time").exists()
+    if not use_time:
+        print("warning: /usr/bin/time not found: no peak-memory figure")
+    work = Path(args.workdir) if args.workdir else Path(tempfile.mkdtemp(prefix="blastsph_bench_"))
+    work.mkdir(parents=True, exist_ok=True)
+    case_copy = make_case_copy(case_path, args.end_time, work / f"{case_path.stem}_bench.toml")
+    print(f"case copy: {case_copy}")
+    est = check_estimate(exe, case_copy)
+    load_before = os.getloadavg()
+    runs = []
+    best = {}
+    for n in threads:
+        for r in range(args.repeat):
+            d = work / f"run_t{n}_{r}"
+            if d.exists():
+                shutil.rmtree(d)
+            print(f"running {n} thread(s), repeat {r + 1}/{args.repeat} ...", flush=True)
+            rec = run_once(exe, case_copy, d, n, use_time)
+            rec["run_dir"] = str(d)
+            rec["repeat"] = r
+            runs.append(rec)
+            s = rec["summary"]
+            print(f"  wall {s.get('wall_time_s', float('nan')):.2f} s (process {rec['process_wall_s']:.2f} s), "
+                  f"{s.get('steps')} steps, peak RSS {rec.get('peak_rss_bytes', 0) / 2 ** 20:.1f} MiB")
+            if n not in best or s["wall_time_s"] < best[n]["summary"]["wall_time_s"]:
+                best[n] = rec
+    load_after = os.getloadavg()
+
+    results = {}
+    for n, rec in best.items():
+        s = rec["summary"]
+        parts = int(s.get("particles", 0))
+        rss = rec.get("peak_rss_bytes")
+        results[str(n)] = {
+            "threads": n, "threads_reported": s.get("threads"), "particles": parts, "steps": s.get("steps"),
+            "end_time_s": s.get("end_time"), "status": s.get("status"),
+            "wall_time_s": s.get("wall_time_s"), "process_wall_s": rec["process_wall_s"],
+            "particle_steps_per_s": s.get("particle_steps_per_s"),
+            "pair_interactions_per_s": s.get("pair_interactions_per_s"),
+            "peak_rss_MB": rss / 1e6 if rss else None, "peak_rss_MiB": rss / 2 ** 20 if rss else None,
+            "peak_rss_bytes_per_particle": rss / parts if rss and parts else None,
+            "relative_energy_drift": s.get("relative_energy_drift"), "run_dir": rec["run_dir"]}
+    speedup = None
+    if len(threads) >= 2 and str(threads[0]) in results and str(threads[1]) in results:
+        a, b = results[str(threads[0])], results[str(threads[1])]
+        speedup = {"threads": [threads[0], threads[1]], "solver_wall": a["wall_time_s"] / b["wall_time_s"],
+                   "process_wall": a["process_wall_s"] / b["process_wall_s"]}
+    repro = None
+    if len(best) >= 2:
+        t0, t1 = threads[0], threads[1]
+        ra, rb = best[t0]["run_dir"], best[t1]["run_dir"]
+        repro = compare_gauges(ra, rb)
+        repro["runs"] = [ra, rb]
+        repro["threads"] = [t0, t1]
+        diffs = {n: first_difference(ra, rb, n) for n, v in repro["files"].items() if v == "different"}
+        if diffs:
+            repro["first_differences"] = diffs
+        ea, eb = best[t0]["summary"].get("end"), best[t1]["summary"].get("end")
+        repro["summary_end_state_identical"] = ea == eb
+        if repro["compared"] == 0:
+            print("warning: the case has no gauges: nothing to compare for bitwise identity")
+
+    now = _dt.datetime.now().astimezone()
+    doc = {
+        "date": now.isoformat(timespec="seconds"),
+        "case": str(case_path), "case_copy": str(case_copy), "end_time_s": args.end_time, "vtu": False,
+        "machine": machine_info(), "executable": exe_info(exe), "git": git_info(),
+        "load_average_before": list(load_before), "load_average_after": list(load_after),
+        "check_estimate": est, "results": results, "speedup": speedup, "reproducibility": repro,
+        "runs": [{k: v for k, v in r.items()} for r in runs],
+    }
+
+    # ---- report
+    print()
+    print(f"machine: {doc['machine']['cpu_model']}, nproc {doc['machine']['nproc']}, "
+          f"load average before {load_before[0]:.2f}, after {load_after[0]:.2f}")
+    for n, r in results.items():
+        print(f"{n} thread(s): {r['particles']} particles, {r['steps']} steps, wall {r['wall_time_s']:.3f} s, "
+              f"{r['particle_steps_per_s']:.4g} particle-steps/s, {r['pair_interactions_per_s']:.4g} pairs/s, "
+              f"peak RSS {r['peak_rss_MB'] or float('nan'):.1f} MB "
+              f"({r['peak_rss_bytes_per_particle'] or float('nan'):.0f} B/particle)")
+    if "estimated_memory_MB" in est:
+        print(f"blastsph check estimate: {est['estimated_memory_MB']:g} MB "
+              f"({est['estimated_bytes_per_particle']:g} B/particle)")
+    if speedup:
+        print(f"speed-up {threads[0]} -> {threads[1]} threads: {speedup['solver_wall']:.2f} (solver wall time), "
+              f"{speedup['process_wall']:.2f} (process)")
+    if repro:
+        print(f"gauge CSVs {threads[0]} vs {threads[1]} threads: "
+              f"{'bitwise identical' if repro['bitwise_identical'] else 'DIFFERENT'} ({repro['files']})")
+    r1 = results.get(str(threads[0]), {})
+    row_head = ("| date | case | particles | steps (end time) | wall 1 thread (s) | wall 2 threads (s) | speed-up | "
+                "particle-steps/s (1 thread) | pair interactions/s (1 thread) | peak RSS (MB) | bytes/particle | "
+                "1 vs 2 threads bitwise | machine |")
+    sep = "|" + "|".join(["---"] * (row_head.count("|") - 1)) + "|"
+    w = [results.get(str(n), {}).get("wall_time_s") for n in threads[:2]]
+    row = "| {date} | {case} | {p} | {st} ({et:g} µs) | {w1} | {w2} | {su} | {pss} | {pis} | {mb} | {bpp} | {bit} | {cpu}, {np} cores |".format(
+        date=now.date().isoformat(), case=case_path.stem, p=r1.get("particles"), st=r1.get("steps"),
+        et=args.end_time * 1e6, w1=f"{w[0]:.2f}" if w and w[0] else "-",
+        w2=f"{w[1]:.2f}" if len(w) > 1 and w[1] else "-",
+        su=f"{speedup['solver_wall']:.2f}" if speedup else "-",
+        pss=f"{r1.get('particle_steps_per_s', 0):.3g}", pis=f"{r1.get('pair_interactions_per_s', 0):.3g}",
+        mb=f"{r1['peak_rss_MB']:.1f}" if r1.get("peak_rss_MB") else "-",
+        bpp=f"{r1['peak_rss_bytes_per_particle']:.0f}" if r1.get("peak_rss_bytes_per_particle") else "-",
+        bit=("yes" if repro["bitwise_identical"] else "no") if repro else "-",
+        cpu=doc["machine"]["cpu_model"], np=doc["machine"]["nproc"])
+    doc["markdown_header"] = row_head
+    doc["markdown_row"] = row
+    print()
+    print(row_head)
+    print(sep)
+    print(row)
+
+    if args.out and args.out != "-":
+        outp = Path(args.out)
+        outp.parent.mkdir(parents=True, exist_ok=True)
+        outp.write_text(json.dumps(doc, indent=2) + "\n")
+        print(f"\nwrote {outp}")
+    if not args.keep and not args.workdir:
+        shutil.rmtree(work, ignore_errors=True)
+    elif args.keep:
+        print(f"work directory kept: {work}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
