@@ -31,12 +31,15 @@ set(BLASTSPH_CORE_SOURCES
   src/analysis/ExactRiemann.cpp
   src/analysis/ExactDetonation.cpp
   src/analysis/ExactCase.cpp
+  src/analysis/Fragments.cpp
+  src/analysis/SizeDistribution.cpp
   src/io/AtomicFile.cpp
   src/io/Vtu.cpp
   src/io/TomlTable.cpp
   src/io/CaseReader.cpp
   src/io/Shapes.cpp
   src/io/Json.cpp
+  src/io/Checkpoint.cpp
   src/sim/Setup.cpp
   src/sim/Simulation.cpp
   src/sim/ParticleState.cpp

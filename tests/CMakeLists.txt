@@ -14,6 +14,9 @@ set(BLASTSPH_UNIT_TESTS
   test_grady_kipp
   test_stress_split
   test_artificial_stress
+  test_fragments
+  test_size_distribution
+  test_checkpoint
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

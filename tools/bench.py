@@ -126,12 +126,12 @@ def check_estimate(exe, case_copy):
     return out
 
 
-def run_once(exe, case_copy, out_dir, threads, use_time):
+def run_once(exe, case_copy, out_dir, threads, use_time, env=None):
     cmd = [str(exe), "run", str(case_copy), "-o", str(out_dir), "-q", "--threads", str(threads)]
     if use_time:
         cmd = ["/usr/bin/time", "-v"] + cmd
     t0 = time.perf_counter()
-    res = subprocess.run(cmd, capture_output=True, text=True)
+    res = subprocess.run(cmd, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t0
     if res.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stdout[-3000:]}{res.stderr[-3000:]}")
@@ -187,9 +187,14 @@ def main(argv=None):
                     help="JSON written here (default docs/benchmarks_raw.json; '-' for none)")
     ap.add_argument("--workdir", help="where the case copy and runs go (default a fresh temporary directory)")
     ap.add_argument("--keep", action="store_true", help="keep the work directory")
+    ap.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
+                    help="extra environment for the runs, e.g. OMP_WAIT_POLICY=passive (repeatable)")
     args = ap.parse_args(argv)
 
     exe = find_exe(args.exe)
+    env = dict(os.environ)
+    extra_env = dict(kv.split("=", 1) for kv in args.env)
+    env.update(extra_env)
     case_path = Path(args.case).resolve()
     threads = [int(x) for x in args.threads.split(",") if x.strip()]
     use_time = Path("/usr/bin/time").exists()
@@ -201,6 +206,10 @@ def main(argv=None):
     print(f"case copy: {case_copy}")
     est = check_estimate(exe, case_copy)
     load_before = os.getloadavg()
+    ncpu = len(os.sched_getaffinity(0))
+    if load_before[0] > ncpu - 0.5:
+        print(f"warning: load average {load_before[0]:.2f} on {ncpu} cores: other work competes for the CPUs, "
+              "timings (and the thread speed-up above all) are unreliable")
     runs = []
     best = {}
     for n in threads:
@@ -209,7 +218,7 @@ def main(argv=None):
             if d.exists():
                 shutil.rmtree(d)
             print(f"running {n} thread(s), repeat {r + 1}/{args.repeat} ...", flush=True)
-            rec = run_once(exe, case_copy, d, n, use_time)
+            rec = run_once(exe, case_copy, d, n, use_time, env)
             rec["run_dir"] = str(d)
             rec["repeat"] = r
             runs.append(rec)
@@ -259,6 +268,8 @@ def main(argv=None):
         "date": now.isoformat(timespec="seconds"),
         "case": str(case_path), "case_copy": str(case_copy), "end_time_s": args.end_time, "vtu": False,
         "machine": machine_info(), "executable": exe_info(exe), "git": git_info(),
+        "extra_env": extra_env,
+        "omp_env": {k: v for k, v in env.items() if k.startswith(("OMP_", "GOMP_"))},
         "load_average_before": list(load_before), "load_average_after": list(load_after),
         "check_estimate": est, "results": results, "speedup": speedup, "reproducibility": repro,
         "runs": [{k: v for k, v in r.items()} for r in runs],
@@ -288,7 +299,7 @@ def main(argv=None):
                 "1 vs 2 threads bitwise | machine |")
     sep = "|" + "|".join(["---"] * (row_head.count("|") - 1)) + "|"
     w = [results.get(str(n), {}).get("wall_time_s") for n in threads[:2]]
-    row = "| {date} | {case} | {p} | {st} ({et:g} µs) | {w1} | {w2} | {su} | {pss} | {pis} | {mb} | {bpp} | {bit} | {cpu}, {np} cores |".format(
+    row = "| {date} | {case} | {p} | {st} ({et:g} µs) | {w1} | {w2} | {su} | {pss} | {pis} | {mb} | {bpp} | {bit} | {cpu}, {np} cores, load {la:.1f}{env} |".format(
         date=now.date().isoformat(), case=case_path.stem, p=r1.get("particles"), st=r1.get("steps"),
         et=args.end_time * 1e6, w1=f"{w[0]:.2f}" if w and w[0] else "-",
         w2=f"{w[1]:.2f}" if len(w) > 1 and w[1] else "-",
@@ -297,7 +308,8 @@ def main(argv=None):
         mb=f"{r1['peak_rss_MB']:.1f}" if r1.get("peak_rss_MB") else "-",
         bpp=f"{r1['peak_rss_bytes_per_particle']:.0f}" if r1.get("peak_rss_bytes_per_particle") else "-",
         bit=("yes" if repro["bitwise_identical"] else "no") if repro else "-",
-        cpu=doc["machine"]["cpu_model"], np=doc["machine"]["nproc"])
+        cpu=doc["machine"]["cpu_model"], np=doc["machine"]["nproc"], la=load_before[0],
+        env="".join(f", {k}={v}" for k, v in extra_env.items()))
     doc["markdown_header"] = row_head
     doc["markdown_row"] = row
     print()

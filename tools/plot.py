@@ -13,6 +13,24 @@ KIND:
     sod      rho, v, p, e at the final profile time vs the exact Riemann solution on [0, 1]
              -> sod.png, sod_errors.json
     gauges   time histories of every gauge of a run (p, velocity, Y, density) -> gauges.png
+    slab_2d  2D TNT slab (paper section 4.2): Fig. 9 (p and |v| at the centre-line gauges, the
+             case's first three or --centre-gauges), Fig. 10 (p at the free-surface gauge, the
+             fourth or --surface-gauge, with its depth below the face), Fig. 11 (particle
+             pressure maps at the snapshots nearest 0.72, 4.27, 11.3, 14.6 µs or --times), and
+             metrics: peak p / time / peak speed per gauge, arrival times (p first >= p_max/2),
+             front speed from a least-squares line through distance vs arrival time.
+             -> fig9_gauges.png, fig10_surface_gauge.png, fig11_pressure_maps.png,
+                slab_2d_metrics.json
+    rock_2d  rock blast (paper section 4.3): Fig. 13 (explosive pressure at --explosive-times,
+             default 0.5, 1.28 µs; explosive = materials with burn_fraction > 0), Fig. 14
+             (in-plane principal stresses σ1, σ2 in MPa and damage at --times, default 4.14,
+             17.7, 26.9, 97.9 µs), Fig. 15 (damage at --damage-times, default 124.9, 167.3,
+             213.4, 340 µs), Fig. 16 (peak pressure along y = hole centre (--line-y) from the
+             hole wall to the free face: max over snapshots of particles within h of the line,
+             binned by x, plus the gauges' history maxima), Fig. 17 (σxx, σyy at the gauges).
+             Figures whose snapshots are missing are skipped with a note.
+             -> fig13_explosive_pressure.png, fig14_stress_damage.png, fig15_damage.png,
+                fig16_peak_pressure_line.png, fig17_gauge_stress.png, rock_2d_metrics.json
 
 The exact solutions come from ``blastsph exact CASE --time T``; the CJ state, Hugoniot and
 Rayleigh line are computed here (tools/plotlib/jwl.py) from the explosive's data file.
@@ -397,9 +415,8 @@ def plot_slab_2d(args):
     col = {n: c for n, c in zip(order, cs)}
 
     def gpos(n):
-        """Initial gauge position: the case's, else the first CSV row."""
-        if n in case_g:
-            return case_g[n][:2]
+        """Initial position of the gauge's particle (the first CSV row: a material gauge follows the
+        particle nearest the case position, so that is where it measures)."""
         return np.array([gauges[n]["x"][0], gauges[n]["y"][0]])
 
     # ---- metrics
@@ -409,8 +426,8 @@ def plot_slab_2d(args):
         sp = _speed(g)
         ip, iv = int(np.argmax(g["p"])), int(np.argmax(sp))
         pos = gpos(n)
-        m = {"position_mm": (pos * MM).tolist(),
-             "particle_initial_position_mm": [float(g["x"][0] * MM), float(g["y"][0] * MM)],
+        m = {"case_position_mm": (case_g[n][:2] * MM).tolist() if n in case_g else None,
+             "particle_initial_position_mm": (pos * MM).tolist(),
              "distance_from_detonator_mm": float(np.linalg.norm(pos - det[:2]) * MM),
              "p_max_GPa": float(g["p"][ip] * GPa), "t_pmax_us": float(g["t"][ip] * US),
              "speed_max": float(sp[iv]), "t_speed_max_us": float(g["t"][iv] * US),
@@ -476,7 +493,7 @@ def plot_slab_2d(args):
                 depth += " inside the free surface"
             ax.plot(g["t"] * US, g["p"] * GPa, "-", color=col[n], lw=1.6,
                     label=f"{n}{depth}: peak {m['p_max_GPa']:.2f} GPa at {m['t_pmax_us']:.2f} µs")
-            same = [c for c in centre if abs(gpos(c)[1] - gpos(n)[1]) < 1e-9]
+            same = [c for c in centre if abs(gpos(c)[1] - gpos(n)[1]) < 0.51 * spacing]
             for c in same:
                 ax.plot(gauges[c]["t"] * US, gauges[c]["p"] * GPa, "-", color=col[c], lw=0.9, alpha=0.5,
                         label=f"{c} (centre line, same height), for comparison")
@@ -641,8 +658,7 @@ def plot_rock_2d(args):
             half = max(float(np.max(np.abs(ex_pts - geo["centre"]))) if len(ex_pts) else 0.0,
                        geo["r_hole"]) * 1.35 + 2 * geo["dx"]
             near = is_rk & np.all(np.abs(pts[:, :2] - geo["centre"]) < half, axis=1)
-            particle_map(ax, pts[near, 0] * MM, pts[near, 1] * MM, np.zeros(near.sum()), size[near],
-                         cmap="Greys", vmin=0, vmax=4, order=None)
+            particle_map(ax, pts[near, 0] * MM, pts[near, 1] * MM, None, size[near], color="0.8")
             coll = particle_map(ax, pts[is_ex, 0] * MM, pts[is_ex, 1] * MM, d_["pressure"][is_ex] * GPa,
                                 size[is_ex], cmap="turbo", vmin=0.0, vmax=vmax or 1.0)
             ax.set_xlim((geo["centre"][0] - half) * MM, (geo["centre"][0] + half) * MM)
@@ -665,8 +681,7 @@ def plot_rock_2d(args):
         is_ex, is_rk = split(d_)
         size = particle_size(d_) * MM
         if is_ex.any():
-            particle_map(ax, pts[is_ex, 0] * MM, pts[is_ex, 1] * MM, np.zeros(is_ex.sum()), size[is_ex],
-                         cmap="Greys", vmin=0, vmax=4, order=None)
+            particle_map(ax, pts[is_ex, 0] * MM, pts[is_ex, 1] * MM, None, size[is_ex], color="0.75")
         coll = particle_map(ax, pts[is_rk, 0] * MM, pts[is_rk, 1] * MM, values[is_rk], size[is_rk],
                             cmap=cmap, norm=norm, order="abs")
         ax.set_xlim(geo["lo"][0] * MM, geo["hi"][0] * MM)
@@ -707,8 +722,8 @@ def plot_rock_2d(args):
                 "damage_mean": float(dmg[is_rk].mean()) if is_rk.any() else float("nan"),
                 "damaged_fraction_D_gt_0.5": float(np.mean(dmg[is_rk] > 0.5)) if is_rk.any() else float("nan")})
         fig.suptitle(f"{name}: in-plane principal stresses (tension > 0; colour limits ±99th percentile of "
-                     f"|σ| unless --stress-lim) and damage in the rock (Fig. 14; explosive in grey)", fontsize=11)
-        fig.tight_layout()
+                     f"|σ| unless --stress-lim)\nand damage in the rock (Fig. 14; explosive in grey)", fontsize=11)
+        fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / (4.1 * len(sel))))
         savefig(fig, out / "fig14_stress_damage.png")
     else:
         print("note: no snapshots near the Fig. 14 times: fig14 skipped")
@@ -729,8 +744,8 @@ def plot_rock_2d(args):
             ax.set_ylabel("y (mm)")
             metrics["fig15"].append({"t_us": t * US, "damage_mean": float(dmg[is_rk].mean()) if is_rk.any() else float("nan"),
                                      "damaged_fraction_D_gt_0.5": float(np.mean(dmg[is_rk] > 0.5)) if is_rk.any() else float("nan")})
-        fig.suptitle(f"{name}: damage in the rock (Fig. 15)", fontsize=11)
-        fig.tight_layout()
+        fig.suptitle(f"{name}: damage in the rock (Fig. 15; explosive in grey)", fontsize=11)
+        fig.tight_layout(rect=(0, 0, 1, 0.94))
         savefig(fig, out / "fig15_damage.png")
     else:
         print("note: no snapshots near the Fig. 15 times: fig15 skipped")
@@ -746,16 +761,17 @@ def plot_rock_2d(args):
         edges = np.arange(x_wall, x_face + dx, dx)
         nb = len(edges) - 1
         peak_rk = np.full(nb, np.nan)
-        ex_edges = np.arange(float(geo["centre"][0]) - 0.5 * dx, x_wall + dx, dx)
+        ex_edges = np.arange(0.0, geo["r_hole"] + 1.5 * dx, dx)  # explosive: by |x - x_c|, both sides
         peak_ex = np.full(len(ex_edges) - 1, np.nan)
         for t, p in index:
             pts, d_ = load_snapshot(p)
             is_ex, is_rk = split(d_)
             on = np.abs(pts[:, 1] - yl) <= d_["smoothing_length"]
-            for sel_m, ed, pk in ((on & is_rk, edges, peak_rk), (on & is_ex, ex_edges, peak_ex)):
+            for sel_m, ed, pk, xx in ((on & is_rk, edges, peak_rk, pts[:, 0]),
+                                      (on & is_ex, ex_edges, peak_ex, np.abs(pts[:, 0] - geo["centre"][0]))):
                 if not sel_m.any() or len(ed) < 2:
                     continue
-                b = np.digitize(pts[sel_m, 0], ed) - 1
+                b = np.digitize(xx[sel_m], ed) - 1
                 ok = (b >= 0) & (b < len(ed) - 1)
                 if ok.any():
                     vals = np.full(len(ed) - 1, -np.inf)
@@ -769,11 +785,11 @@ def plot_rock_2d(args):
                 label=f"rock particles within h of y = {yl * MM:g} mm: max over {len(index)} snapshots")
         if np.isfinite(peak_ex).any():
             xe = 0.5 * (ex_edges[:-1] + ex_edges[1:])
-            ax.plot((xe - r0) * MM, peak_ex * MPa, "s-", ms=3, color="tab:red",
-                    label="explosive particles (inside the hole)")
+            ax.plot(xe * MM, peak_ex * MPa, "s-", ms=3, color="tab:red",
+                    label="explosive particles (by |x - x_c|, both sides of the centre)")
         ax.axvline(geo["r_hole"] * MM, color="0.5", ls=":", lw=1)
-        ax.text(geo["r_hole"] * MM, ax.get_ylim()[1] if False else 0, " hole wall", rotation=90, va="bottom",
-                fontsize=8, color="0.4")
+        ax.text(geo["r_hole"] * MM, 0.02, " hole wall", rotation=90, va="bottom", fontsize=8, color="0.4",
+                transform=ax.get_xaxis_transform())
         gpk = {}
         for n in gnames:
             g = gauges[n]
@@ -786,12 +802,17 @@ def plot_rock_2d(args):
             ax.annotate(f"{n}: {np.max(g['p']) * MPa:.0f} MPa", ((pos[0] - r0) * MM, np.max(g["p"]) * MPa),
                         textcoords="offset points", xytext=(6, 6), fontsize=8)
         ax.plot([], [], "k*", ms=9, label="gauges: max p of the full history (CSV)")
-        if np.nanmax(np.concatenate([peak_rk, peak_ex, [1.0]])) > 0:
+        top = np.nanmax(np.concatenate([peak_rk, peak_ex, [g["p_max_MPa"] / MPa for g in gpk.values()], [0.0]]))
+        if top > 0:
             ax.set_yscale("log")
+            ax.set_ylim(top * MPa * 1e-3, top * MPa * 3)
         ax.set_xlabel("distance from the hole centre along the line (mm)")
         ax.set_ylabel("peak pressure (MPa)")
         ax.set_xlim(0, (x_face - r0) * MM * 1.02)
-        ax.legend(loc="upper right")
+        ax.legend(loc="lower left")
+        if len(index) < 20:
+            print(f"note: fig16: only {len(index)} snapshots: the snapshot peak-pressure curve is under-sampled "
+                  "(set [output] every)")
         ax.set_title(f"{name}: peak pressure from the hole wall to the free face (Fig. 16)\n"
                      "snapshot peaks miss maxima between snapshots; the gauge stars do not")
         fig.tight_layout()

@@ -203,6 +203,18 @@ CaseSpec readCase(const fs::path& file) {
             if (o.name == g.name) t.fail("name", "gauge '" + g.name + "' is defined twice");
         c.gauges.push_back(g);
     }
+    for (const auto& t : top.tables("joint")) {
+        JointSpec j;
+        j.point = t.vector("point", c.dim);
+        j.normal = t.vector("normal", c.dim);
+        if (!(j.normal.norm() > 0)) t.fail("normal", "must not be the zero vector");
+        j.normal.normalize();
+        j.width = t.nonNegative("width", 0.0);
+        j.strengthFactor = t.positive("strength_factor", 0.1);
+        if (j.strengthFactor > 1) t.fail("strength_factor", "must lie in (0, 1]");
+        t.finish();
+        c.joints.push_back(j);
+    }
     {
         auto t = *top.optionalTable("burn");
         c.burn.nb = t.positive("n_b", c.burn.nb);

@@ -39,6 +39,15 @@ struct GaugeSpec {
     bool follow = true;       ///< follow the nearest material point (else: fixed point, SPH-interpolated)
 };
 
+/// A joint (discontinuity plane; a line in 2D): rock particles within width/2 of the plane get
+/// flaws weakened by strengthFactor (activation strains scaled by it).
+struct JointSpec {
+    Vec3 point = Vec3::Zero();
+    Vec3 normal = Vec3::UnitX();   ///< unit normal of the plane
+    double width = 0;              ///< band width, m (default: one spacing of the particles)
+    double strengthFactor = 0.1;   ///< in (0, 1]
+};
+
 struct BurnSpec {
     double nb = 4;                      ///< Eq. 2 multiplier
     std::optional<double> reactionZone; ///< reaction-zone length w: Delta t_b = w / D_CJ
@@ -86,6 +95,7 @@ struct CaseSpec {
     std::vector<RegionSpec> regions;
     std::vector<DetonatorSpec> detonators;
     std::vector<GaugeSpec> gauges;
+    std::vector<JointSpec> joints;
     BurnSpec burn;
     NumericsSpec numerics;
     OutputSpec output;

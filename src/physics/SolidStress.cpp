@@ -67,7 +67,7 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
         P.dSdt[a] = 2.0 * G * (epsDot - epsDot.trace() / 3.0 * Mat3::Identity()) + S * omega.transpose() + omega * S;
         P.ddamageRootdt[a] = 0;
         if (damage && P.flawSlot[a] >= 0) {
-            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E);
+            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E) / P.flawStrength[a];
             const int nAct = ctx.flaws->activeFlaws(static_cast<std::size_t>(P.flawSlot[a]), eps);
             const int nTot = ctx.flaws->flawCount(static_cast<std::size_t>(P.flawSlot[a]));
             if (nAct > 0 && P.damage[a] < static_cast<double>(nAct) / nTot)
@@ -102,7 +102,7 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::
         if (damage && P.flawSlot[a] >= 0) {
             // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995)
             const std::size_t slot = static_cast<std::size_t>(P.flawSlot[a]);
-            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E);
+            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E) / P.flawStrength[a];
             const int nAct = ctx.flaws->activeFlaws(slot, eps);
             const double cap = std::min(1.0, static_cast<double>(nAct) / ctx.flaws->flawCount(slot));
             const double root = std::max(P.damageRoot[a], 0.0);

@@ -4,7 +4,8 @@
 //          sound speed c = sqrt((K + 4G/3)/rho).
 //  rates:  Jaumann rate dS/dt = 2G(eps_dot - tr(eps_dot) I/3) + S Omega^T + Omega S;
 //          Grady-Kipp growth d(D^(1/3))/dt = n_act c_g / R_s, c_g = 0.4 c_l, R_s = h, n_act the
-//          particle's flaws with activation strain <= sigma1/E (undamaged sigma1).
+//          particle's flaws with activation strain <= sigma1/E (undamaged sigma1); in a joint band
+//          (case [[joint]]) the strain is divided by the joint's strength factor (weaker flaws).
 //  after each kick: Drucker-Prager return mapping (rate-dependent sigma_c of Zhao 2000), damage
 //          monotone and capped at n_act/n_tot.
 #pragma once

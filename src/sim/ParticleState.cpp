@@ -27,7 +27,7 @@ struct GasStateUpdate {
     void finish(std::size_t a, double p) const {
         P.p[a] = p;
         P.sigmaOverRho2[a] = Dim<D>::Tensor::Identity() * (-p / (P.rho[a] * P.rho[a]));
-        P.artificialStress[a].setZero();
+        // (artificialStress stays zero for gas: the arrays start zeroed and only solids write them)
     }
     void operator()(const Jwl& j, std::size_t b, std::size_t e) const {
         for (std::size_t a = b; a < e; ++a) {

@@ -41,6 +41,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     Particles<D> P;
     const std::string file = spec.file.string();
     std::vector<Vec3> pts;
+    std::vector<int> regionOf;  // region of each particle
     for (std::size_t ri = 0; ri < spec.regions.size(); ++ri) {
         const RegionSpec& r = spec.regions[ri];
         const Material& mat = spec.materials[r.material];
@@ -69,12 +70,17 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             P.h[a] = P.h0[a];
             P.spacing[a] = r.spacing;
             P.alpha[a] = spec.numerics.alphaInitial;
+            P.flawStrength[a] = 1.0;
+            if (mat.isSolid())
+                for (const auto& jt : spec.joints) {
+                    const double w = jt.width > 0 ? jt.width : r.spacing;
+                    if (std::abs((p - jt.point).dot(jt.normal)) <= 0.5 * w)
+                        P.flawStrength[a] = std::min(P.flawStrength[a], jt.strengthFactor);
+                }
             P.burnTime[a] = std::numeric_limits<double>::infinity();
-            if (const Jwl* j = std::get_if<Jwl>(&mat.eos)) {
+            if (const Jwl* j = std::get_if<Jwl>(&mat.eos))
                 P.burnInterval[a] = burnInterval(spec.burn, r.spacing, D, j->Dcj);
-                for (const auto& d : spec.detonators)
-                    P.burnTime[a] = std::min(P.burnTime[a], d.time + (p - d.position).norm() / j->Dcj);
-            }
+            regionOf.push_back(static_cast<int>(ri));
             ++added;
         }
         if (added == 0)
@@ -82,17 +88,26 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                              "the region holds no particles (shape smaller than the spacing, or fully painted over by later regions)");
     }
     if (P.size() == 0) throw InputError(file, 0, "region", "the case has zero particles");
-    // Every detonator must sit in (within one spacing of) an explosive particle.
+    // Every detonator must sit in (within one spacing of) an explosive particle; it lights the
+    // charge (region) of the nearest one: t_b = min_k (t_k + |x - x_k| / D_CJ) over the
+    // detonators of that charge, so separate holes fire at their own times.
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const auto& d = spec.detonators[k];
-        bool inside = false;
-        for (std::size_t a = 0; a < P.size() && !inside; ++a) {
+        std::size_t nearest = P.size();
+        double best = 1e300;
+        for (std::size_t a = 0; a < P.size(); ++a) {
             if (spec.materials[P.material[a]].kind() != MaterialKind::Explosive) continue;
-            inside = (embed<D>(P.x[a]) - d.position).norm() <= P.spacing[a] * (1.0 + 1e-9);
+            const double dist = (embed<D>(P.x[a]) - d.position).norm();
+            if (dist < best) { best = dist; nearest = a; }
         }
-        if (!inside)
+        if (nearest == P.size() || best > P.spacing[nearest] * (1.0 + 1e-9))
             throw InputError(file, d.line, fmt::format("detonator[{}].position", k),
                              "the detonator lies outside every explosive region");
+        const int charge = regionOf[nearest];
+        const double Dcj = std::get<Jwl>(spec.materials[P.material[nearest]].eos).Dcj;
+        for (std::size_t a = 0; a < P.size(); ++a)
+            if (regionOf[a] == charge)
+                P.burnTime[a] = std::min(P.burnTime[a], d.time + (embed<D>(P.x[a]) - d.position).norm() / Dcj);
     }
     return P;
 }

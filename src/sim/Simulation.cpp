@@ -19,6 +19,7 @@ Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(
         hasSolid_ |= m.isSolid();
         if (m.isSolid() && m.solid->damage) flaws_[k] = assignFlaws<D>(P_, static_cast<int>(k), *m.solid);
     }
+    if (!hasSolid_) P_.dropSolidArrays();
     rebuildRanges();
 }
 
@@ -87,6 +88,9 @@ double Simulation<D>::stableTimeStep() const {
             const double beta = nu.betaOverAlpha * P_.alpha[a];
             dta = h / (c + 1.2 * (P_.alpha[a] * c + beta * h * std::abs(P_.divv[a])));  // Eq. 31
         }
+        // Density-change bound: |div v| dt <= 1 (times xi below), so an expanding particle
+        // cannot overshoot to a negative density in one step (docs/design.md).
+        if (P_.divv[a] != 0) dta = std::min(dta, 1.0 / std::abs(P_.divv[a]));
         dtCourant = std::min(dtCourant, dta);
         const double acc = P_.dvdt[a].norm();
         if (acc > 0) dtAccel = std::min(dtAccel, nu.accelerationFactor * std::sqrt(h / acc));

@@ -44,7 +44,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         hi = hi.cwiseMax(x[a]);
         hmax = std::max(hmax, h[a]);
     }
-    if (n == 0) { offset_.assign(1, 0); list_.clear(); return; }
+    if (n == 0) { offset_.assign(1, 0); chunkLists_.clear(); return; }
     // Cells of side hmax, searched two cells around (support 2 h_ab <= 2 hmax): fewer candidates
     // than 2hmax cells searched one around. Widen the cells if there would be too many of them
     // (a few escaping particles must not create a huge grid).
@@ -85,13 +85,13 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         for (std::size_t a = 0; a < n; ++a) sorted_[fill[cellOf_[a]]++] = static_cast<std::uint32_t>(a);
     }
     // One pass over fixed chunks of particles (the partition does not depend on the thread
-    // count), each into its own buffer; then the buffers are concatenated in chunk order.
+    // count), each into its own buffer, which the pair loops read directly.
     auto isNeighbor = [&](std::size_t a, std::size_t b) {
         if (a == b) return false;
         const double hab = 0.5 * (h[a] + h[b]);
         return (x[a] - x[b]).squaredNorm() < 4.0 * hab * hab;
     };
-    const std::size_t chunkSize = 512;
+    const std::size_t chunkSize = kChunk;
     const std::size_t nChunks = (n + chunkSize - 1) / chunkSize;
     chunkLists_.resize(nChunks);
     offset_.assign(n + 1, 0);
@@ -109,10 +109,6 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         }
     }
     for (std::size_t a = 0; a < n; ++a) offset_[a + 1] += offset_[a];
-    list_.resize(offset_[n]);
-#pragma omp parallel for schedule(static)
-    for (std::size_t ch = 0; ch < nChunks; ++ch)
-        std::copy(chunkLists_[ch].begin(), chunkLists_[ch].end(), list_.begin() + offset_[ch * chunkSize]);
 }
 
 template class NeighborGrid<1>;

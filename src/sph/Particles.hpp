@@ -25,6 +25,7 @@ struct Particles {
     std::vector<double> burnTime;     ///< program-burn lighting time t_b (explosives), else +inf
     std::vector<double> burnInterval; ///< Delta t_b of Eq. 2
     std::vector<int> flawSlot;        ///< row in the material's flaw table (solids with damage), else -1
+    std::vector<double> flawStrength; ///< scales the flaw activation strains (joints < 1), default 1
 
     // evolved state
     std::vector<Vec> x, v;
@@ -58,7 +59,7 @@ struct Particles {
     /// Apply f to every per-particle array (used to resize and permute them together).
     template <class F>
     void forEachArray(F&& f) {
-        f(id); f(material); f(mass); f(rho0); f(h0); f(spacing); f(burnTime); f(burnInterval); f(flawSlot);
+        f(id); f(material); f(mass); f(rho0); f(h0); f(spacing); f(burnTime); f(burnInterval); f(flawSlot); f(flawStrength);
         f(x); f(v); f(rho); f(e); f(alpha); f(S); f(damage); f(damageRoot); f(plasticStrain);
         f(vHalf); f(rhoHalf); f(eHalf); f(alphaHalf); f(damageRootHalf); f(SHalf);
         f(h); f(p); f(c); f(burnFraction); f(sigmaOverRho2); f(artificialStress); f(stress);
@@ -75,9 +76,18 @@ struct Particles {
         });
     }
 
-    /// Permute all arrays: new[i] = old[order[i]].
+    /// Free the arrays only solids use (a gas-only run does not need them).
+    void dropSolidArrays() {
+        auto drop = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
+        drop(S); drop(SHalf); drop(dSdt); drop(stress); drop(artificialStress);
+        drop(interfaceSigmaOverRho2); drop(touchesRock); drop(damageRoot); drop(damageRootHalf);
+        drop(ddamageRootdt);
+    }
+
+    /// Permute all arrays: new[i] = old[order[i]] (arrays dropped by dropSolidArrays stay empty).
     void reorder(const std::vector<std::size_t>& order) {
         forEachArray([&order](auto& a) {
+            if (a.empty()) return;
             auto old = a;
             for (std::size_t i = 0; i < order.size(); ++i) a[i] = old[order[i]];
         });

@@ -69,7 +69,9 @@ void expectNames(const InputError& e, const fs::path& file, long line, const std
     const std::string what = e.what();
     EXPECT_NE(what.find(file.string()), std::string::npos) << what;
     EXPECT_NE(what.find(fmt::format("{}:{}", file.string(), line)), std::string::npos) << what;
-    if (!key.empty()) EXPECT_NE(what.find("'" + key + "'"), std::string::npos) << what;
+    if (!key.empty()) {
+        EXPECT_NE(what.find("'" + key + "'"), std::string::npos) << what;
+    }
 }
 
 // A minimal valid 1D TNT case (material from the data directory), no [numerics], no [burn].

@@ -9,6 +9,7 @@
 #include <omp.h>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 using namespace blastsph;
@@ -24,9 +25,11 @@ struct Cloud {
     std::vector<double> h;
 };
 
-/// Seeded random cloud in [0, L]^D, h uniform in [hmin, 2 hmin], plus far-away outliers.
+/// Seeded random cloud in [0, L]^D, h uniform in [hmin, 2 hmin], plus `outliers` particles up to
+/// `far` * L away (and a small clump of 6 at -far/2 * L) when outliers > 0.
 template <int D>
-Cloud<D> randomCloud(std::uint64_t seed, std::size_t n, double L, double hmin, std::size_t outliers) {
+Cloud<D> randomCloud(std::uint64_t seed, std::size_t n, double L, double hmin, std::size_t outliers,
+                     double far = 1e3) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> ux(0.0, L), uh(hmin, 2.0 * hmin), uo(-1.0, 1.0);
     Cloud<D> c;
@@ -40,12 +43,12 @@ Cloud<D> randomCloud(std::uint64_t seed, std::size_t n, double L, double hmin, s
     // so that they have neighbours of their own.
     for (std::size_t o = 0; o < outliers; ++o) {
         Vec<D> p;
-        for (int k = 0; k < D; ++k) p[k] = 1e3 * L * uo(rng);
+        for (int k = 0; k < D; ++k) p[k] = far * L * uo(rng);
         c.x.push_back(p);
         c.h.push_back(o % 3 == 0 ? 5.0 * hmin : uh(rng));
     }
-    for (std::size_t o = 0; o < 6; ++o) {
-        Vec<D> p = Vec<D>::Constant(-500.0 * L);
+    for (std::size_t o = 0; o < (outliers > 0 ? 6u : 0u); ++o) {
+        Vec<D> p = Vec<D>::Constant(-0.5 * far * L);
         p[0] += 0.5 * hmin * static_cast<double>(o);
         c.x.push_back(p);
         c.h.push_back(hmin);
@@ -104,12 +107,22 @@ void expectEqualsBruteForce(const Cloud<D>& c, const NeighborGrid<D>& g) {
     EXPECT_GT(withNeighbours, n / 2);
 }
 
+// Three variants: no outliers (a fine grid over the cloud), outliers a few cloud sizes away (the
+// grid is coarsened but still has many cells over the cloud) and outliers 1000 cloud sizes away
+// (the cell-count cap makes the cells much larger than 2 h).
 template <int D>
 void randomCloudTest(std::uint64_t seed, double hmin) {
-    const Cloud<D> c = randomCloud<D>(seed, 2000, 1.0, hmin, 15);
-    NeighborGrid<D> g;
-    g.build(c.x, c.h);
-    expectEqualsBruteForce(c, g);
+    for (const auto& [outliers, far] : {std::pair<std::size_t, double>{0, 0.0}, {15, 4.0}, {15, 1e3}}) {
+        const Cloud<D> c = randomCloud<D>(seed, 2000, 1.0, hmin, outliers, far);
+        NeighborGrid<D> g;
+        g.build(c.x, c.h);
+        expectEqualsBruteForce(c, g);
+        if (::testing::Test::HasFailure()) {
+            ADD_FAILURE() << "D = " << D << " seed " << seed << " hmin " << hmin << " outliers " << outliers
+                          << " at up to " << far << " L";
+            return;
+        }
+    }
 }
 
 }  // namespace
@@ -202,7 +215,7 @@ TEST(NeighborGrid, Lattice1D) {
 }
 
 TEST(NeighborGrid, PairsAreSymmetric) {
-    const Cloud<3> c = randomCloud<3>(77, 2000, 1.0, 0.08, 10);
+    const Cloud<3> c = randomCloud<3>(77, 2000, 1.0, 0.08, 10, 4.0);
     NeighborGrid<3> g;
     g.build(c.x, c.h);
     for (std::size_t a = 0; a < c.x.size(); ++a)
@@ -214,7 +227,7 @@ TEST(NeighborGrid, PairsAreSymmetric) {
 }
 
 TEST(NeighborGrid, RepeatedBuildsAreIdentical) {
-    const Cloud<3> c = randomCloud<3>(5, 2000, 1.0, 0.07, 12);
+    const Cloud<3> c = randomCloud<3>(5, 2000, 1.0, 0.07, 12, 4.0);
     NeighborGrid<3> g1;
     g1.build(c.x, c.h);
     const auto first = lists(g1, c.x.size());

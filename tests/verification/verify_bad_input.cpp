@@ -45,10 +45,14 @@ struct CliResult {
     std::string out, err;
 };
 
-/// Runs BLASTSPH_EXE with the arguments, stdout and stderr captured in files under `dir`.
-CliResult runCli(const fs::path& dir, const std::string& args) {
+/// Runs BLASTSPH_EXE with the arguments, stdout and stderr captured in files under `dir`; under
+/// coreutils `timeout` where available, so that a hanging run fails (exit code 124) instead of
+/// blocking the suite.
+CliResult runCli(const fs::path& dir, const std::string& args, int timeoutSeconds = 300) {
     const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = fmt::format("{} {} >{} 2>{}", quote(BLASTSPH_EXE), args, quote(out.string()), quote(err.string()));
+    const std::string guard = fs::exists("/usr/bin/timeout") ? fmt::format("/usr/bin/timeout {} ", timeoutSeconds) : "";
+    const std::string cmd =
+        fmt::format("{}{} {} >{} 2>{}", guard, quote(BLASTSPH_EXE), args, quote(out.string()), quote(err.string()));
     const int status = std::system(cmd.c_str());
     CliResult r;
     if (status != -1 && WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
@@ -63,6 +67,8 @@ struct BadCase {
     const char* marker;  ///< text on the line the error must name
     const char* key;     ///< key the error must name ("" for a TOML syntax error)
 };
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 // Common parts.
 #define GAS_HEAD \
@@ -144,7 +150,9 @@ TEST_P(BadInputCli, ExitsWithOneNamesFileLineKeyAndLeavesNoOutput) {
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_NE(r.err.find(fmt::format("{}:{}", file.string(), line)), std::string::npos)
         << "stderr does not name file:line " << file.string() << ":" << line << "\n" << r.err;
-    if (*bc.key) EXPECT_NE(r.err.find(fmt::format("'{}'", bc.key)), std::string::npos) << "stderr does not name the key\n" << r.err;
+    if (*bc.key) {
+        EXPECT_NE(r.err.find(fmt::format("'{}'", bc.key)), std::string::npos) << "stderr does not name the key\n" << r.err;
+    }
     EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
     // One error message, not a cascade or a progress log.
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -192,7 +200,7 @@ TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
     std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
     const fs::path outDir = dir / "out" / "run";
     const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 2", quote(file.string()), quote(outDir.string())));
-    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.exitCode, 0) << (r.exitCode == 124 ? "timed out; " : "") << r.err;
     EXPECT_TRUE(fs::is_directory(outDir));
     EXPECT_TRUE(fs::exists(outDir / "summary.json"));
     EXPECT_TRUE(fs::exists(outDir / "used_parameters.toml"));

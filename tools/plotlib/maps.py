@@ -83,20 +83,32 @@ def particle_size(data, dim=2):
 
 
 def particle_map(ax, x, y, c, size, cmap="viridis", norm=None, vmin=None, vmax=None,
-                 order="value", max_size=None):
-    """Draw particles as filled discs of diameter ``size`` (data units) coloured by ``c``.
+                 order="value", max_size=None, color=None, scale=2 / np.sqrt(np.pi)):
+    """Draw particles as filled discs coloured by ``c`` (or in one ``color`` when c is None).
 
     Discs are drawn in data units (EllipseCollection), so the picture is resolution independent
-    and expanded gas particles cover the area they represent. order="value" draws high values
-    last (on top); "abs" by |c|; None keeps the given order. max_size caps the disc diameter.
-    Returns the collection (pass it to colorbar). Sets equal aspect and the data limits.
+    and expanded gas particles cover the area they represent: diameter = scale * size, with the
+    default scale giving a disc of the same area as a square of side ``size`` (the particle
+    spacing, e.g. from particle_size). order="value" draws high values last (on top); "abs"
+    by |c|; None keeps the given order. max_size caps ``size``. Returns the collection (pass it
+    to colorbar). Sets equal aspect and the data limits.
     """
     from matplotlib.collections import EllipseCollection
     from matplotlib.colors import Normalize
 
-    x, y, c, size = (np.asarray(a, float) for a in (x, y, c, size))
+    x, y, size = (np.asarray(a, float) for a in (x, y, size))
     if max_size is not None:
         size = np.minimum(size, max_size)
+    size = size * scale
+    if c is None:
+        col = EllipseCollection(size, size, np.zeros_like(size), units="xy",
+                                offsets=np.column_stack([x, y]), offset_transform=ax.transData,
+                                facecolors=color or "0.7", linewidths=0)
+        ax.add_collection(col)
+        ax.set_aspect("equal")
+        ax.grid(False)
+        return col
+    c = np.asarray(c, float)
     if order == "value":
         k = np.argsort(c, kind="stable")
     elif order == "abs":

@@ -1,0 +1,512 @@
+// Fragments, crushed-zone radius and radial cracks of a damaged rock state. Definitions and units:
+// see Fragments.hpp.
+#include "analysis/Fragments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+
+#include "io/AtomicFile.hpp"
+#include "sph/NeighborGrid.hpp"
+
+namespace blastsph {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Union-find with path halving; the root of a set is its smallest index (deterministic).
+class UnionFind {
+public:
+    explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t(0)); }
+    std::size_t find(std::size_t a) {
+        while (parent_[a] != a) {
+            parent_[a] = parent_[parent_[a]];
+            a = parent_[a];
+        }
+        return a;
+    }
+    void unite(std::size_t a, std::size_t b) {
+        a = find(a);
+        b = find(b);
+        if (a < b) parent_[b] = a;
+        else if (b < a) parent_[a] = b;
+    }
+
+private:
+    std::vector<std::size_t> parent_;
+};
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+}
+
+template <int D>
+double volumeOf(const Particles<D>& P, std::size_t a) {
+    return P.rho[a] > 0.0 && P.mass[a] > 0.0 ? P.mass[a] / P.rho[a] : 0.0;
+}
+
+/// Delta_a = (m/rho)^(1/D), h where the volume is undefined.
+template <int D>
+double spacingOf(const Particles<D>& P, std::size_t a) {
+    const double V = volumeOf(P, a);
+    return V > 0.0 ? std::pow(V, 1.0 / D) : P.h[a];
+}
+
+double equivalentDiameter(int dim, double size) {
+    if (dim == 1) return size;
+    if (dim == 2) return std::sqrt(4.0 * size / kPi);
+    return std::cbrt(6.0 * size / kPi);
+}
+
+template <int D>
+void checkInput(const Particles<D>& P, const FragmentOptions& opt) {
+    const std::size_t n = P.x.size();
+    const bool ok = P.v.size() == n && P.mass.size() == n && P.rho.size() == n && P.h.size() == n &&
+                    P.damage.size() == n && P.material.size() == n && P.id.size() == n;
+    if (!ok) throw std::invalid_argument("findFragments: x, v, mass, rho, h, damage, material, id differ in size");
+    if (!opt.holeRadii.empty() && opt.holeRadii.size() != opt.holeCentres.size())
+        throw std::invalid_argument("findFragments: holeRadii must be empty or have one entry per hole centre");
+    if (!(opt.bondBlockRadius >= 0.0)) throw std::invalid_argument("findFragments: bondBlockRadius must be >= 0");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Crushed-zone radius (header: "Crushed-zone radius R_c").
+
+struct RadialSample {
+    double d, volume;
+    bool crushed;
+};
+
+double crushedRadius(const std::vector<RadialSample>& s, double rw, double hbar) {
+    if (s.empty()) return rw;
+    std::vector<double> d(s.size()), all(s.size() + 1, 0.0), crushed(s.size() + 1, 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        d[i] = s[i].d;
+        all[i + 1] = all[i] + s[i].volume;
+        crushed[i + 1] = crushed[i] + (s[i].crushed ? s[i].volume : 0.0);
+    }
+    const double dmax = d.back();
+    double rPrev = 0.0, fPrev = -1.0;  // fPrev < 0: no sample with f >= 0.5 yet
+    for (long i = 0;; ++i) {
+        const double r = rw + static_cast<double>(i) * 0.25 * hbar;
+        if (r > dmax + hbar) break;
+        const auto lo = std::lower_bound(d.begin(), d.end(), r - hbar) - d.begin();
+        const auto hi = std::lower_bound(d.begin(), d.end(), r + hbar) - d.begin();
+        const double va = all[hi] - all[lo];
+        if (!(va > 0.0)) continue;
+        const double f = (crushed[hi] - crushed[lo]) / va;
+        if (f < 0.5) return fPrev < 0.0 ? rw : rPrev + (r - rPrev) * (fPrev - 0.5) / (fPrev - f);
+        rPrev = r;
+        fPrev = f;
+    }
+    return std::max(rw, dmax);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Radial cracks (header: "Radial cracks"), 2D.
+
+/// Nearest point within a radius, on a uniform cell list (cell count bounded like NeighborGrid).
+class NearestPoint2 {
+public:
+    NearestPoint2(const std::vector<Eigen::Vector2d>& p, double cell) : p_(p) {
+        Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
+        for (const auto& q : p_) { lo = lo.cwiseMin(q); hi = hi.cwiseMax(q); }
+        if (p_.empty()) lo = hi = Eigen::Vector2d::Zero();
+        cell_ = cell > 0.0 ? cell : 1.0;
+        const double maxCells = 4.0 * static_cast<double>(p_.size()) + 64.0;
+        while ((std::floor((hi[0] - lo[0]) / cell_) + 1) * (std::floor((hi[1] - lo[1]) / cell_) + 1) > maxCells)
+            cell_ *= 1.25;
+        origin_ = lo;
+        nx_ = static_cast<long>(std::floor((hi[0] - lo[0]) / cell_)) + 1;
+        ny_ = static_cast<long>(std::floor((hi[1] - lo[1]) / cell_)) + 1;
+        start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
+        std::vector<long> cellOf(p_.size());
+        for (std::size_t i = 0; i < p_.size(); ++i) {
+            cellOf[i] = cellIndex(cellCoord(p_[i][0], origin_[0], nx_), cellCoord(p_[i][1], origin_[1], ny_));
+            ++start_[static_cast<std::size_t>(cellOf[i]) + 1];
+        }
+        for (std::size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
+        items_.resize(p_.size());
+        std::vector<long> fill(start_.begin(), start_.end() - 1);
+        for (std::size_t i = 0; i < p_.size(); ++i) items_[static_cast<std::size_t>(fill[cellOf[i]]++)] = i;
+    }
+
+    /// Index of the nearest point with distance < rmax (ties: the lowest index), or -1.
+    long nearest(const Eigen::Vector2d& q, double rmax) const {
+        if (p_.empty()) return -1;
+        const long reach = static_cast<long>(std::ceil(rmax / cell_));
+        const long cx = static_cast<long>(std::floor((q[0] - origin_[0]) / cell_));
+        const long cy = static_cast<long>(std::floor((q[1] - origin_[1]) / cell_));
+        long best = -1;
+        double best2 = rmax * rmax;
+        for (long j = std::max(0L, cy - reach); j <= std::min(ny_ - 1, cy + reach); ++j)
+            for (long i = std::max(0L, cx - reach); i <= std::min(nx_ - 1, cx + reach); ++i) {
+                const long c = cellIndex(i, j);
+                for (long s = start_[c]; s < start_[c + 1]; ++s) {
+                    const std::size_t k = items_[static_cast<std::size_t>(s)];
+                    const double r2 = (p_[k] - q).squaredNorm();
+                    if (r2 < best2 || (r2 == best2 && best >= 0 && static_cast<long>(k) < best)) {
+                        best2 = r2;
+                        best = static_cast<long>(k);
+                    }
+                }
+            }
+        return best;
+    }
+
+private:
+    long cellCoord(double v, double o, long n) const {
+        return std::clamp(static_cast<long>(std::floor((v - o) / cell_)), 0L, n - 1);
+    }
+    long cellIndex(long i, long j) const { return i + nx_ * j; }
+
+    const std::vector<Eigen::Vector2d>& p_;
+    double cell_ = 1;
+    Eigen::Vector2d origin_;
+    long nx_ = 1, ny_ = 1;
+    std::vector<long> start_;
+    std::vector<std::size_t> items_;
+};
+
+struct Arc {
+    double a0, a1;  ///< angular interval [a0, a1], a0 in [0, 2 pi), a1 > a0 (may pass 2 pi)
+    int circle;
+};
+
+enum Sample : char { Intact = 0, Damaged = 1, Outside = 2 };
+
+/// Damaged arcs on one circle (header: runs of damaged samples, short outside runs between two
+/// damaged runs count as damaged, no arcs without an intact sample).
+void circleArcs(const std::vector<char>& s, double r, double hbar, int circle, std::vector<Arc>& out) {
+    const long M = static_cast<long>(s.size());
+    long k0 = -1;
+    for (long k = 0; k < M; ++k)
+        if (s[k] == Intact) { k0 = k; break; }
+    if (k0 < 0) return;
+    struct Run { char state; long start, len; };
+    std::vector<Run> runs;  // in the order starting at the intact sample k0 (so run 0 is intact)
+    for (long k = 0; k < M; ++k) {
+        const char st = s[(k0 + k) % M];
+        if (runs.empty() || runs.back().state != st) runs.push_back({st, k, 1});
+        else ++runs.back().len;
+    }
+    const double sampleArc = 2.0 * kPi * r / static_cast<double>(M);
+    for (std::size_t i = 1; i + 1 < runs.size(); ++i)
+        if (runs[i].state == Outside && runs[i - 1].state == Damaged && runs[i + 1].state == Damaged &&
+            static_cast<double>(runs[i].len) * sampleArc <= 4.0 * hbar)
+            runs[i].state = Damaged;
+    for (std::size_t i = 0; i < runs.size();) {
+        if (runs[i].state != Damaged) { ++i; continue; }
+        const long start = runs[i].start;
+        long len = 0;
+        for (; i < runs.size() && runs[i].state == Damaged; ++i) len += runs[i].len;
+        const double a0 = 2.0 * kPi * static_cast<double>((k0 + start) % M) / static_cast<double>(M);
+        out.push_back({a0, a0 + 2.0 * kPi * static_cast<double>(len) / static_cast<double>(M), circle});
+    }
+}
+
+bool arcsOverlap(const Arc& a, const Arc& b, double tol) {
+    for (double shift : {-2.0 * kPi, 0.0, 2.0 * kPi})
+        if (a.a0 - tol < b.a1 + shift + tol && b.a0 + shift - tol < a.a1 + tol) return true;
+    return false;
+}
+
+double midAngle(const Arc& a) {
+    const double t = 0.5 * (a.a0 + a.a1);
+    return std::atan2(std::sin(t), std::cos(t));
+}
+
+void radialCracks(HoleReport& hole, const std::vector<double>& rockDamage, const NearestPoint2& locator, double dmax,
+                  double hbar, const FragmentOptions& opt) {
+    const Eigen::Vector2d c = hole.centre.head<2>();
+    const double rs = hole.crushedRadius + hbar, dr = 0.5 * hbar;
+    std::vector<Arc> arcs;
+    std::vector<std::size_t> circleStart{0};
+    std::vector<char> s;
+    for (int j = 0;; ++j) {
+        const double r = rs + j * dr;
+        if (r > dmax) break;
+        const long M = std::max(64L, static_cast<long>(std::ceil(2.0 * kPi * r / (0.25 * hbar))));
+        s.assign(static_cast<std::size_t>(M), Outside);
+        for (long k = 0; k < M; ++k) {
+            const double t = 2.0 * kPi * (static_cast<double>(k) + 0.5) / static_cast<double>(M);
+            const long b = locator.nearest(c + r * Eigen::Vector2d(std::cos(t), std::sin(t)), hbar);
+            if (b >= 0) s[k] = rockDamage[static_cast<std::size_t>(b)] >= opt.damageThreshold ? Damaged : Intact;
+        }
+        circleArcs(s, r, hbar, j, arcs);
+        circleStart.push_back(arcs.size());
+        hole.circleRadius.push_back(r);
+        hole.circleArcs.push_back(static_cast<int>(circleStart[j + 1] - circleStart[j]));
+    }
+    const int nCircles = static_cast<int>(hole.circleRadius.size());
+    UnionFind uf(arcs.size());
+    for (int j = 0; j < nCircles; ++j)
+        for (int jj = j + 1; jj <= std::min(nCircles - 1, j + 2); ++jj) {
+            const double tol = hbar / hole.circleRadius[j];
+            for (std::size_t a = circleStart[j]; a < circleStart[j + 1]; ++a)
+                for (std::size_t b = circleStart[jj]; b < circleStart[jj + 1]; ++b)
+                    if (arcsOverlap(arcs[a], arcs[b], tol)) uf.unite(a, b);
+        }
+    // Components: arcs are stored circle by circle, so the first arc met of a component lies on its
+    // innermost circle; its outermost arc is the first one met on its largest circle.
+    std::vector<long> inner(arcs.size(), -1), outer(arcs.size(), -1);
+    for (std::size_t a = 0; a < arcs.size(); ++a) {
+        const std::size_t r = uf.find(a);
+        if (inner[r] < 0) inner[r] = static_cast<long>(a);
+        if (outer[r] < 0 || arcs[a].circle > arcs[outer[r]].circle) outer[r] = static_cast<long>(a);
+    }
+    double sum = 0.0;
+    for (std::size_t r = 0; r < arcs.size(); ++r) {
+        if (inner[r] < 0) continue;
+        const Arc& in = arcs[inner[r]];
+        const Arc& out = arcs[outer[r]];
+        RadialCrack crack;
+        crack.rInner = hole.circleRadius[in.circle];
+        crack.rOuter = hole.circleRadius[out.circle];
+        if (crack.rOuter - crack.rInner < opt.minCrackLength * hbar * (1.0 - 1e-12)) continue;
+        crack.angle = midAngle(in);
+        crack.tipAngle = midAngle(out);
+        crack.fromCrushedZone = crack.rInner <= rs + hbar * (1.0 + 1e-12);
+        crack.length = crack.fromCrushedZone ? crack.rOuter - hole.holeRadius : crack.rOuter - crack.rInner;
+        if (crack.fromCrushedZone) {
+            ++hole.crackCount;
+            sum += crack.length;
+            hole.maxCrackLength = std::max(hole.maxCrackLength, crack.length);
+        }
+        hole.cracks.push_back(crack);
+    }
+    hole.meanCrackLength = hole.crackCount > 0 ? sum / hole.crackCount : 0.0;
+    std::stable_sort(hole.cracks.begin(), hole.cracks.end(),
+                     [](const RadialCrack& a, const RadialCrack& b) { return a.angle < b.angle; });
+    hole.referenceRadius = std::max(1.5 * hole.crushedRadius, rs);
+    const long jr = std::lround((hole.referenceRadius - rs) / dr);
+    hole.arcsAtReference = jr >= 0 && jr < nCircles ? hole.circleArcs[static_cast<std::size_t>(jr)] : 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+template <int D>
+void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double hbar, const FragmentOptions& opt,
+                  FragmentReport& report) {
+    const std::size_t n = P.size();
+    // Rock in particle-id order, so that every result is independent of storage order.
+    std::vector<std::size_t> rock;
+    for (std::size_t a = 0; a < n; ++a)
+        if (solid[a]) rock.push_back(a);
+    std::stable_sort(rock.begin(), rock.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
+    std::vector<Eigen::Vector2d> rockX;
+    std::vector<double> rockDamage;
+    if constexpr (D == 2) {
+        for (std::size_t a : rock) {
+            rockX.push_back(P.x[a]);
+            rockDamage.push_back(P.damage[a]);
+        }
+    }
+    const NearestPoint2 locator(rockX, hbar);
+    for (std::size_t k = 0; k < opt.holeCentres.size(); ++k) {
+        HoleReport hole;
+        hole.centre = opt.holeCentres[k];
+        const typename Dim<D>::Vec c = hole.centre.template head<D>();
+        std::vector<RadialSample> samples;
+        samples.reserve(rock.size());
+        double dmin = std::numeric_limits<double>::infinity(), wallFromNearest = 0.0;
+        for (std::size_t a : rock) {
+            const double d = (P.x[a] - c).norm();
+            samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
+            if (d < dmin) {
+                dmin = d;
+                wallFromNearest = std::max(0.0, d - 0.5 * spacingOf(P, a));
+            }
+        }
+        hole.holeRadius = !opt.holeRadii.empty() ? opt.holeRadii[k] : wallFromNearest;
+        std::stable_sort(samples.begin(), samples.end(),
+                         [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
+        hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar);
+        if constexpr (D == 2) {
+            if (!samples.empty()) radialCracks(hole, rockDamage, locator, samples.back().d, hbar, opt);
+        }
+        report.holes.push_back(std::move(hole));
+    }
+}
+
+}  // namespace
+
+template <int D>
+FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& solidMaterials, const FragmentOptions& opt) {
+    checkInput(P, opt);
+    const std::size_t n = P.x.size();
+    FragmentReport report;
+    report.dim = D;
+    report.damageThreshold = opt.damageThreshold;
+    report.fragmentOf.assign(n, -1);
+
+    std::vector<char> solid(n, 0), intact(n, 0);
+    std::vector<double> rockH;
+    for (std::size_t a = 0; a < n; ++a) {
+        solid[a] = std::find(solidMaterials.begin(), solidMaterials.end(), P.material[a]) != solidMaterials.end();
+        intact[a] = solid[a] && P.damage[a] < opt.damageThreshold;
+        if (!solid[a]) continue;
+        if (!(P.h[a] > 0.0)) throw std::invalid_argument("findFragments: rock particle with h <= 0");
+        rockH.push_back(P.h[a]);
+        ++report.solidParticles;
+        report.solidMass += P.mass[a];
+    }
+    report.hbar = median(rockH);
+
+    // Bonds between intact kernel neighbours, unless cut by a non-intact particle (header).
+    NeighborGrid<D> grid;
+    grid.build(P.x, P.h);
+    std::vector<char> nextToBroken(n, 0);
+    std::vector<double> blockRadius2(n, 0.0);
+    for (std::size_t a = 0; a < n; ++a) {
+        if (!intact[a]) {
+            const double r = opt.bondBlockRadius * spacingOf(P, a);
+            blockRadius2[a] = r * r;
+            continue;
+        }
+        for (const std::uint32_t* b = grid.begin(a); b != grid.end(a); ++b)
+            if (!intact[*b]) nextToBroken[a] = 1;
+    }
+    auto cutBy = [&](std::size_t from, std::size_t a, std::size_t b) {
+        const typename Dim<D>::Vec ab = P.x[b] - P.x[a];
+        const double L2 = ab.squaredNorm();
+        if (!(L2 > 0.0)) return false;
+        for (const std::uint32_t* q = grid.begin(from); q != grid.end(from); ++q) {
+            const std::size_t c = *q;
+            if (intact[c]) continue;
+            const typename Dim<D>::Vec ac = P.x[c] - P.x[a];
+            const double t = ac.dot(ab) / L2;
+            if (t <= 0.0 || t >= 1.0) continue;
+            if ((ac - t * ab).squaredNorm() < blockRadius2[c]) return true;
+        }
+        return false;
+    };
+    UnionFind uf(n);
+    for (std::size_t a = 0; a < n; ++a) {
+        if (!intact[a]) continue;
+        for (const std::uint32_t* q = grid.begin(a); q != grid.end(a); ++q) {
+            const std::size_t b = *q;
+            if (b <= a || !intact[b]) continue;
+            if (opt.bondBlockRadius > 0.0 && (nextToBroken[a] || nextToBroken[b]) &&
+                (cutBy(a, a, b) || cutBy(b, a, b)))
+                continue;
+            uf.unite(a, b);
+        }
+    }
+
+    // Fragments numbered in the order of their smallest particle id; sums in particle-id order.
+    std::vector<std::size_t> order;
+    for (std::size_t a = 0; a < n; ++a)
+        if (intact[a]) order.push_back(a);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
+    std::vector<int> fragmentOfRoot(n, -1);
+    for (std::size_t a : order) {
+        const std::size_t r = uf.find(a);
+        if (fragmentOfRoot[r] < 0) {
+            fragmentOfRoot[r] = static_cast<int>(report.fragments.size());
+            Fragment f;
+            f.id = fragmentOfRoot[r];
+            f.firstParticle = P.id[a];
+            report.fragments.push_back(f);
+        }
+        const int id = fragmentOfRoot[r];
+        report.fragmentOf[a] = id;
+        Fragment& f = report.fragments[static_cast<std::size_t>(id)];
+        ++f.particles;
+        f.mass += P.mass[a];
+        f.size += volumeOf(P, a);
+        f.centroid += P.mass[a] * embed<D>(P.x[a]);
+        f.velocity += P.mass[a] * embed<D>(P.v[a]);
+        ++report.intactParticles;
+        report.intactMass += P.mass[a];
+    }
+    for (Fragment& f : report.fragments) {
+        if (f.mass > 0.0) {
+            f.centroid /= f.mass;
+            f.velocity /= f.mass;
+        }
+        f.diameter = equivalentDiameter(D, f.size);
+    }
+
+    analyseHoles(P, solid, report.hbar, opt, report);
+    return report;
+}
+
+template FragmentReport findFragments<1>(const Particles<1>&, const std::vector<int>&, const FragmentOptions&);
+template FragmentReport findFragments<2>(const Particles<2>&, const std::vector<int>&, const FragmentOptions&);
+template FragmentReport findFragments<3>(const Particles<3>&, const std::vector<int>&, const FragmentOptions&);
+
+std::string fragmentsCsv(const FragmentReport& report) {
+    std::string csv = "id,first_particle_id,particles,mass,size,diameter,x,y,z,vx,vy,vz\n";
+    for (const Fragment& f : report.fragments)
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.id, f.firstParticle, f.particles, f.mass,
+                           f.size, f.diameter, f.centroid[0], f.centroid[1], f.centroid[2], f.velocity[0],
+                           f.velocity[1], f.velocity[2]);
+    return csv;
+}
+
+JsonObject fragmentsJson(const FragmentReport& report) {
+    double largest = 0.0;
+    long multi = 0;
+    for (const Fragment& f : report.fragments) {
+        largest = std::max(largest, f.mass);
+        multi += f.particles > 1;
+    }
+    JsonObject j;
+    j.add("dimension", static_cast<long>(report.dim))
+        .add("damage_threshold", report.damageThreshold)
+        .add("smoothing_length", report.hbar)
+        .add("solid_particles", report.solidParticles)
+        .add("intact_particles", report.intactParticles)
+        .add("solid_mass", report.solidMass)
+        .add("intact_mass", report.intactMass)
+        .add("fragments", static_cast<long>(report.fragments.size()))
+        .add("fragments_of_several_particles", multi)
+        .add("largest_fragment_mass", largest)
+        .add("largest_fragment_fraction", report.solidMass > 0.0 ? largest / report.solidMass : 0.0);
+    JsonObject holes;
+    for (std::size_t k = 0; k < report.holes.size(); ++k) {
+        const HoleReport& h = report.holes[k];
+        std::vector<double> lengths, angles;
+        for (const RadialCrack& c : h.cracks)
+            if (c.fromCrushedZone) {
+                lengths.push_back(c.length);
+                angles.push_back(c.angle);
+            }
+        JsonObject o;
+        o.add("centre", std::vector<double>{h.centre[0], h.centre[1], h.centre[2]})
+            .add("hole_radius", h.holeRadius)
+            .add("crushed_radius", h.crushedRadius)
+            .add("crack_count", static_cast<long>(h.crackCount))
+            .add("crack_lengths", lengths)
+            .add("crack_angles", angles)
+            .add("max_crack_length", h.maxCrackLength)
+            .add("mean_crack_length", h.meanCrackLength)
+            .add("other_cracks", static_cast<long>(h.cracks.size()) - h.crackCount)
+            .add("reference_radius", h.referenceRadius)
+            .add("arcs_at_reference_radius", static_cast<long>(h.arcsAtReference));
+        holes.add(std::to_string(k), o);
+    }
+    j.add("holes", holes);
+    return j;
+}
+
+VtuField fragmentVtuField(const FragmentReport& report) {
+    VtuField f{"fragment", 1, {}};
+    f.data.assign(report.fragmentOf.begin(), report.fragmentOf.end());
+    return f;
+}
+
+void writeFragmentReport(const std::filesystem::path& dir, const FragmentReport& report) {
+    writeFileAtomically(dir / "fragments.csv", fragmentsCsv(report));
+    writeFileAtomically(dir / "fragments.json", fragmentsJson(report).str() + "\n");
+}
+
+}  // namespace blastsph

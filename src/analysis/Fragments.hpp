@@ -1,0 +1,136 @@
+// Fragment analysis of a damaged rock state: fragments (connected intact rock), crushed-zone
+// radius and radial cracks around blast holes. Post-processing only; reads Particles<D>.
+//
+// Definitions (hbar = median smoothing length h of the rock particles, Delta_b = (m_b/rho_b)^(1/D)
+// the volume-equivalent spacing of particle b, "rock" = a particle whose material is listed in
+// solidMaterials; distances are Euclidean in D dimensions, the hole centre's first D coordinates):
+//
+// Fragments. A rock particle is intact if damage < damageThreshold. Two intact particles a, b are
+//   bonded if they are kernel neighbours (r_ab < 2 h_ab, NeighborGrid) and the bond is not cut:
+//   a bond is cut by any other, non-intact particle c (damaged rock or another material) that
+//   projects strictly inside the segment ab at a distance < bondBlockRadius * Delta_c from it.
+//   (Without the cut rule a crack one particle wide would not separate anything when h > Delta:
+//   the particles on either side are kernel neighbours. bondBlockRadius = 0 turns it off.)
+//   Fragments are the connected components of the bond graph (union-find); every intact particle
+//   is in exactly one (isolated intact particles are one-particle fragments). Fragment ids are
+//   0, 1, ... in the order of the smallest particle id (Particles::id) they contain, and every sum
+//   is taken in particle-id order, so the report does not depend on storage order or threads.
+//   Per fragment: size = sum m/rho (length in 1D, area per unit thickness in 2D, volume in 3D);
+//   equivalent diameter = length (1D), sqrt(4A/pi) (2D), cbrt(6V/pi) (3D); centroid = centre of
+//   mass; velocity = mass-weighted mean.
+//
+// Hole wall. r_w = holeRadii[k] if given, else the distance of the nearest rock particle minus
+//   half its Delta (clamped at 0).
+//
+// Crushed-zone radius R_c. f(r) = (volume of crushed rock, damage > crushedThreshold) / (volume of
+//   all rock) over the annulus |d - r| < hbar (width 2 hbar; rock exists only beyond r_w, so near
+//   the wall the annulus is one-sided). f is sampled at r = r_w + i hbar/4, i = 0, 1, ...;
+//   R_c is where f first drops below 0.5, linearly interpolated between the last sample with
+//   f >= 0.5 and the first with f < 0.5 (empty annuli are skipped). R_c = r_w if already
+//   f(r_w) < 0.5 (no crushed zone, or one thinner than about hbar/2), and the largest rock distance
+//   if f never drops below 0.5. For a sharp disc of crushed rock of radius R0 >= r_w + 2 hbar this
+//   gives R_c = R0 up to the lattice.
+//
+// Radial cracks (2D only; 1D and 3D reports have none). Circles r_j = r_s + j hbar/2, r_s = R_c +
+//   hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
+//   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
+//   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
+//   damaged; an outside run no longer than 4 hbar between two damaged runs is an open crack and
+//   counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not
+//   cracks). An arc is a maximal run of damaged samples. Arcs on circles j and j+1 or j+2 are
+//   linked when their angular intervals, each widened by hbar/r, overlap; a crack is a connected
+//   set of linked arcs (a branched crack is one crack; its tip is its farthest arc). rInner,
+//   rOuter = smallest and largest circle radius of its arcs; cracks with rOuter - rInner <
+//   minCrackLength * hbar are dropped (isolated damaged particles, noise). A crack starting at
+//   rInner <= r_s + hbar is a radial crack from the crushed zone: crackCount counts these, and
+//   their length is rOuter - r_w (from the hole wall to the tip). Other cracks (initiated away
+//   from the hole, e.g. at free faces or another hole) are listed with fromCrushedZone = false
+//   and length rOuter - rInner. Also reported: the number of arcs on every circle, and on the
+//   circle nearest the reference radius max(1.5 R_c, r_s) (the plain "count on a circle").
+//
+// Units: those of the particles (SI: m, kg, m/s); angles in rad, atan2 convention (-pi, pi].
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/Dim.hpp"
+#include "io/Json.hpp"
+#include "io/Vtu.hpp"
+#include "sph/Particles.hpp"
+
+namespace blastsph {
+
+struct FragmentOptions {
+    double damageThreshold = 0.9;   ///< rock with damage < this is intact (bonds fragments)
+    std::vector<Vec3> holeCentres;  ///< blast-hole centres: crushed zone and radial cracks
+    std::vector<double> holeRadii;  ///< hole wall radii, one per centre; empty: estimated (see above)
+    double crushedThreshold = 0.99; ///< rock with damage > this is crushed (fully damaged)
+    double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
+    double minCrackLength = 2.0;    ///< shortest radial extent of a crack, in units of hbar
+};
+
+struct Fragment {
+    int id = -1;
+    std::int64_t firstParticle = -1;  ///< smallest particle id in the fragment
+    long particles = 0;
+    double mass = 0;
+    double size = 0;      ///< sum m/rho: length (1D), area per unit thickness (2D), volume (3D)
+    double diameter = 0;  ///< equivalent diameter: length, sqrt(4A/pi), cbrt(6V/pi)
+    Vec3 centroid = Vec3::Zero();  ///< centre of mass (zero beyond D)
+    Vec3 velocity = Vec3::Zero();  ///< mass-weighted mean velocity (zero beyond D)
+};
+
+struct RadialCrack {
+    double angle = 0;     ///< direction of its innermost arc (rad)
+    double tipAngle = 0;  ///< direction of its outermost arc (rad)
+    double rInner = 0, rOuter = 0;  ///< radial extent (circle radii)
+    double length = 0;    ///< rOuter - hole wall if fromCrushedZone, else rOuter - rInner
+    bool fromCrushedZone = false;
+};
+
+struct HoleReport {
+    Vec3 centre = Vec3::Zero();
+    double holeRadius = 0;     ///< r_w (given or estimated)
+    double crushedRadius = 0;  ///< R_c
+    int crackCount = 0;        ///< radial cracks from the crushed zone (2D)
+    double maxCrackLength = 0, meanCrackLength = 0;  ///< over those cracks, 0 if none
+    double referenceRadius = 0;  ///< max(1.5 R_c, r_s)
+    int arcsAtReference = 0;     ///< damaged arcs on the circle nearest referenceRadius
+    std::vector<RadialCrack> cracks;   ///< all cracks kept, ordered by angle
+    std::vector<double> circleRadius;  ///< scanned circles r_j
+    std::vector<int> circleArcs;       ///< damaged arcs on each circle
+};
+
+struct FragmentReport {
+    int dim = 0;
+    double damageThreshold = 0;
+    std::vector<Fragment> fragments;  ///< ordered by id
+    std::vector<int> fragmentOf;      ///< per particle (storage order at the call), -1 if not in one
+    long solidParticles = 0, intactParticles = 0;
+    double solidMass = 0, intactMass = 0;
+    double hbar = 0;  ///< median h of the rock particles
+    std::vector<HoleReport> holes;  ///< one per FragmentOptions::holeCentres entry
+};
+
+/// Fragments, crushed zones and radial cracks (definitions above). P needs x, v, mass, rho, h,
+/// damage, material, id of equal size. Throws std::invalid_argument on inconsistent input.
+template <int D>
+FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& solidMaterials,
+                             const FragmentOptions& opt = {});
+
+/// One row per fragment: id,first_particle_id,particles,mass,size,diameter,x,y,z,vx,vy,vz.
+std::string fragmentsCsv(const FragmentReport& report);
+
+/// Summary: counts, masses, largest fragment, and per hole ("holes": {"0": {...}, ...}) wall and
+/// crushed radius, crack count, lengths and angles.
+JsonObject fragmentsJson(const FragmentReport& report);
+
+/// Point-data array "fragment" (fragment id per particle, -1 outside fragments) for writeVtu.
+VtuField fragmentVtuField(const FragmentReport& report);
+
+/// Writes dir/fragments.csv and dir/fragments.json atomically (dir must exist).
+void writeFragmentReport(const std::filesystem::path& dir, const FragmentReport& report);
+
+}  // namespace blastsph

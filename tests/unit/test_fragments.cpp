@@ -1,0 +1,474 @@
+// Tests of the fragment analysis (analysis/Fragments.hpp) on constructed damage fields with known
+// answers: lattice blocks cut by lines/planes of damaged particles (1D, 2D, 3D), thresholds,
+// non-rock particles, storage-order independence, and the crushed zone and radial cracks round a
+// hole (a crushed disc plus straight radial damage lines of known lengths).
+#include "analysis/Fragments.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+using namespace blastsph;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kRock = 1, kGas = 0;
+constexpr double kRho = 2600.0;
+
+/// Square (cubic) lattice of n[0] x ... particles at (i + 1/2) dx, h = 1.2 dx, rock, undamaged;
+/// id = lattice index (i fastest), v = (x, 2y, 3z).
+template <int D>
+Particles<D> lattice(const std::array<int, D>& n, double dx) {
+    Particles<D> P;
+    std::size_t N = 1;
+    for (int k = 0; k < D; ++k) N *= static_cast<std::size_t>(n[k]);
+    P.resize(N);
+    for (std::size_t a = 0; a < N; ++a) {
+        std::size_t rem = a;
+        for (int k = 0; k < D; ++k) {
+            P.x[a][k] = (static_cast<double>(rem % n[k]) + 0.5) * dx;
+            rem /= n[k];
+            P.v[a][k] = (k + 1) * P.x[a][k];
+        }
+        P.id[a] = static_cast<std::int64_t>(a);
+        P.material[a] = kRock;
+        P.rho[a] = kRho;
+        P.mass[a] = kRho * std::pow(dx, D);
+        P.h[a] = 1.2 * dx;
+    }
+    return P;
+}
+
+/// Lattice coordinate k of particle a (valid before any reordering).
+template <int D>
+int coord(const std::array<int, D>& n, std::size_t a, int k) {
+    for (int j = 0; j < k; ++j) a /= n[j];
+    return static_cast<int>(a % n[k]);
+}
+
+/// Pieces of [0, n) between cut lines: first index and length of each piece.
+std::vector<std::pair<int, int>> pieces(int n, const std::set<int>& cuts) {
+    std::vector<std::pair<int, int>> p;
+    int start = 0;
+    for (int i = 0; i <= n; ++i)
+        if (i == n || cuts.count(i)) {
+            if (i > start) p.push_back({start, i - start});
+            start = i + 1;
+        }
+    return p;
+}
+
+int pieceOf(const std::vector<std::pair<int, int>>& p, int i) {
+    for (std::size_t k = 0; k < p.size(); ++k)
+        if (i >= p[k].first && i < p[k].first + p[k].second) return static_cast<int>(k);
+    return -1;
+}
+
+/// Cuts the 2D lattice by damaging the rows and columns in `cuts`, then checks the report
+/// against the known pieces: count, ids in order of the lowest particle id (row-major corner),
+/// particle counts, area, diameter, centroid, velocity.
+void checkGridCut2D(int n, const std::set<int>& cuts, double damage, FragmentOptions opt = {}) {
+    const double dx = 0.01;
+    const std::array<int, 2> dims{n, n};
+    Particles<2> P = lattice<2>(dims, dx);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (cuts.count(coord<2>(dims, a, 0)) || cuts.count(coord<2>(dims, a, 1))) P.damage[a] = damage;
+    const FragmentReport R = findFragments(P, {kRock}, opt);
+    const auto p = pieces(n, cuts);
+    const int k = static_cast<int>(p.size());
+    ASSERT_EQ(R.fragments.size(), static_cast<std::size_t>(k * k));
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const int bi = pieceOf(p, coord<2>(dims, a, 0)), bj = pieceOf(p, coord<2>(dims, a, 1));
+        const int expected = bi < 0 || bj < 0 ? -1 : bi + k * bj;
+        ASSERT_EQ(R.fragmentOf[a], expected) << "particle " << a;
+    }
+    for (int bj = 0; bj < k; ++bj)
+        for (int bi = 0; bi < k; ++bi) {
+            const Fragment& f = R.fragments[static_cast<std::size_t>(bi + k * bj)];
+            const long count = static_cast<long>(p[bi].second) * p[bj].second;
+            EXPECT_EQ(f.id, bi + k * bj);
+            EXPECT_EQ(f.firstParticle, p[bi].first + n * p[bj].first);
+            EXPECT_EQ(f.particles, count);
+            EXPECT_NEAR(f.size, count * dx * dx, 1e-12 * count * dx * dx);
+            EXPECT_NEAR(f.mass, count * kRho * dx * dx, 1e-9 * f.mass);
+            EXPECT_NEAR(f.diameter, std::sqrt(4.0 * f.size / kPi), 1e-12);
+            const double cx = (p[bi].first + 0.5 * p[bi].second) * dx, cy = (p[bj].first + 0.5 * p[bj].second) * dx;
+            EXPECT_NEAR(f.centroid[0], cx, 1e-12);
+            EXPECT_NEAR(f.centroid[1], cy, 1e-12);
+            EXPECT_EQ(f.centroid[2], 0.0);
+            EXPECT_NEAR(f.velocity[0], cx, 1e-12);
+            EXPECT_NEAR(f.velocity[1], 2.0 * cy, 1e-12);
+        }
+}
+
+}  // namespace
+
+TEST(Fragments, UncutBlockIsOneFragment) {
+    const std::array<int, 2> dims{60, 60};
+    const Particles<2> P = lattice<2>(dims, 0.01);
+    const FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 1u);
+    EXPECT_EQ(R.fragments[0].particles, 3600);
+    EXPECT_EQ(R.fragments[0].firstParticle, 0);
+    EXPECT_NEAR(R.fragments[0].size, 0.36, 1e-12);
+    EXPECT_NEAR(R.fragments[0].centroid[0], 0.3, 1e-12);
+    EXPECT_EQ(R.solidParticles, 3600);
+    EXPECT_EQ(R.intactParticles, 3600);
+    EXPECT_DOUBLE_EQ(R.hbar, 0.012);
+    for (int f : R.fragmentOf) ASSERT_EQ(f, 0);
+}
+
+TEST(Fragments, GridOfOneParticleLinesGivesKSquaredPieces) {
+    checkGridCut2D(60, {19, 39}, 1.0);           // 3 x 3
+    checkGridCut2D(60, {14, 29, 44}, 1.0);       // 4 x 4
+    checkGridCut2D(60, {0, 30, 59}, 1.0);        // lines on the edges too: 2 x 2
+}
+
+TEST(Fragments, GridOfTwoParticleLinesGivesKSquaredPieces) {
+    checkGridCut2D(60, {19, 20, 39, 40}, 1.0);   // 3 x 3
+    checkGridCut2D(60, {11, 12, 23, 24, 35, 36, 47, 48}, 1.0);  // 5 x 5
+}
+
+TEST(Fragments, DamageThreshold) {
+    // Below the threshold nothing is cut: one fragment of all particles.
+    {
+        const std::array<int, 2> dims{60, 60};
+        Particles<2> P = lattice<2>(dims, 0.01);
+        for (std::size_t a = 0; a < P.size(); ++a)
+            if (coord<2>(dims, a, 0) == 30 || coord<2>(dims, a, 1) == 30) P.damage[a] = 0.85;
+        const FragmentReport R = findFragments(P, {kRock});
+        ASSERT_EQ(R.fragments.size(), 1u);
+        EXPECT_EQ(R.fragments[0].particles, 3600);
+    }
+    // At the threshold the particle is damaged (intact means damage < threshold).
+    checkGridCut2D(60, {19, 39}, 0.9);
+    FragmentOptions lax;
+    lax.damageThreshold = 0.95;
+    {
+        const std::array<int, 2> dims{60, 60};
+        Particles<2> P = lattice<2>(dims, 0.01);
+        for (std::size_t a = 0; a < P.size(); ++a)
+            if (coord<2>(dims, a, 0) == 30) P.damage[a] = 0.9;
+        EXPECT_EQ(findFragments(P, {kRock}, lax).fragments.size(), 1u);
+        EXPECT_EQ(findFragments(P, {kRock}).fragments.size(), 2u);
+    }
+}
+
+TEST(Fragments, WithoutBondCutsOnlyLinesWiderThanTheSupportSeparate) {
+    // bondBlockRadius = 0: plain kernel-support linking. With h = 1.2 dx the particles either side
+    // of a one-particle line are 2 dx < 2.4 dx apart and stay bonded; a two-particle line cuts.
+    FragmentOptions plain;
+    plain.bondBlockRadius = 0.0;
+    const std::array<int, 2> dims{60, 60};
+    Particles<2> P = lattice<2>(dims, 0.01);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (coord<2>(dims, a, 0) == 19 || coord<2>(dims, a, 0) == 39) P.damage[a] = 1.0;
+    EXPECT_EQ(findFragments(P, {kRock}, plain).fragments.size(), 1u);
+    EXPECT_EQ(findFragments(P, {kRock}).fragments.size(), 3u);
+    checkGridCut2D(60, {19, 20, 39, 40}, 1.0, plain);
+}
+
+TEST(Fragments, DiagonalOneParticleCrackSeparates) {
+    const std::array<int, 2> dims{60, 60};
+    Particles<2> P = lattice<2>(dims, 0.01);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (coord<2>(dims, a, 0) == coord<2>(dims, a, 1)) P.damage[a] = 1.0;
+    const FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 2u);
+    EXPECT_EQ(R.fragments[0].particles, 1770);  // below the diagonal (i > j), lowest id 1
+    EXPECT_EQ(R.fragments[0].firstParticle, 1);
+    EXPECT_EQ(R.fragments[1].particles, 1770);
+    EXPECT_EQ(R.fragments[1].firstParticle, 60);
+}
+
+TEST(Fragments, NonRockParticlesAreExcludedAndSeparate) {
+    const std::array<int, 2> dims{60, 60};
+    Particles<2> P = lattice<2>(dims, 0.01);
+    // Undamaged gas in the cut lines: excluded, and it separates the rock pieces.
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (coord<2>(dims, a, 0) == 29 || coord<2>(dims, a, 1) == 29) P.material[a] = kGas;
+    FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 4u);
+    EXPECT_EQ(R.solidParticles, 3600 - 119);
+    long total = 0;
+    for (const Fragment& f : R.fragments) total += f.particles;
+    EXPECT_EQ(total, 3600 - 119);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (P.material[a] == kGas) ASSERT_EQ(R.fragmentOf[a], -1);
+    // Both materials listed as rock: one fragment again.
+    R = findFragments(P, {kRock, kGas});
+    ASSERT_EQ(R.fragments.size(), 1u);
+    EXPECT_EQ(R.fragments[0].particles, 3600);
+    // A second rock material bonds with the first.
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (P.material[a] == kGas) P.material[a] = 2;
+    EXPECT_EQ(findFragments(P, {kRock, 2}).fragments.size(), 1u);
+    // Nothing listed as rock: no fragments.
+    R = findFragments(P, {7});
+    EXPECT_TRUE(R.fragments.empty());
+    EXPECT_EQ(R.solidParticles, 0);
+}
+
+TEST(Fragments, IdsDoNotDependOnStorageOrder) {
+    const std::array<int, 2> dims{60, 60};
+    Particles<2> P = lattice<2>(dims, 0.01);
+    std::mt19937_64 rng(7);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        if (coord<2>(dims, a, 0) % 13 == 5 || coord<2>(dims, a, 1) % 17 == 3) P.damage[a] = 1.0;
+        if ((rng() >> 11) % 10 == 0) P.damage[a] = 1.0;  // scattered damage: irregular pieces
+    }
+    const FragmentReport R1 = findFragments(P, {kRock});
+    std::vector<std::size_t> order(P.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
+    Particles<2> Q = P;
+    Q.reorder(order);
+    const FragmentReport R2 = findFragments(Q, {kRock});
+    ASSERT_EQ(R1.fragments.size(), R2.fragments.size());
+    EXPECT_GT(R1.fragments.size(), 20u);
+    for (std::size_t f = 0; f < R1.fragments.size(); ++f) {
+        EXPECT_EQ(R1.fragments[f].firstParticle, R2.fragments[f].firstParticle);
+        EXPECT_EQ(R1.fragments[f].particles, R2.fragments[f].particles);
+        EXPECT_EQ(R1.fragments[f].mass, R2.fragments[f].mass);  // summed in id order: bitwise equal
+        EXPECT_EQ(R1.fragments[f].centroid, R2.fragments[f].centroid);
+        if (f > 0) EXPECT_LT(R1.fragments[f - 1].firstParticle, R1.fragments[f].firstParticle);
+    }
+    for (std::size_t i = 0; i < order.size(); ++i) ASSERT_EQ(R2.fragmentOf[i], R1.fragmentOf[order[i]]);
+    EXPECT_EQ(fragmentsCsv(R1), fragmentsCsv(R2));
+}
+
+TEST(Fragments, CubeCutByPlanesGivesEightPieces) {
+    const std::array<int, 3> dims{20, 20, 20};
+    const double dx = 0.01;
+    Particles<3> P = lattice<3>(dims, dx);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (coord<3>(dims, a, 0) == 9 || coord<3>(dims, a, 1) == 9 || coord<3>(dims, a, 2) == 9) P.damage[a] = 1.0;
+    const FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 8u);
+    const int len[2] = {9, 10}, start[2] = {0, 10};
+    for (int c = 0; c < 8; ++c) {
+        const int bi = c & 1, bj = (c >> 1) & 1, bk = c >> 2;
+        const Fragment& f = R.fragments[static_cast<std::size_t>(c)];
+        const long count = static_cast<long>(len[bi]) * len[bj] * len[bk];
+        EXPECT_EQ(f.particles, count);
+        EXPECT_EQ(f.firstParticle, start[bi] + 20 * (start[bj] + 20 * start[bk]));
+        EXPECT_NEAR(f.size, count * dx * dx * dx, 1e-12 * f.size);
+        EXPECT_NEAR(f.diameter, std::cbrt(6.0 * f.size / kPi), 1e-12);
+        EXPECT_NEAR(f.centroid[2], (start[bk] + 0.5 * len[bk]) * dx, 1e-12);
+        EXPECT_NEAR(f.velocity[2], 3.0 * (start[bk] + 0.5 * len[bk]) * dx, 1e-12);
+    }
+    // Uncut cube: one fragment.
+    P.damage.assign(P.size(), 0.0);
+    EXPECT_EQ(findFragments(P, {kRock}).fragments.size(), 1u);
+}
+
+TEST(Fragments, LineCutIntoSegments1D) {
+    const std::array<int, 1> dims{100};
+    const double dx = 0.001;
+    Particles<1> P = lattice<1>(dims, dx);
+    P.damage[30] = P.damage[70] = 1.0;
+    const FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 3u);
+    EXPECT_EQ(R.fragments[0].particles, 30);
+    EXPECT_EQ(R.fragments[1].particles, 39);
+    EXPECT_EQ(R.fragments[2].particles, 29);
+    EXPECT_NEAR(R.fragments[1].diameter, 39 * dx, 1e-12);
+}
+
+namespace {
+
+struct CrackField {
+    Particles<2> P;
+    double dx, holeRadius, R0;
+    Vec3 centre;
+    std::vector<double> angles, tips;  // the radial cracks from the crushed disc
+    double isolatedAngle, isolatedFrom, isolatedTo;
+};
+
+/// 120 x 120 lattice, hole of radius 5 dx filled with explosive (not rock) at the centre, a disc
+/// of full damage to R0 = 15 dx, six radial damage lines (1.5 dx wide) from the disc to known tip
+/// radii, one radial line from 32 to 50 dx not touching the disc, below-threshold background
+/// damage and isolated damaged particles (noise) far from the lines.
+CrackField crackField() {
+    CrackField f;
+    f.dx = 1e-3;
+    const double dx = f.dx;
+    f.P = lattice<2>({120, 120}, dx);
+    f.centre = Vec3(60 * dx, 60 * dx, 0.0);
+    f.holeRadius = 5 * dx;
+    f.R0 = 15 * dx;
+    for (int k = 0; k < 6; ++k) {
+        f.angles.push_back(0.3 + k * kPi / 3.0 - (k >= 3 ? 2.0 * kPi : 0.0));
+        f.tips.push_back(f.R0 + (10 + 4 * k) * dx);
+    }
+    f.isolatedAngle = 0.3 + kPi / 6.0;
+    f.isolatedFrom = 32 * dx;
+    f.isolatedTo = 50 * dx;
+    std::mt19937_64 rng(11);
+    auto line = [&](const Eigen::Vector2d& d, double angle, double from, double to, double width) {
+        const Eigen::Vector2d e(std::cos(angle), std::sin(angle));
+        const double s = d.dot(e), perp = std::abs(d[0] * e[1] - d[1] * e[0]);
+        return s >= from && s <= to && perp < width;
+    };
+    for (std::size_t a = 0; a < f.P.size(); ++a) {
+        const Eigen::Vector2d d = f.P.x[a] - f.centre.head<2>();
+        const double r = d.norm();
+        if (r < f.holeRadius) { f.P.material[a] = kGas; continue; }
+        f.P.damage[a] = 0.6 * static_cast<double>(rng() >> 11) / 9007199254740992.0;  // < 0.9
+        if (r < f.R0) f.P.damage[a] = 1.0;
+        bool nearLine = false;
+        for (int k = 0; k < 6; ++k) {
+            if (line(d, f.angles[k], f.R0 - dx, f.tips[k], 0.75 * dx)) f.P.damage[a] = 1.0;
+            nearLine = nearLine || line(d, f.angles[k], 0.0, 1.0, 4 * dx);
+        }
+        if (line(d, f.isolatedAngle, f.isolatedFrom, f.isolatedTo, 0.75 * dx)) f.P.damage[a] = 1.0;
+        nearLine = nearLine || line(d, f.isolatedAngle, 0.0, 1.0, 4 * dx);
+        if (!nearLine && r > 52 * dx && r < 58 * dx && (rng() >> 11) % 60 == 0) f.P.damage[a] = 1.0;
+    }
+    return f;
+}
+
+}  // namespace
+
+TEST(Fragments, CrushedRadiusAndRadialCracks) {
+    const CrackField f = crackField();
+    const double dx = f.dx;
+    long noise = 0;
+    for (std::size_t a = 0; a < f.P.size(); ++a)
+        noise += f.P.damage[a] == 1.0 && (f.P.x[a] - f.centre.head<2>()).norm() > 52 * dx;
+    ASSERT_GT(noise, 10);  // the field does hold isolated damaged particles
+
+    FragmentOptions opt;
+    opt.holeCentres = {f.centre};
+    const FragmentReport R = findFragments(f.P, {kRock}, opt);
+    ASSERT_EQ(R.holes.size(), 1u);
+    const HoleReport& h = R.holes[0];
+    EXPECT_NEAR(h.holeRadius, f.holeRadius, 1.0 * dx);
+    EXPECT_NEAR(h.crushedRadius, f.R0, 2.0 * dx);
+    ASSERT_EQ(h.crackCount, 6);
+    ASSERT_EQ(h.cracks.size(), 7u);  // six from the crushed zone, one isolated; noise dropped
+    int k = 0;
+    for (const RadialCrack& c : h.cracks) {
+        if (!c.fromCrushedZone) {
+            EXPECT_NEAR(c.angle, f.isolatedAngle, 0.05);
+            EXPECT_NEAR(c.rInner, f.isolatedFrom, 2.0 * dx);
+            EXPECT_NEAR(c.rOuter, f.isolatedTo, 2.0 * dx);
+            EXPECT_NEAR(c.length, f.isolatedTo - f.isolatedFrom, 2.0 * dx);
+            continue;
+        }
+        // Sorted by angle: crack k of the field in the order -2.84, -1.79, -0.75, 0.3, 1.35, 2.39.
+        const int expected = (k + 3) % 6;
+        EXPECT_NEAR(c.angle, f.angles[expected], 0.05) << "crack " << k;
+        EXPECT_NEAR(c.tipAngle, f.angles[expected], 0.05) << "crack " << k;
+        EXPECT_NEAR(c.length, f.tips[expected] - f.holeRadius, 2.0 * dx) << "crack " << k;
+        EXPECT_NEAR(c.rOuter, f.tips[expected], 1.5 * dx) << "crack " << k;
+        ++k;
+    }
+    EXPECT_NEAR(h.maxCrackLength, f.tips[5] - f.holeRadius, 2.0 * dx);
+    EXPECT_NEAR(h.referenceRadius, 1.5 * h.crushedRadius, 1e-12);
+    EXPECT_EQ(h.arcsAtReference, 6);
+    EXPECT_EQ(h.circleRadius.size(), h.circleArcs.size());
+
+    // With the hole radius given, lengths are measured from it.
+    opt.holeRadii = {f.holeRadius};
+    const FragmentReport R2 = findFragments(f.P, {kRock}, opt);
+    EXPECT_DOUBLE_EQ(R2.holes[0].holeRadius, f.holeRadius);
+    EXPECT_EQ(R2.holes[0].crackCount, 6);
+    EXPECT_NEAR(R2.holes[0].maxCrackLength, f.tips[5] - f.holeRadius, 2.0 * dx);
+
+    // JSON summary carries the hole results.
+    const std::string json = fragmentsJson(R).str();
+    EXPECT_NE(json.find("\"crack_count\": 6"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"crushed_radius\""), std::string::npos);
+}
+
+TEST(Fragments, NoCrushedZoneAndNoCracks) {
+    CrackField f = crackField();
+    for (std::size_t a = 0; a < f.P.size(); ++a) f.P.damage[a] = std::min(f.P.damage[a], 0.5);
+    FragmentOptions opt;
+    opt.holeCentres = {f.centre};
+    opt.holeRadii = {f.holeRadius};
+    const FragmentReport R = findFragments(f.P, {kRock}, opt);
+    EXPECT_DOUBLE_EQ(R.holes[0].crushedRadius, f.holeRadius);
+    EXPECT_EQ(R.holes[0].crackCount, 0);
+    EXPECT_TRUE(R.holes[0].cracks.empty());
+    ASSERT_EQ(R.fragments.size(), 1u);  // a ring of rock round the hole
+}
+
+TEST(Fragments, CrushedSphere3D) {
+    const std::array<int, 3> dims{30, 30, 30};
+    const double dx = 0.01;
+    Particles<3> P = lattice<3>(dims, dx);
+    const Vec3 c(0.15, 0.15, 0.15);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const double r = (P.x[a] - c).norm();
+        if (r < 3 * dx) P.material[a] = kGas;
+        else if (r < 9 * dx) P.damage[a] = 1.0;
+    }
+    FragmentOptions opt;
+    opt.holeCentres = {c};
+    const FragmentReport R = findFragments(P, {kRock}, opt);
+    EXPECT_NEAR(R.holes[0].holeRadius, 3 * dx, 1.0 * dx);
+    EXPECT_NEAR(R.holes[0].crushedRadius, 9 * dx, 2.0 * dx);
+    EXPECT_TRUE(R.holes[0].cracks.empty());  // crack tracing is 2D only
+    ASSERT_EQ(R.fragments.size(), 1u);
+}
+
+TEST(Fragments, OutputsCsvJsonVtu) {
+    const std::array<int, 2> dims{20, 20};
+    Particles<2> P = lattice<2>(dims, 0.01);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (coord<2>(dims, a, 0) == 9) P.damage[a] = 1.0;
+    const FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 2u);
+    const std::string csv = fragmentsCsv(R);
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "id,first_particle_id,particles,mass,size,diameter,x,y,z,vx,vy,vz");
+    std::getline(in, line);
+    EXPECT_EQ(line.rfind("0,0,180,", 0), 0u) << line;
+    std::getline(in, line);
+    EXPECT_EQ(line.rfind("1,10,200,", 0), 0u) << line;
+    EXPECT_FALSE(std::getline(in, line));
+    const std::string json = fragmentsJson(R).str();
+    EXPECT_NE(json.find("\"fragments\": 2"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"intact_particles\": 380"), std::string::npos) << json;
+    const VtuField v = fragmentVtuField(R);
+    EXPECT_EQ(v.name, "fragment");
+    ASSERT_EQ(v.data.size(), P.size());
+    EXPECT_EQ(v.data[9], -1.0);
+    EXPECT_EQ(v.data[10], 1.0);
+    const auto dir = std::filesystem::temp_directory_path() / ("blastsph_fragments_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    writeFragmentReport(dir, R);
+    std::ifstream c(dir / "fragments.csv"), j(dir / "fragments.json");
+    std::stringstream cs, js;
+    cs << c.rdbuf();
+    js << j.rdbuf();
+    EXPECT_EQ(cs.str(), csv);
+    EXPECT_EQ(js.str(), json + "\n");
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Fragments, RejectsInconsistentInput) {
+    Particles<2> P = lattice<2>({4, 4}, 0.01);
+    FragmentOptions opt;
+    opt.holeCentres = {Vec3::Zero(), Vec3::Ones()};
+    opt.holeRadii = {0.01};
+    EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
+    P.damage.pop_back();
+    EXPECT_THROW(findFragments(P, {kRock}), std::invalid_argument);
+}
