@@ -33,8 +33,10 @@ set(BLASTSPH_CORE_SOURCES
   src/analysis/ExactCase.cpp
   src/analysis/Fragments.cpp
   src/analysis/SizeDistribution.cpp
+  src/analysis/FragmentRun.cpp
   src/io/AtomicFile.cpp
   src/io/Vtu.cpp
+  src/io/VtuReader.cpp
   src/io/TomlTable.cpp
   src/io/CaseReader.cpp
   src/io/Shapes.cpp
@@ -60,9 +62,13 @@ endif()
 add_executable(blastsph app/main.cpp)
 target_link_libraries(blastsph PRIVATE blastsph_core)
 
+option(BLASTSPH_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 if(BLASTSPH_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(BLASTSPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(BLASTSPH_BENCH)
   find_package(benchmark QUIET)

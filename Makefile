@@ -3,12 +3,13 @@
 #   make test   the same set-up, then the whole test suite (CTest + GoogleTest)
 #   make paper  the paper's cases at paper resolution (long)
 #   make bench  benchmarks, recorded in docs/benchmarks.md
+#   make fuzz   libFuzzer runs of the case-file and checkpoint readers (clang)
 PY      := /usr/bin/python3
 BUILD   := build
 JOBS    := $(shell nproc)
 BIN     := $(BUILD)/blastsph
 
-.PHONY: all deps build demo test test-sanitize paper bench clean
+.PHONY: all deps build demo test test-sanitize paper bench fuzz clean
 
 all: build
 
@@ -38,9 +39,17 @@ paper: build
 	$(BIN) run cases/tnt_1d.toml -o out/tnt_1d
 	$(PY) tools/plot.py tnt_1d out/tnt_1d cases/tnt_1d.toml --exe $(BIN)
 	$(PY) tools/fig7_reaction_zone.py --exe $(BIN) --out out/fig7
+	$(BIN) run cases/tnt_slab_2d.toml -o out/tnt_slab_2d
+	$(PY) tools/plot.py slab_2d out/tnt_slab_2d cases/tnt_slab_2d.toml --exe $(BIN)
+	$(BIN) run cases/rock_blast_2d.toml -o out/rock_blast_2d
+	$(PY) tools/plot.py rock_2d out/rock_blast_2d cases/rock_blast_2d.toml --exe $(BIN)
 
 bench: build
-	$(PY) tools/bench.py --exe $(BIN)
+	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_slab_2d.toml --out out/bench_slab.json
+	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_1d.toml --end-time 14.4e-6 --out out/bench_tnt_1d.json
+
+fuzz: deps
+	sh tools/fuzz.sh 60
 
 clean:
 	rm -rf $(BUILD) build-sanitize out

@@ -2,11 +2,13 @@
 //   blastsph run CASE.toml [-o DIR] [--threads N] [--quiet]
 //   blastsph check CASE.toml
 //   blastsph exact CASE.toml --time T [-n POINTS]
+//   blastsph fragments CASE.toml SNAPSHOT.vtu [-o DIR] [--threshold 0.9]
 // Exit codes: 0 success, 1 input or I/O error, 2 usage error, 3 simulation blew up.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "analysis/ExactCase.hpp"
+#include "analysis/FragmentRun.hpp"
 #include "core/Error.hpp"
 #include "io/CaseSpec.hpp"
 #include "sim/Run.hpp"
@@ -35,6 +37,14 @@ int main(int argc, char** argv) {
     exact->add_option("--time", time, "time, s")->required();
     exact->add_option("-n,--points", points, "number of sample points");
 
+    auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot: sizes, crushed zone, cracks");
+    std::string snapshot;
+    double threshold = 0.9;
+    frag->add_option("case", caseFile, "the case file of the run")->required();
+    frag->add_option("snapshot", snapshot, "snapshot .vtu written by the run")->required();
+    frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments)");
+    frag->add_option("--threshold", threshold, "damage below which rock is intact (default 0.9)");
+
     CLI11_PARSE(app, argc, argv);
     try {
         const CaseSpec spec = readCase(caseFile);
@@ -51,6 +61,12 @@ int main(int argc, char** argv) {
             fmt::print("case is valid\n");
         } else if (*exact) {
             fmt::print("{}", exactSolutionCsv(spec, time, points));
+        } else if (*frag) {
+            std::filesystem::path snap(snapshot);
+            const auto dir = outDir.empty() ? snap.parent_path() / (snap.stem().string() + "_fragments")
+                                            : std::filesystem::path(outDir);
+            fmt::print("{}", fragmentsFromSnapshot(spec, snap, dir, threshold));
+            fmt::print("written to {}\n", dir.string());
         }
     } catch (const InputError& e) {
         fmt::print(stderr, "blastsph: error: {}\n", e.what());

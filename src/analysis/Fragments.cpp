@@ -363,24 +363,26 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
     // Bonds between intact kernel neighbours, unless cut by a non-intact particle (header).
     NeighborGrid<D> grid;
     grid.build(P.x, P.h);
-    std::vector<char> nextToBroken(n, 0);
+    // Non-intact neighbours of every intact particle (CSR): the candidates that may cut its bonds.
+    std::vector<std::size_t> brokenStart(n + 1, 0);
+    std::vector<std::uint32_t> broken;
     std::vector<double> blockRadius2(n, 0.0);
     for (std::size_t a = 0; a < n; ++a) {
         if (!intact[a]) {
             const double r = opt.bondBlockRadius * spacingOf(P, a);
             blockRadius2[a] = r * r;
-            continue;
+        } else if (opt.bondBlockRadius > 0.0) {
+            for (const std::uint32_t* b = grid.begin(a); b != grid.end(a); ++b)
+                if (!intact[*b]) broken.push_back(*b);
         }
-        for (const std::uint32_t* b = grid.begin(a); b != grid.end(a); ++b)
-            if (!intact[*b]) nextToBroken[a] = 1;
+        brokenStart[a + 1] = broken.size();
     }
     auto cutBy = [&](std::size_t from, std::size_t a, std::size_t b) {
         const typename Dim<D>::Vec ab = P.x[b] - P.x[a];
         const double L2 = ab.squaredNorm();
         if (!(L2 > 0.0)) return false;
-        for (const std::uint32_t* q = grid.begin(from); q != grid.end(from); ++q) {
-            const std::size_t c = *q;
-            if (intact[c]) continue;
+        for (std::size_t q = brokenStart[from]; q < brokenStart[from + 1]; ++q) {
+            const std::size_t c = broken[q];
             const typename Dim<D>::Vec ac = P.x[c] - P.x[a];
             const double t = ac.dot(ab) / L2;
             if (t <= 0.0 || t >= 1.0) continue;
@@ -394,10 +396,7 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
         for (const std::uint32_t* q = grid.begin(a); q != grid.end(a); ++q) {
             const std::size_t b = *q;
             if (b <= a || !intact[b]) continue;
-            if (opt.bondBlockRadius > 0.0 && (nextToBroken[a] || nextToBroken[b]) &&
-                (cutBy(a, a, b) || cutBy(b, a, b)))
-                continue;
-            uf.unite(a, b);
+            if (!cutBy(a, a, b) && !cutBy(b, a, b)) uf.unite(a, b);
         }
     }
 

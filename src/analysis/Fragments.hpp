@@ -68,7 +68,7 @@ struct FragmentOptions {
     std::vector<double> holeRadii;  ///< hole wall radii, one per centre; empty: estimated (see above)
     double crushedThreshold = 0.99; ///< rock with damage > this is crushed (fully damaged)
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
-    double minCrackLength = 2.0;    ///< shortest radial extent of a crack, in units of hbar
+    double minCrackLength = 3.0;    ///< shortest radial extent of a crack, in units of hbar
 };
 
 struct Fragment {

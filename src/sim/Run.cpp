@@ -8,6 +8,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "analysis/FragmentRun.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/Json.hpp"
 #include "sim/Outputs.hpp"
@@ -107,6 +108,12 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         }
         progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
         res.completed = true;
+        bool solids = false;
+        for (const auto& m : spec.materials) solids |= m.isSolid() && m.solid->damage;
+        if (solids) {
+            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, opt.outDir / "fragments", 0.9);
+            if (!opt.quiet) fmt::print(stderr, "{}", s);
+        }
     } catch (const BlowUpError& e) {
         res.message = e.what();
         out.snapshot(sim, "blowup_last_state");

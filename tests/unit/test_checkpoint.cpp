@@ -43,6 +43,9 @@ std::string readBytes(const fs::path& p) {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 void writeBytes(const fs::path& p, const std::string& s) {
+    // Remove first: truncating an existing file in place can force a slow flush (ext4 auto_da_alloc).
+    std::error_code ec;
+    fs::remove(p, ec);
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
     out.write(s.data(), static_cast<std::streamsize>(s.size()));
 }

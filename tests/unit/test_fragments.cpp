@@ -206,7 +206,9 @@ TEST(Fragments, NonRockParticlesAreExcludedAndSeparate) {
     for (const Fragment& f : R.fragments) total += f.particles;
     EXPECT_EQ(total, 3600 - 119);
     for (std::size_t a = 0; a < P.size(); ++a)
-        if (P.material[a] == kGas) ASSERT_EQ(R.fragmentOf[a], -1);
+        if (P.material[a] == kGas) {
+            ASSERT_EQ(R.fragmentOf[a], -1);
+        }
     // Both materials listed as rock: one fragment again.
     R = findFragments(P, {kRock, kGas});
     ASSERT_EQ(R.fragments.size(), 1u);
@@ -243,7 +245,9 @@ TEST(Fragments, IdsDoNotDependOnStorageOrder) {
         EXPECT_EQ(R1.fragments[f].particles, R2.fragments[f].particles);
         EXPECT_EQ(R1.fragments[f].mass, R2.fragments[f].mass);  // summed in id order: bitwise equal
         EXPECT_EQ(R1.fragments[f].centroid, R2.fragments[f].centroid);
-        if (f > 0) EXPECT_LT(R1.fragments[f - 1].firstParticle, R1.fragments[f].firstParticle);
+        if (f > 0) {
+            EXPECT_LT(R1.fragments[f - 1].firstParticle, R1.fragments[f].firstParticle);
+        }
     }
     for (std::size_t i = 0; i < order.size(); ++i) ASSERT_EQ(R2.fragmentOf[i], R1.fragmentOf[order[i]]);
     EXPECT_EQ(fragmentsCsv(R1), fragmentsCsv(R2));
@@ -300,7 +304,7 @@ struct CrackField {
 /// 120 x 120 lattice, hole of radius 5 dx filled with explosive (not rock) at the centre, a disc
 /// of full damage to R0 = 15 dx, six radial damage lines (1.5 dx wide) from the disc to known tip
 /// radii, one radial line from 32 to 50 dx not touching the disc, below-threshold background
-/// damage and isolated damaged particles (noise) far from the lines.
+/// damage and isolated damaged particles (noise, > 3 dx apart) far from the lines.
 CrackField crackField() {
     CrackField f;
     f.dx = 1e-3;
@@ -317,6 +321,7 @@ CrackField crackField() {
     f.isolatedFrom = 32 * dx;
     f.isolatedTo = 50 * dx;
     std::mt19937_64 rng(11);
+    std::vector<std::size_t> noise;
     auto line = [&](const Eigen::Vector2d& d, double angle, double from, double to, double width) {
         const Eigen::Vector2d e(std::cos(angle), std::sin(angle));
         const double s = d.dot(e), perp = std::abs(d[0] * e[1] - d[1] * e[0]);
@@ -335,7 +340,14 @@ CrackField crackField() {
         }
         if (line(d, f.isolatedAngle, f.isolatedFrom, f.isolatedTo, 0.75 * dx)) f.P.damage[a] = 1.0;
         nearLine = nearLine || line(d, f.isolatedAngle, 0.0, 1.0, 4 * dx);
-        if (!nearLine && r > 52 * dx && r < 58 * dx && (rng() >> 11) % 60 == 0) f.P.damage[a] = 1.0;
+        if (!nearLine && r > 52 * dx && r < 58 * dx && (rng() >> 11) % 40 == 0) {
+            bool isolated = true;
+            for (std::size_t b : noise) isolated = isolated && (f.P.x[b] - f.P.x[a]).norm() > 3 * dx;
+            if (isolated) {
+                f.P.damage[a] = 1.0;
+                noise.push_back(a);
+            }
+        }
     }
     return f;
 }
@@ -358,11 +370,15 @@ TEST(Fragments, CrushedRadiusAndRadialCracks) {
     EXPECT_NEAR(h.holeRadius, f.holeRadius, 1.0 * dx);
     EXPECT_NEAR(h.crushedRadius, f.R0, 2.0 * dx);
     ASSERT_EQ(h.crackCount, 6);
-    ASSERT_EQ(h.cracks.size(), 7u);  // six from the crushed zone, one isolated; noise dropped
+    std::string list;
+    for (const RadialCrack& c : h.cracks)
+        list += "angle " + std::to_string(c.angle) + " r " + std::to_string(c.rInner / dx) + ".." +
+                std::to_string(c.rOuter / dx) + " dx" + (c.fromCrushedZone ? " (from crushed zone)\n" : "\n");
+    ASSERT_EQ(h.cracks.size(), 7u) << list;  // six from the crushed zone, one isolated; noise dropped
     int k = 0;
     for (const RadialCrack& c : h.cracks) {
         if (!c.fromCrushedZone) {
-            EXPECT_NEAR(c.angle, f.isolatedAngle, 0.05);
+            EXPECT_NEAR(c.angle, f.isolatedAngle, 1.5 * dx / c.rInner);
             EXPECT_NEAR(c.rInner, f.isolatedFrom, 2.0 * dx);
             EXPECT_NEAR(c.rOuter, f.isolatedTo, 2.0 * dx);
             EXPECT_NEAR(c.length, f.isolatedTo - f.isolatedFrom, 2.0 * dx);
@@ -370,8 +386,8 @@ TEST(Fragments, CrushedRadiusAndRadialCracks) {
         }
         // Sorted by angle: crack k of the field in the order -2.84, -1.79, -0.75, 0.3, 1.35, 2.39.
         const int expected = (k + 3) % 6;
-        EXPECT_NEAR(c.angle, f.angles[expected], 0.05) << "crack " << k;
-        EXPECT_NEAR(c.tipAngle, f.angles[expected], 0.05) << "crack " << k;
+        EXPECT_NEAR(c.angle, f.angles[expected], 1.5 * dx / c.rInner) << "crack " << k;  // 1.5 dx of arc
+        EXPECT_NEAR(c.tipAngle, f.angles[expected], 1.5 * dx / c.rOuter) << "crack " << k;
         EXPECT_NEAR(c.length, f.tips[expected] - f.holeRadius, 2.0 * dx) << "crack " << k;
         EXPECT_NEAR(c.rOuter, f.tips[expected], 1.5 * dx) << "crack " << k;
         ++k;

@@ -1,0 +1,90 @@
+#include "analysis/FragmentRun.hpp"
+
+#include <fmt/format.h>
+
+#include "analysis/Fragments.hpp"
+#include "analysis/SizeDistribution.hpp"
+#include "io/AtomicFile.hpp"
+#include "io/VtuReader.hpp"
+
+namespace blastsph {
+
+template <int D>
+std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::filesystem::path& dir,
+                                  double damageThreshold) {
+    std::vector<int> solids;
+    for (std::size_t k = 0; k < spec.materials.size(); ++k)
+        if (spec.materials[k].isSolid()) solids.push_back(static_cast<int>(k));
+    FragmentOptions opt;
+    opt.damageThreshold = damageThreshold;
+    for (const auto& d : spec.detonators) opt.holeCentres.push_back(d.position);
+    const FragmentReport report = findFragments<D>(P, solids, opt);
+    std::filesystem::create_directories(dir);
+    writeFragmentReport(dir, report);
+    std::string s = fmt::format("fragments: {} (damage < {}), intact mass {:.4g} of {:.4g}\n", report.fragments.size(),
+                                damageThreshold, report.intactMass, report.solidMass);
+    for (std::size_t k = 0; k < report.holes.size(); ++k) {
+        const auto& h = report.holes[k];
+        s += fmt::format("hole {}: wall {:.2f} mm, crushed radius {:.2f} mm, {} radial cracks (longest {:.1f} mm)\n", k,
+                         h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crackCount, h.maxCrackLength * 1e3);
+    }
+    if (report.fragments.size() >= 2) {
+        const SizeDistribution sd = sizeDistribution(report);
+        writeFileAtomically(dir / "passing.csv", passingCurveCsv(sd));
+        writeFileAtomically(dir / "size_distribution.json", sizeDistributionJson(sd).str() + "\n");
+        s += fmt::format("sizes (equivalent diameter): x20 {:.3g} mm, x50 {:.3g} mm, x80 {:.3g} mm\n", sd.x20 * 1e3,
+                         sd.x50 * 1e3, sd.x80 * 1e3);
+        if (sd.rosinRammler.ok)
+            s += fmt::format("Rosin-Rammler: x50 {:.3g} mm, n {:.3g}, R^2 {:.4f}\n", sd.rosinRammler.x50 * 1e3,
+                             sd.rosinRammler.n, sd.rosinRammler.r2);
+        if (sd.swebrec.ok)
+            s += fmt::format("Swebrec: x50 {:.3g} mm, xmax {:.3g} mm, b {:.3g}, R^2 {:.4f}\n", sd.swebrec.x50 * 1e3,
+                             sd.swebrec.xmax * 1e3, sd.swebrec.b, sd.swebrec.r2);
+    }
+    return s;
+}
+
+template <int D>
+static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const std::filesystem::path& dir, double thr) {
+    const std::size_t n = v.numPoints();
+    Particles<D> P;
+    P.resize(n);
+    auto field = [&](const char* name) -> const std::vector<double>& {
+        auto it = v.fields.find(name);
+        if (it == v.fields.end() || it->second.size() < n) throw std::runtime_error(std::string("snapshot lacks field ") + name);
+        return it->second;
+    };
+    const auto &id = field("id"), &mat = field("material"), &mass = field("mass"), &rho = field("density"),
+               &h = field("smoothing_length"), &dmg = field("damage"), &vel = field("velocity");
+    for (std::size_t a = 0; a < n; ++a) {
+        P.id[a] = static_cast<std::int64_t>(id[a]);
+        P.material[a] = static_cast<int>(mat[a]);
+        if (P.material[a] < 0 || P.material[a] >= static_cast<int>(spec.materials.size()))
+            throw std::runtime_error("snapshot material index does not fit the case's materials");
+        for (int k = 0; k < D; ++k) {
+            P.x[a][k] = v.points[3 * a + k];
+            P.v[a][k] = vel[3 * a + k];
+        }
+        P.mass[a] = mass[a];
+        P.rho[a] = rho[a];
+        P.h[a] = h[a];
+        P.damage[a] = dmg[a];
+    }
+    return fmt::format("snapshot at t = {:.6g} s\n", v.time) + writeFragmentAnalysis<D>(P, spec, dir, thr);
+}
+
+std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
+                                  double thr) {
+    const VtuData v = readVtu(vtu);
+    switch (spec.dim) {
+        case 1: return fromSnapshot<1>(spec, v, dir, thr);
+        case 2: return fromSnapshot<2>(spec, v, dir, thr);
+        default: return fromSnapshot<3>(spec, v, dir, thr);
+    }
+}
+
+template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::filesystem::path&, double);
+template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::filesystem::path&, double);
+template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::filesystem::path&, double);
+
+}  // namespace blastsph

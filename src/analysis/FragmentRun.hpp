@@ -1,0 +1,24 @@
+// Fragment analysis of a run's particles (at the end of a run) or of a snapshot file
+// (`blastsph fragments CASE SNAPSHOT.vtu`): fragments (Fragments.hpp), crushed zone and radial
+// cracks round each charge (the detonator positions), size distribution with Rosin-Rammler and
+// Swebrec fits (SizeDistribution.hpp). Writes fragments.csv, fragments.json, passing.csv and
+// size_distribution.json into the given directory.
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include "io/CaseSpec.hpp"
+#include "sph/Particles.hpp"
+
+namespace blastsph {
+
+/// Analyse and write; returns a short human-readable summary.
+template <int D>
+std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::filesystem::path& dir,
+                                  double damageThreshold);
+
+/// Read a snapshot written by a run of `spec` and analyse it.
+std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu,
+                                  const std::filesystem::path& dir, double damageThreshold);
+
+}  // namespace blastsph
