@@ -32,24 +32,12 @@ if [ -n "$MISSING" ]; then
 fi
 
 # --- configure and build -------------------------------------------------------------------
-HOOK=()
 if ! grep -Eq 'add_subdirectory\(\s*tests/fuzz\s*\)' "$ROOT/CMakeLists.txt"; then
-  # The top level does not add tests/fuzz yet: add it right after blastsph_core is defined
-  # (BLASTSPH_CORE_SOURCES and the packages are known by then).
-  echo "fuzz.sh: CMakeLists.txt lacks 'if(BLASTSPH_FUZZ) add_subdirectory(tests/fuzz) endif()'; using a hook"
-  mkdir -p "$BUILD"
-  cat > "$BUILD/fuzz_hook.cmake" <<'HOOKEOF'
-macro(add_library)
-  _add_library(${ARGV})
-  if("${ARGV0}" STREQUAL "blastsph_core" AND NOT TARGET fuzz_checkpoint)
-    add_subdirectory("${CMAKE_SOURCE_DIR}/tests/fuzz" "${CMAKE_BINARY_DIR}/tests/fuzz")
-  endif()
-endmacro()
-HOOKEOF
-  HOOK=(-DCMAKE_PROJECT_INCLUDE="$BUILD/fuzz_hook.cmake")
+  echo "fuzz.sh: CMakeLists.txt must contain: if(BLASTSPH_FUZZ) add_subdirectory(tests/fuzz) endif()" >&2
+  exit 2
 fi
 CC=clang-14 CXX=clang++-14 cmake -S "$ROOT" -B "$BUILD" \
-  -DCMAKE_BUILD_TYPE=Debug -DBLASTSPH_FUZZ=ON -DBLASTSPH_TESTS=OFF -DBLASTSPH_BENCH=OFF "${HOOK[@]}" >/dev/null
+  -DCMAKE_BUILD_TYPE=Debug -DBLASTSPH_FUZZ=ON -DBLASTSPH_TESTS=OFF -DBLASTSPH_BENCH=OFF >/dev/null
 cmake --build "$BUILD" --target fuzz_case_reader fuzz_checkpoint -j "$JOBS"
 BIN="$BUILD/tests/fuzz"
 

@@ -184,7 +184,9 @@ inline std::uint64_t xxMerge(std::uint64_t acc, std::uint64_t v) {
 class Writer {
 public:
     explicit Writer(std::size_t reserve) { buf_.reserve(reserve); }
-    void bytes(const void* p, std::size_t n) { buf_.append(static_cast<const char*>(p), n); }
+    void bytes(const void* p, std::size_t n) {
+        if (n > 0) buf_.append(static_cast<const char*>(p), n);  // p may be null when n == 0
+    }
     template <class T>
     void pod(T v) {
         static_assert(std::is_arithmetic_v<T>);

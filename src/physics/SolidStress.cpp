@@ -19,10 +19,23 @@ double smoothingLength(const Particles<D>& P, std::size_t a, double hMaxFactor) 
     return std::min(P.h0[a] * ratio, hMaxFactor * P.h0[a]);
 }
 
+/// Pressure of the rock: the equation of state's, but with plasticity on never below the
+/// Drucker-Prager apex p_apex = -kc/(3 alpha_phi): the rock carries no mean tension beyond the apex
+/// (the apex return of the mean stress, kept in the pressure since density is the state variable).
+double solidPressure(const SolidModel& s, const LinearSolid& eos, double rho, double pApex) {
+    const double p = eos.pressure(rho);
+    return s.plasticity ? std::max(p, pApex) : p;
+}
+
+double apexPressure(const SolidModel& s) {
+    const DruckerPrager dp = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
+    return dp.alphaPhi > 0 ? -dp.kc / (3.0 * dp.alphaPhi) : -1e300;
+}
+
 /// Undamaged stress -p I + S from the current density and deviator.
 template <int D>
-Mat3 undamagedStress(const Particles<D>& P, const LinearSolid& eos, std::size_t a) {
-    return -eos.pressure(P.rho[a]) * Mat3::Identity() + P.S[a];
+Mat3 undamagedStress(const Particles<D>& P, const SolidModel& s, const LinearSolid& eos, std::size_t a, double pApex) {
+    return -solidPressure(s, eos, P.rho[a], pApex) * Mat3::Identity() + P.S[a];
 }
 
 }  // namespace
@@ -33,10 +46,11 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
     const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
     const auto& nu = ctx.numerics;
     const bool damage = s.damage && ctx.flaws;
+    const double pApex = apexPressure(s);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         P.h[a] = smoothingLength(P, a, nu.hMaxFactor);
-        const double p = eos.pressure(P.rho[a]);
+        const double p = solidPressure(s, eos, P.rho[a], pApex);
         P.p[a] = p;
         P.c[a] = s.pWaveSpeed(P.rho[a]);
         const Mat3 sigma0 = -p * Mat3::Identity() + P.S[a];
@@ -57,6 +71,7 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
     const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
     const double G = s.G;
     const bool damage = s.damage && ctx.flaws;
+    const double pApex = apexPressure(s);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         const Mat3 L = embedTensor<D>(P.gradv[a]);  // L_ij = dv_i/dx_j
@@ -67,7 +82,7 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
         P.dSdt[a] = 2.0 * G * (epsDot - epsDot.trace() / 3.0 * Mat3::Identity()) + S * omega.transpose() + omega * S;
         P.ddamageRootdt[a] = 0;
         if (damage && P.flawSlot[a] >= 0) {
-            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E) / P.flawStrength[a];
+            const double eps = localTensileStrain(undamagedStress(P, s, eos, a, pApex), s.E) / P.flawStrength[a];
             const int nAct = ctx.flaws->activeFlaws(static_cast<std::size_t>(P.flawSlot[a]), eps);
             const int nTot = ctx.flaws->flawCount(static_cast<std::size_t>(P.flawSlot[a]));
             if (nAct > 0 && P.damage[a] < static_cast<double>(nAct) / nTot)
@@ -83,6 +98,7 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::
     const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
     const bool damage = s.damage && ctx.flaws;
     const DruckerPrager yieldStatic = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
+    const double pApex = apexPressure(s);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         if (s.plasticity) {
@@ -96,13 +112,13 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::
             }
             // Return mapping on the undamaged state; an apex return changes only S (the pressure
             // stays the equation of state's, see docs/design.md).
-            double p = eos.pressure(P.rho[a]);
+            double p = solidPressure(s, eos, P.rho[a], pApex);
             P.plasticStrain[a] += yield.returnMap(P.S[a], p, s.G, s.K);
         }
         if (damage && P.flawSlot[a] >= 0) {
             // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995)
             const std::size_t slot = static_cast<std::size_t>(P.flawSlot[a]);
-            const double eps = localTensileStrain(undamagedStress(P, eos, a), s.E) / P.flawStrength[a];
+            const double eps = localTensileStrain(undamagedStress(P, s, eos, a, pApex), s.E) / P.flawStrength[a];
             const int nAct = ctx.flaws->activeFlaws(slot, eps);
             const double cap = std::min(1.0, static_cast<double>(nAct) / ctx.flaws->flawCount(slot));
             const double root = std::max(P.damageRoot[a], 0.0);

@@ -52,6 +52,7 @@ void Simulation<D>::pairPass1Impl() {
             const Vec xab = xa - P_.x[b];
             const double r = xab.norm();
             const double hab = 0.5 * (ha + P_.h[b]);
+            if (r < 1e-9 * hab) continue;  // coincident particles: no direction, no pair force
             double W, dW;
             K::valueAndDerivative(r, hab, W, dW);
             const Vec gradW = xab * (dW / r);
@@ -121,6 +122,7 @@ void Simulation<D>::pairPass2Impl() {
             const Vec xab = xa - P_.x[b];
             const double r = xab.norm();
             const double hab = 0.5 * (ha + P_.h[b]);
+            if (r < 1e-9 * hab) continue;  // coincident particles: no direction, no pair force
             double W, dW;
             K::valueAndDerivative(r, hab, W, dW);
             const Vec gradW = xab * (dW / r);

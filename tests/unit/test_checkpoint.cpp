@@ -146,9 +146,11 @@ void expectFlawsEqual(const std::vector<FlawTable>& a, const std::vector<FlawTab
     for (std::size_t k = 0; k < a.size(); ++k) {
         EXPECT_EQ(a[k].offsets(), b[k].offsets()) << "table " << k;
         ASSERT_EQ(a[k].strains().size(), b[k].strains().size()) << "table " << k;
-        EXPECT_EQ(0, std::memcmp(a[k].strains().data(), b[k].strains().data(),
-                                 a[k].strains().size() * sizeof(double)))
-            << "table " << k;
+        if (!a[k].strains().empty()) {
+            EXPECT_EQ(0, std::memcmp(a[k].strains().data(), b[k].strains().data(),
+                                     a[k].strains().size() * sizeof(double)))
+                << "table " << k;
+        }
     }
 }
 

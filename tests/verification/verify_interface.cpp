@@ -1,1 +1,342 @@
+// Gas-rock interface (physics.md sections 6 and 8; paper section 3.3, Eqs. 25-28) in 1D: an ideal
+// gas column (x < 0) against a column of the paper's rock (x > 0; plasticity and damage off),
+// tests/verification/cases/gas_rock_1d.toml (dx = 0.25 mm for both, h = 1.2 dx), run with both
+// numerics.interface_form values. Checked at every step: total momentum conserved to round-off,
+// |sum m v - (sum m v)(0)| <= 1e-10 max_t sum m|v|; no interpenetration, max x(gas) < min x(rock).
+//
+// Reference: linear acoustics. With impedances Z = rho c (gas c_g^2 = gamma p/rho; rock
+// c^2 = d(-sigma_xx)/d rho = K/rho0 + 4G/(3 rho), = c_p^2 at rho0), small disturbances obey
+// p + Z u = const along dx/dt = +c and p - Z u = const along dx/dt = -c (p = -sigma_xx).
+//
+// (A) Riemann problem: gas at rest at (rho_g, p_g) against unstressed rock at rest. The contact
+//     state (p*, u*) is reached from the undisturbed gas along a C+ characteristic and from the
+//     undisturbed rock along a C-:  p* + Z_g u* = p_g  and  p* - Z_r u* = 0, so
+//         p* = Z_r/(Z_r + Z_g) p_g,   u* = p*/Z_r.
+//     This is section 8's sigma_t = 2 Z_r/(Z_r + Z_g) sigma_i with sigma_i = p_g/2: the initial
+//     jump splits into a right-going and a left-going half, the right-going half is the incident
+//     wave. Target: the rock's plateau stress -sigma_xx (mean over rock particles between 0.25 and
+//     0.75 of the distance c_p t travelled by the front) within 10 % of p*. Also printed: the exact
+//     nonlinear contact state (isentropic gas rarefaction, u = 2c_g/(gamma-1) (1 - (p/p_g)^((gamma
+//     -1)/(2 gamma))); simple wave in the hypoelastic rock, u = int c/rho d rho with -sigma_xx =
+//     K(rho/rho0 - 1) + (4G/3) ln(rho/rho0)) and the plateau gas pressure. Two gases:
+//       dense (explosive-product-like): rho_g = 2000 kg/m^3, gamma = 3, p_g = 0.5 GPa:
+//         Z_g = 1.73e6, Z_r = 7.11e6 Pa s/m, p* = 0.804 p_g (rigid wall would be p_g);
+//       light (the brief's): rho_g = 100 kg/m^3, gamma = 1.4, p_g = 0.1 GPa: p* = 0.984 p_g.
+// (B) Weak pulse (the literal section 8 check): gas and rock in equilibrium at p0 = 0.5 GPa (dense
+//     gas; rock pre-compressed in uniaxial strain to sigma_xx = -p0: rho from K(rho/rho0 - 1) +
+//     (4G/3) ln(rho/rho0) = p0, S_xx = -(4G/3) ln(rho/rho0), S_yy = S_zz = -S_xx/2), a right-going
+//     Gaussian pressure pulse in the gas (amplitude 1 % of p0, w = 2 mm; u = dp/Z_g,
+//     rho = rho0 + dp/c_g^2, isentropic e). Incident amplitude: the largest p - p0 in the gas when
+//     the pulse centre is 3.5 w from the contact; transmitted: the largest -sigma_xx - p0 in the
+//     rock when the transmitted pulse (w c_r/c_g wide) is 4 of its widths in. Target: their ratio
+//     within 10 % of 2 Z_r/(Z_r + Z_g) = 1.61 (Z at the pre-stressed state; rigid wall: 2).
+//     Equilibrium drift (the same run without the pulse) and the reflected amplitude (expected
+//     (Z_r - Z_g)/(Z_r + Z_g)) are printed.
+// (C) Equilibrium: the run of (B) without the pulse must stay at rest near the contact:
+//     |p - p0| (gas), |-sigma_xx - p0| (rock) within 5 mm of it below 1e-3 p0 (a tenth of the
+//     pulse, so that it cannot bias (B)).
+// Both (A) targets: the rock plateau and the gas plateau (between the rarefaction tail and the
+// contact) each within 10 % of p*. The case uses continuity = "volume" as the rock-blast cases do
+// (with Eq. 19 the light gas next to rock blows up: docs/design.md).
+// The default interface form ("density_product") must pass; "paper" (Eq. 28 as printed) is run
+// with the same targets and its numbers reported, not asserted (momentum and interpenetration
+// are asserted for both).
+// Findings at the time of writing: density_product meets every target (dense gas: rock +1.6 %,
+// gas +1.2 % vs acoustic, +0.2 % vs exact; light gas -0.3 %, -0.0 %; weak pulse factor 1.574 vs
+// 1.614, reflection 0.603 vs 0.614; equilibrium kept to 1e-13 p0). "paper" misses the light-gas
+// Riemann problem (gas plateau 157 MPa against p* = 98 MPa: the gas next to the rock is
+// over-compressed) and the equilibrium (spurious 44 MPa = 8.7 % of p0 near the contact, 0.43 m/s),
+// although its linearised transmission (pulse run minus still run) is within 4 %.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+
+#include "VerifyUtil.hpp"
+
+using namespace blastsph;
+
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Gas {
+    double rho, gamma, p;
+    double c() const { return std::sqrt(gamma * p / rho); }
+    double Z() const { return rho * c(); }
+};
+
+constexpr int kRock = 0, kGas = 1;  // material indices in gas_rock_1d.toml
+
+CaseSpec interfaceCase(const Gas& g, double gasLength, double rockLength, bool productForm) {
+    CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/gas_rock_1d.toml");
+    Material& gas = spec.materials[kGas];
+    std::get<IdealGas>(gas.eos).gamma = g.gamma;
+    gas.rho0 = g.rho;
+    spec.regions[0].density = g.rho;
+    spec.regions[0].pressure = g.p;
+    spec.regions[0].shape.lo.x() = -gasLength;
+    spec.regions[1].shape.hi.x() = rockLength;
+    spec.numerics.interfaceProductForm = productForm;
+    return spec;
+}
+
+/// Rock in uniaxial strain: -sigma_xx(rho) and the Eulerian sound speed of that path.
+struct RockPath {
+    double K, G, rho0;
+    double stress(double rho) const { return K * (rho / rho0 - 1) + 4 * G / 3 * std::log(rho / rho0); }
+    double c(double rho) const { return std::sqrt(K / rho0 + 4 * G / (3 * rho)); }
+    double rhoAt(double p) const {  // Newton on stress(rho) = p
+        double r = rho0;
+        for (int i = 0; i < 50; ++i) r -= (stress(r) - p) / (r * c(r) * c(r) / r);
+        return r;
+    }
+    /// u of the simple compression wave from rest at rho0 to rho: int c/rho d rho (Simpson).
+    double u(double rho) const {
+        const int n = 2000;
+        const double h = (rho - rho0) / n;
+        double s = 0;
+        for (int i = 0; i <= n; ++i) {
+            const double r = rho0 + i * h;
+            s += (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2)) * c(r) / r;
+        }
+        return s * h / 3;
+    }
+};
+
+/// Exact contact pressure of (A): gas rarefaction meets the rock's simple wave (bisection).
+double exactContact(const Gas& g, const RockPath& r) {
+    auto ug = [&](double p) {
+        return 2 * g.c() / (g.gamma - 1) * (1 - std::pow(p / g.p, (g.gamma - 1) / (2 * g.gamma)));
+    };
+    double lo = 0, hi = g.p;
+    for (int i = 0; i < 100; ++i) {
+        const double m = 0.5 * (lo + hi);
+        (ug(m) > r.u(r.rhoAt(m)) ? lo : hi) = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
+struct Watch {
+    double p0 = 0, maxDrift = 0, maxScale = 0, minGap = 1e300;
+    bool first = true;
+    /// Momentum and interpenetration after every step.
+    void operator()(const Simulation<1>& sim) {
+        const Conserved c = sim.conserved();
+        if (first) {
+            p0 = c.momentum.x();
+            first = false;
+        }
+        maxDrift = std::max(maxDrift, std::abs(c.momentum.x() - p0));
+        maxScale = std::max(maxScale, c.momentumScale);
+        const auto& P = sim.particles();
+        double gasMax = -1e300, rockMin = 1e300;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            if (P.material[a] == kGas) gasMax = std::max(gasMax, P.x[a][0]);
+            else rockMin = std::min(rockMin, P.x[a][0]);
+        }
+        minGap = std::min(minGap, rockMin - gasMax);
+    }
+    void check(const char* what) const {
+        std::printf("Interface %s: momentum drift %.3e of max sum m|v| %.3e (ratio %.2e); smallest gas-rock gap %.4e m\n",
+                    what, maxDrift, maxScale, maxDrift / maxScale, minGap);
+        EXPECT_LE(maxDrift, 1e-10 * maxScale) << what << ": momentum not conserved";
+        EXPECT_GT(minGap, 0.0) << what << ": gas and rock particles interpenetrate";
+    }
+};
+
+/// Run to the given times, calling `watch` after every step and `at` at each time.
+void run(const CaseSpec& spec, Particles<1> P, const std::vector<double>& times, Watch& watch,
+         const std::function<void(const Simulation<1>&, std::size_t)>& at) {
+    Simulation<1> sim(spec, std::move(P));
+    sim.initialise();
+    watch(sim);
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        while (sim.time() < times[k] * (1 - 1e-13)) {
+            sim.step(times[k] - sim.time());
+            watch(sim);
+        }
+        at(sim, k);
+    }
+}
+
+struct RiemannResult {
+    double rock = 0, gas = 0;  ///< plateau -sigma_xx of the rock and p of the gas, over p* (acoustic)
+};
+
+/// (A) for one gas and one interface form.
+RiemannResult riemann(const Gas& g, bool productForm, const char* label) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double T = 15e-6;
+    const CaseSpec spec = interfaceCase(g, 0.05, 0.08, productForm);
+    const SolidModel& s = *spec.materials[kRock].solid;
+    const double rho0 = spec.materials[kRock].rho0;
+    const RockPath rock{s.K, s.G, rho0};
+    const double Zr = rho0 * rock.c(rho0), Zg = g.Z();
+    const double pAc = Zr / (Zr + Zg) * g.p, pEx = exactContact(g, rock);
+    Watch watch;
+    double rockPlateau = 0, gasPlateau = 0;
+    run(spec, setupParticles<1>(spec), {T}, watch, [&](const Simulation<1>& sim, std::size_t) {
+        const auto& P = sim.particles();
+        const double front = rock.c(rho0) * sim.time(), h = 1.2 * spec.regions[0].spacing;
+        double sr = 0, sg = 0;
+        int nr = 0, ng = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const double x = P.x[a][0];
+            if (P.material[a] == kRock && x > 0.25 * front && x < 0.75 * front) sr += -P.stress[a](0, 0), ++nr;
+            // uniform gas region between the rarefaction tail and the contact, away from it
+            if (P.material[a] == kGas && x > -0.5 * g.c() * sim.time() && x < -5 * h) sg += P.p[a], ++ng;
+        }
+        rockPlateau = sr / nr;
+        gasPlateau = sg / ng;
+    });
+    const std::string what = std::string(label) + (productForm ? ", density_product" : ", paper");
+    std::printf("Interface Riemann (%s): Z_g %.3e, Z_r %.3e; p* acoustic %.2f MPa, exact %.2f MPa; rock plateau "
+                "%.2f MPa (%+.2f %% vs acoustic, %+.2f %% vs exact), gas plateau %.2f MPa; %.1f s\n",
+                what.c_str(), Zg, Zr, pAc / 1e6, pEx / 1e6, rockPlateau / 1e6, 100 * (rockPlateau / pAc - 1),
+                100 * (rockPlateau / pEx - 1), gasPlateau / 1e6, seconds(t0));
+    watch.check(what.c_str());
+    return {rockPlateau / pAc, gasPlateau / pAc};
+}
+
+struct PulseResult {
+    double ratio = 0;        ///< measured / expected transmission factor
+    double spurious = 0;     ///< largest |p - p0| (gas) or |-sigma_xx - p0| (rock) within 5 mm of the contact, run without the pulse
+    double spuriousV = 0;    ///< largest |v| there, m/s
+};
+
+/// (B) for one interface form. Amplitudes are the pulse run minus the run without the pulse
+/// (particle by particle, same times), so that the response to the pulse is measured alone; the
+/// run without the pulse gives the equilibrium error near the contact.
+PulseResult weakPulse(bool productForm) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Gas g{2000.0, 3.0, 0.5e9};
+    const double w = 2e-3, xc = -8 * w, amp = 0.01 * g.p;
+    // gas 30 w long: the rarefaction from its free end stays > 10 w away from the contact
+    CaseSpec spec = interfaceCase(g, 30 * w, 0.16, productForm);
+    const SolidModel& s = *spec.materials[kRock].solid;
+    const RockPath rock{s.K, s.G, spec.materials[kRock].rho0};
+    const double rhoR = rock.rhoAt(g.p), cr = rock.c(rhoR);
+    spec.regions[1].density = rhoR;
+    const double Zr = rhoR * cr, Zg = g.Z(), cg = g.c();
+    const double expected = 2 * Zr / (Zr + Zg), reflected = (Zr - Zg) / (Zr + Zg);
+    const double tInc = (8 - 3.5) * w / cg, tArrive = 8 * w / cg, wr = w * cr / cg, tTr = tArrive + 4 * wr / cr;
+    const double gamma = g.gamma, dx = spec.regions[0].spacing;
+    auto initial = [&](bool pulse) {
+        Particles<1> P = setupParticles<1>(spec);
+        const double lr = std::log(rhoR / rock.rho0);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            if (P.material[a] == kRock) {
+                P.S[a] = Mat3::Zero();
+                P.S[a].diagonal() << -4 * s.G / 3 * lr, 2 * s.G / 3 * lr, 2 * s.G / 3 * lr;
+            } else if (pulse) {
+                const double x = P.x[a][0];
+                const double dp = amp * std::exp(-0.5 * (x - xc) * (x - xc) / (w * w));
+                const double rho = g.rho + dp / (cg * cg);
+                P.v[a][0] = dp / Zg;
+                P.rho[a] = rho;
+                P.mass[a] = rho * dx;
+                P.e[a] = (g.p + dp) / ((gamma - 1) * rho);
+            }
+        }
+        return P;
+    };
+    // -sigma_xx of a rock particle, p of a gas particle
+    auto load = [](const Particles<1>& P, std::size_t a) { return P.material[a] == kGas ? P.p[a] : -P.stress[a](0, 0); };
+    const std::string what = std::string("weak pulse, ") + (productForm ? "density_product" : "paper");
+    const std::vector<double> times = {tInc, tTr};
+    PulseResult R;
+    Watch still;
+    std::vector<std::vector<double>> base(times.size());
+    run(spec, initial(false), times, still, [&](const Simulation<1>& sim, std::size_t k) {
+        const auto& P = sim.particles();
+        base[k].assign(P.size(), 0.0);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            base[k][P.id[a]] = load(P, a);
+            if (std::abs(P.x[a][0]) < 5e-3) {
+                R.spurious = std::max(R.spurious, std::abs(load(P, a) - g.p));
+                R.spuriousV = std::max(R.spuriousV, std::abs(P.v[a][0]));
+            }
+        }
+    });
+    Watch watch;
+    double inc = 0, tr = 0, refl = 0;
+    run(spec, initial(true), times, watch, [&](const Simulation<1>& sim, std::size_t k) {
+        const auto& P = sim.particles();
+        double gmax = -1e300, rmax = -1e300;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const double d = load(P, a) - base[k][P.id[a]];
+            if (P.material[a] == kGas) gmax = std::max(gmax, d);
+            else rmax = std::max(rmax, d);
+        }
+        if (k == 0) inc = gmax;
+        else tr = rmax, refl = gmax;
+    });
+    const double ratio = tr / inc;
+    R.ratio = ratio / expected;
+    std::printf("Interface %s: Z_g %.3e, Z_r %.3e (rock pre-stressed to rho %.1f); incident %.4f MPa (initial %.4f), "
+                "transmitted %.4f MPa: factor %.4f, expected 2Z_r/(Z_r+Z_g) = %.4f (%+.2f %%; rigid wall 2); reflected "
+                "%.4f (expected %.4f); without the pulse, within 5 mm of the contact: |dp| <= %.3e MPa (%.2e p0), "
+                "|v| <= %.3e m/s; %.1f s\n",
+                what.c_str(), Zg, Zr, rhoR, inc / 1e6, amp / 1e6, tr / 1e6, ratio, expected, 100 * (R.ratio - 1),
+                refl / inc, reflected, R.spurious / 1e6, R.spurious / g.p, R.spuriousV, seconds(t0));
+    watch.check(what.c_str());
+    still.check((what + ", no pulse").c_str());
+    return R;
+}
+
+const Gas kDense{2000.0, 3.0, 0.5e9}, kLight{100.0, 1.4, 1e8};
+
+
+PulseResult weakPulseCached(bool productForm) {
+    static std::map<bool, PulseResult> cache;
+    if (!cache.count(productForm)) cache[productForm] = weakPulse(productForm);
+    return cache[productForm];
+}
+
+/// The default form must meet the targets; the "paper" form's numbers are reported only (the
+/// brief: "run with both and report both, the default one must pass"). Momentum and
+/// interpenetration are checked for both forms (Watch::check).
+void target(bool gate, bool ok, const std::string& what) {
+    if (gate) EXPECT_TRUE(ok) << what;
+    else std::printf("Interface (paper form, reported, not asserted): %s: %s\n", what.c_str(), ok ? "meets the target" : "MISSES the target");
+}
+
+void expectRiemann(const Gas& g, bool productForm, const char* label) {
+    const RiemannResult r = riemann(g, productForm, label);
+    target(productForm, std::abs(r.rock - 1) <= 0.10,
+           std::string(label) + ": rock stress behind the contact / (Z_r/(Z_r+Z_g) p_g) = " + std::to_string(r.rock));
+    target(productForm, std::abs(r.gas - 1) <= 0.10,
+           std::string(label) + ": gas pressure behind the contact / (Z_r/(Z_r+Z_g) p_g) = " + std::to_string(r.gas));
+}
+
+void expectPulse(bool productForm) {
+    const PulseResult r = weakPulseCached(productForm);
+    target(productForm, std::abs(r.ratio - 1) <= 0.10,
+           "weak pulse: transmission factor / (2Z_r/(Z_r+Z_g)) = " + std::to_string(r.ratio));
+}
+
+void expectEquilibrium(bool productForm) {
+    const PulseResult r = weakPulseCached(productForm);
+    target(productForm, r.spurious <= 1e-3 * kDense.p,
+           "equilibrium: spurious stress near the contact / p0 = " + std::to_string(r.spurious / kDense.p));
+}
+
+}  // namespace
+
+TEST(Interface, RiemannDenseGasDensityProduct) { expectRiemann(kDense, true, "dense gas"); }
+TEST(Interface, RiemannDenseGasPaperForm) { expectRiemann(kDense, false, "dense gas"); }
+TEST(Interface, RiemannLightGasDensityProduct) { expectRiemann(kLight, true, "light gas"); }
+TEST(Interface, RiemannLightGasPaperForm) { expectRiemann(kLight, false, "light gas"); }
+TEST(Interface, WeakPulseTransmissionDensityProduct) { expectPulse(true); }
+TEST(Interface, WeakPulseTransmissionPaperForm) { expectPulse(false); }
+// Gas at p0 against rock at sigma_xx = -p0 must stay at rest: spurious stress within 5 mm of the
+// contact below 1e-3 p0 (a tenth of the weak pulse, so that it cannot bias the check above).
+TEST(Interface, EquilibriumAtRestDensityProduct) { expectEquilibrium(true); }
+TEST(Interface, EquilibriumAtRestPaperForm) { expectEquilibrium(false); }

@@ -31,6 +31,22 @@
 //  - compression is carried by damaged rock: a bar failed in tension and then compressed has, once
 //    all principal stresses are compressive, the stress of the same bar run without damage
 //    (1e-9 relative per particle), and its damage does not change in compression.
+//
+// Findings at the time of writing:
+//  - apex: fails. SolidStress.cpp (solidCorrections) passes a copy of the EOS pressure to
+//    DruckerPrager::returnMap and discards the apex pressure it returns, so an apex return only
+//    zeroes S; hydrostatic tension then grows without bound (I1 = 94 MPa against the apex
+//    10.5 MPa, f = 8 kc). docs/design.md records this as a choice ("density is the state
+//    variable"); physics.md section 4 asks for the normal stresses to be shifted to the apex.
+//  - Grady-Kipp exponent: fails. Peaks 15.0, 17.8, 27.2, 132 MPa at 1e2..1e5 /s: fitted slope
+//    0.30, and no power law (0.07, 0.19, 0.69 per decade). With N particles and the
+//    Benz-Asphaug set of ~N ln N flaws and the cap D <= n_act/n_tot, the mean damage cannot
+//    exceed the active fraction of all flaws, (eps/eps_max)^m, so the quasi-static peak sits at
+//    ~0.77 eps_max (rate-independent, set by ln N and the particle volume); once loading is faster
+//    than the crack-growth time h/(n_act c_g) the peak grows ~ linearly with the rate, scaled by
+//    h (dx = 10 mm gives 0.31, 0.83, 0.98 per decade). The 3/(m+3) law of Grady & Kipp (one flaw
+//    population, each active flaw growing a crack (c_g t)^3 without cap) is not what this particle
+//    model does in a homogeneous bar. Damage is monotone in all runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -430,10 +446,10 @@ PullResult pull(Homogeneous<1>& H, double epsdot) {
 
 TEST(RockStrength, GradyKippRateExponent) {
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<double> rates = {1e2, 1e3, 1e4, 1e5}; if (getenv("DBG_R6")) rates = {1e1,1e2,1e3,1e4,1e5,1e6};
+    const std::vector<double> rates = {1e2, 1e3, 1e4, 1e5};
     std::vector<double> lx, ly;
     for (double r : rates) {
-        Homogeneous<1> H(getenv("DBG_N") ? atoi(getenv("DBG_N")) : 2000, getenv("DBG_DX") ? atof(getenv("DBG_DX")) : 1e-3, true, damageOnly);
+        Homogeneous<1> H(2000, 1e-3, true, damageOnly);
         const PullResult R = pull(H, r);
         std::printf("RockStrength Grady-Kipp: rate %.0e /s: peak mean stress %.3f MPa at strain %.3e (mean D %.3f), "
                     "%ld steps, D monotone %s\n",
@@ -470,7 +486,7 @@ TEST(RockStrength, CompressionIsCarriedByDamagedRock) {
     for (long k = 0; k < R.steps; ++k) intact.advance(L, dt);
     double meanD = 0;
     for (std::size_t a = 0; a < n; ++a) meanD += dam.P.damage[a] / n;
-    const std::vector<double> Dfailed(dam.P.damage.begin(), dam.P.damage.end());
+    std::vector<double> Dcompressed(n, -1.0);  // D when the particle first became all-compressive
     // reverse: compress to a net strain of -1e-3
     const double epsT = R.steps * epsdot * dt;
     const long back = std::lround((epsT + 1e-3) / (epsdot * dt));
@@ -486,15 +502,17 @@ TEST(RockStrength, CompressionIsCarriedByDamagedRock) {
             if (dam.P.damage[a] < Dold[a]) monotone = false;
             const Mat3& si = intact.P.stress[a];
             if (maxPrincipalStress(si) >= 0) continue;  // not yet all-compressive
+            if (Dcompressed[a] < 0) Dcompressed[a] = dam.P.damage[a];
             ++compared;
             worst = std::max(worst, (dam.P.stress[a] - si).norm() / si.norm());
             stressScale = std::max(stressScale, si.norm());
         }
     }
     double changed = 0;
-    for (std::size_t a = 0; a < n; ++a) changed = std::max(changed, dam.P.damage[a] - Dfailed[a]);
+    for (std::size_t a = 0; a < n; ++a)
+        if (Dcompressed[a] >= 0) changed = std::max(changed, dam.P.damage[a] - Dcompressed[a]);
     std::printf("RockStrength compression after failure: mean D %.3f after the pull; %ld particle-steps compared, "
-                "max relative stress difference %.2e (stress up to %.1f MPa); max D change in compression %.2e\n",
+                "max relative stress difference %.2e (stress up to %.1f MPa); max D change while all-compressive %.2e\n",
                 meanD, compared, worst, stressScale / 1e6, changed);
     EXPECT_GT(meanD, 0.5) << "the bar should have failed in tension first";
     EXPECT_GT(compared, 0);
