@@ -3,7 +3,9 @@
 //   blastsph check CASE.toml
 //   blastsph exact CASE.toml --time T [-n POINTS]
 //   blastsph fragments CASE.toml SNAPSHOT.vtu [-o DIR] [--threshold 0.9]
-// Exit codes: 0 success, 1 input or I/O error, 2 usage error, 3 simulation blew up.
+//   blastsph run ... [--checkpoint-every 5e-6|10min] [--restart CHECKPOINT]
+// Exit codes: 0 success, 1 input or I/O error, 2 usage error, 3 simulation blew up,
+// 4 stopped on request (SIGINT/SIGTERM or a STOP file; resumable from the checkpoint it names).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -28,6 +30,10 @@ int main(int argc, char** argv) {
     run->add_option("-o,--output", outDir, "output directory (default: out/<case name>)");
     run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
     run->add_flag("-q,--quiet", quiet, "no progress output");
+    std::string checkpointEvery, restart;
+    run->add_option("--checkpoint-every", checkpointEvery,
+                    "checkpoint interval: simulated seconds (e.g. 5e-6) or wall-clock minutes (e.g. 10min)");
+    run->add_option("--restart", restart, "continue from this checkpoint (checkpoints/checkpoint_*.bsph)");
 
     auto* check = app.add_subcommand("check", "validate a case; print particle count, steps and memory");
     check->add_option("case", caseFile, "case file (TOML)")->required();
@@ -53,7 +59,23 @@ int main(int argc, char** argv) {
             opt.outDir = outDir.empty() ? std::filesystem::path("out") / spec.name : std::filesystem::path(outDir);
             opt.threads = threads;
             opt.quiet = quiet;
+            opt.restart = restart;
+            if (!checkpointEvery.empty()) {
+                const bool minutes = checkpointEvery.size() > 3 && checkpointEvery.substr(checkpointEvery.size() - 3) == "min";
+                double value = 0;
+                try {
+                    value = std::stod(minutes ? checkpointEvery.substr(0, checkpointEvery.size() - 3) : checkpointEvery);
+                } catch (const std::exception&) {
+                    value = 0;
+                }
+                if (!(value > 0)) {
+                    fmt::print(stderr, "blastsph: error: --checkpoint-every '{}': expected seconds (5e-6) or minutes (10min)\n", checkpointEvery);
+                    return 2;
+                }
+                (minutes ? opt.checkpointWallMinutes : opt.checkpointEvery) = value;
+            }
             const RunResult r = runCase(spec, opt);
+            if (r.stopped) return 4;
             if (!r.completed) return 3;
             if (!quiet) fmt::print(stderr, "blastsph: finished {} steps in {:.1f} s; results in {}\n", r.steps, r.wallSeconds, opt.outDir.string());
         } else if (*check) {

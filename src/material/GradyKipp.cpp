@@ -49,8 +49,8 @@ FlawTable::FlawTable(std::vector<std::size_t> offsets, std::vector<double> strai
     if (offsets_.empty() || offsets_.front() != 0 || offsets_.back() != strains_.size())
         throw std::invalid_argument("FlawTable: offsets must start at 0 and end at strains.size()");
     for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
-        if (offsets_[i + 1] < offsets_[i])
-            throw std::invalid_argument("FlawTable: offsets must be non-decreasing");
+        if (offsets_[i + 1] < offsets_[i] || offsets_[i + 1] > strains_.size())
+            throw std::invalid_argument("FlawTable: offsets must be non-decreasing and within the strains");
         if (!std::is_sorted(strains_.begin() + offsets_[i], strains_.begin() + offsets_[i + 1]))
             throw std::invalid_argument("FlawTable: a particle's activation strains must be sorted");
     }

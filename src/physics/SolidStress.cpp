@@ -27,9 +27,23 @@ double solidPressure(const SolidModel& s, const LinearSolid& eos, double rho, do
     return s.plasticity ? std::max(p, pApex) : p;
 }
 
-double apexPressure(const SolidModel& s) {
-    const DruckerPrager dp = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
-    return dp.alphaPhi > 0 ? -dp.kc / (3.0 * dp.alphaPhi) : -1e300;
+/// The Drucker-Prager surface of a particle: static, or with Zhao's (2000) rate-dependent
+/// compressive strength at the loading rate E * effective strain rate of its velocity gradient.
+template <int D>
+DruckerPrager yieldSurface(const SolidModel& s, const typename Dim<D>::Tensor& gradv) {
+    if (!s.rateDependent) return DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
+    const Mat3 L = embedTensor<D>(gradv);
+    const Mat3 epsDot = 0.5 * (L + L.transpose());
+    const double rate = s.E * std::sqrt(2.0 / 3.0 * epsDot.squaredNorm());
+    return DruckerPrager::fromStrengths(zhaoCompressiveStrength(s.sigmaC, rate, s.zhaoA, s.zhaoRate0), s.sigmaT);
+}
+
+double apexPressure(const DruckerPrager& dp) { return dp.alphaPhi > 0 ? -dp.kc / (3.0 * dp.alphaPhi) : -1e300; }
+
+/// Apex pressure of particle a (of its own, possibly rate-dependent, surface).
+template <int D>
+double apexPressure(const Particles<D>& P, const SolidModel& s, std::size_t a) {
+    return s.plasticity ? apexPressure(yieldSurface<D>(s, P.gradv[a])) : -1e300;
 }
 
 /// Undamaged stress -p I + S from the current density and deviator.
@@ -46,11 +60,10 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
     const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
     const auto& nu = ctx.numerics;
     const bool damage = s.damage && ctx.flaws;
-    const double pApex = apexPressure(s);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         P.h[a] = smoothingLength(P, a, nu.hMaxFactor);
-        const double p = solidPressure(s, eos, P.rho[a], pApex);
+        const double p = solidPressure(s, eos, P.rho[a], apexPressure(P, s, a));
         P.p[a] = p;
         P.c[a] = s.pWaveSpeed(P.rho[a]);
         const Mat3 sigma0 = -p * Mat3::Identity() + P.S[a];
@@ -71,9 +84,9 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
     const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
     const double G = s.G;
     const bool damage = s.damage && ctx.flaws;
-    const double pApex = apexPressure(s);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
+        const double pApex = apexPressure(P, s, a);
         const Mat3 L = embedTensor<D>(P.gradv[a]);  // L_ij = dv_i/dx_j
         const Mat3 epsDot = 0.5 * (L + L.transpose());
         const Mat3 omega = 0.5 * (L - L.transpose());
@@ -97,21 +110,13 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::
     const SolidModel& s = *ctx.material.solid;
     const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
     const bool damage = s.damage && ctx.flaws;
-    const DruckerPrager yieldStatic = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
-    const double pApex = apexPressure(s);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
+        const DruckerPrager yield = yieldSurface<D>(s, P.gradv[a]);
+        const double pApex = s.plasticity ? apexPressure(yield) : -1e300;
         if (s.plasticity) {
-            DruckerPrager yield = yieldStatic;
-            if (s.rateDependent) {
-                // Zhao (2000): loading rate = E * effective strain rate
-                const Mat3 L = embedTensor<D>(P.gradv[a]);
-                const Mat3 epsDot = 0.5 * (L + L.transpose());
-                const double rate = s.E * std::sqrt(2.0 / 3.0 * epsDot.squaredNorm());
-                yield = DruckerPrager::fromStrengths(zhaoCompressiveStrength(s.sigmaC, rate, s.zhaoA, s.zhaoRate0), s.sigmaT);
-            }
-            // Return mapping on the undamaged state; an apex return changes only S (the pressure
-            // stays the equation of state's, see docs/design.md).
+            // Return mapping on the undamaged state; the apex return of the mean stress is the
+            // pressure floor pApex (docs/design.md).
             double p = solidPressure(s, eos, P.rho[a], pApex);
             P.plasticStrain[a] += yield.returnMap(P.S[a], p, s.G, s.K);
         }

@@ -141,6 +141,39 @@ void Outputs<D>::sampleGauges(const Simulation<D>& sim) {
 }
 
 template <int D>
+void Outputs<D>::exportState(CheckpointState& s) const {
+    s.numbers.emplace_back("outputs.snapshot_index", snapshotIndex_);
+    s.numbers.emplace_back("outputs.last_gauge_time", lastGaugeTime_);
+    for (const auto& g : gauges_) {
+        s.numbers.emplace_back("gauge." + g.spec.name + ".particle", static_cast<double>(g.particleId));
+        s.texts.emplace_back("gauge." + g.spec.name + ".rows", g.rows);
+    }
+}
+
+template <int D>
+void Outputs<D>::importState(const CheckpointState& s, double t) {
+    auto number = [&](const std::string& key) {
+        for (const auto& [k, v] : s.numbers)
+            if (k == key) return v;
+        throw std::runtime_error("checkpoint lacks '" + key + "' (written for another case?)");
+    };
+    snapshotIndex_ = static_cast<int>(number("outputs.snapshot_index"));
+    lastGaugeTime_ = number("outputs.last_gauge_time");
+    for (auto& g : gauges_) {
+        g.particleId = static_cast<std::int64_t>(number("gauge." + g.spec.name + ".particle"));
+        bool found = false;
+        for (const auto& [k, v] : s.texts)
+            if (k == "gauge." + g.spec.name + ".rows") { g.rows = v; found = true; }
+        if (!found) throw std::runtime_error("checkpoint lacks the rows of gauge '" + g.spec.name + "'");
+    }
+    if (fs::exists(pvd_path())) {
+        pvd_.load();
+        pvd_.truncateAfter(t);
+    }
+    flushGauges();
+}
+
+template <int D>
 void Outputs<D>::flushGauges() const {
     for (const auto& g : gauges_)
         writeFileAtomically(dir_ / "gauges" / (g.spec.name + ".csv"),

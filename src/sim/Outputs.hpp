@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/Checkpoint.hpp"
 #include "io/Vtu.hpp"
 #include "sim/Simulation.hpp"
 
@@ -24,6 +25,11 @@ public:
     /// Rewrite the gauge CSV files with everything recorded so far.
     void flushGauges() const;
     const std::filesystem::path& dir() const { return dir_; }
+    /// Bookkeeping for a checkpoint (gauge rows, followed particles, snapshot counter).
+    void exportState(CheckpointState& s) const;
+    /// Continue after a restart at time t: reload the PVD series (entries after t dropped) and
+    /// the gauge rows recorded up to the checkpoint.
+    void importState(const CheckpointState& s, double t);
 
 private:
     struct Gauge {
@@ -31,6 +37,7 @@ private:
         std::int64_t particleId = -1;  ///< followed material point
         std::string rows;
     };
+    std::filesystem::path pvd_path() const { return dir_ / "snapshots.pvd"; }
     std::filesystem::path dir_;
     PvdSeries pvd_;
     std::vector<Gauge> gauges_;

@@ -1,6 +1,8 @@
 #include "sim/Run.hpp"
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -10,6 +12,7 @@
 
 #include "analysis/FragmentRun.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/Json.hpp"
 #include "sim/Outputs.hpp"
 #include "sim/Setup.hpp"
@@ -72,6 +75,55 @@ private:
     double lastWall_ = -1, nextFrac_ = 0;
 };
 
+namespace {
+
+volatile std::sig_atomic_t stopSignal = 0;
+extern "C" void onStopSignal(int) { stopSignal = 1; }
+
+/// Checkpoint files of a run: checkpoints/checkpoint_<step>.bsph, the last two kept.
+void pruneCheckpoints(const fs::path& dir) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".bsph") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (std::size_t i = 0; i + 2 < files.size(); ++i) fs::remove(files[i]);
+}
+
+struct RunCounters {
+    std::size_t next = 0;
+    double particleSteps = 0, pairSteps = 0;
+    Conserved start;
+};
+
+void exportCounters(const RunCounters& c, CheckpointState& s) {
+    s.numbers.emplace_back("run.next", static_cast<double>(c.next));
+    s.numbers.emplace_back("run.particle_steps", c.particleSteps);
+    s.numbers.emplace_back("run.pair_steps", c.pairSteps);
+    const double v[] = {c.start.mass, c.start.momentum[0], c.start.momentum[1], c.start.momentum[2],
+                        c.start.momentumScale, c.start.kinetic, c.start.internal};
+    for (int k = 0; k < 7; ++k) s.numbers.emplace_back(fmt::format("run.start.{}", k), v[k]);
+}
+
+void importCounters(RunCounters& c, const CheckpointState& s) {
+    auto get = [&](const std::string& key) {
+        for (const auto& [k, v] : s.numbers)
+            if (k == key) return v;
+        throw std::runtime_error("checkpoint lacks '" + key + "'");
+    };
+    c.next = static_cast<std::size_t>(get("run.next"));
+    c.particleSteps = get("run.particle_steps");
+    c.pairSteps = get("run.pair_steps");
+    double v[7];
+    for (int k = 0; k < 7; ++k) v[k] = get(fmt::format("run.start.{}", k));
+    c.start.mass = v[0];
+    c.start.momentum = Vec3(v[1], v[2], v[3]);
+    c.start.momentumScale = v[4];
+    c.start.kinetic = v[5];
+    c.start.internal = v[6];
+}
+
+}  // namespace
+
 template <int D>
 static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     using clock = std::chrono::steady_clock;
@@ -84,14 +136,48 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     Outputs<D> out(opt.outDir, sim);
     Progress progress(spec.endTime, opt.quiet);
     const std::vector<double> times = snapshotTimes(spec);
-    std::size_t next = 0;
-    double particleSteps = 0, pairSteps = 0;
-    Conserved start;
+    RunCounters k;
+    std::size_t& next = k.next;
+    double& particleSteps = k.particleSteps;
+    double& pairSteps = k.pairSteps;
+    Conserved& start = k.start;
+    const fs::path ckptDir = opt.outDir / "checkpoints";
+    auto writeCheckpointNow = [&]() {
+        fs::create_directories(ckptDir);
+        CheckpointState s{sim.time(), sim.dt(), sim.steps(), {}, {}};
+        exportCounters(k, s);
+        out.exportState(s);
+        const fs::path file = ckptDir / fmt::format("checkpoint_{:010d}.bsph", sim.steps());
+        writeCheckpoint<D>(file, sim.particles(), sim.flaws(), s);
+        pruneCheckpoints(ckptDir);
+        return file;
+    };
+    stopSignal = 0;
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+    double nextCheckpoint = opt.checkpointEvery > 0 ? opt.checkpointEvery : 1e300;
+    double lastCheckpointWall = 0;
     try {
-        sim.initialise();
-        start = sim.conserved();
-        out.sampleGauges(sim);
-        while (next < times.size() && times[next] <= sim.time() + 1e-15) { out.snapshot(sim); ++next; }
+        if (!opt.restart.empty()) {
+            if (checkpointDimension(opt.restart) != D)
+                throw std::runtime_error(opt.restart.string() + ": checkpoint of another dimension than the case");
+            Particles<D> P;
+            std::vector<FlawTable> flaws;
+            CheckpointState s;
+            readCheckpoint<D>(opt.restart, P, flaws, s);
+            if (P.size() != sim.particles().size())
+                throw std::runtime_error(opt.restart.string() + ": checkpoint has another particle count than the case");
+            sim.restore(std::move(P), std::move(flaws), s.time, s.dt, s.steps);
+            importCounters(k, s);
+            out.importState(s, s.time);
+            while (opt.checkpointEvery > 0 && nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
+            if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
+        } else {
+            sim.initialise();
+            start = sim.conserved();
+            out.sampleGauges(sim);
+            while (next < times.size() && times[next] <= sim.time() + 1e-15) { out.snapshot(sim); ++next; }
+        }
         while (next < times.size()) {
             if (sim.steps() >= spec.numerics.maxSteps)
                 throw BlowUpError(fmt::format("numerics.max_steps = {} reached at t = {:.6e} s (time step {:.3e} s)",
@@ -105,12 +191,31 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 ++next;
             }
             progress.update(sim.time(), sim.steps(), particleSteps, wall());
+            const bool stopFile = sim.steps() % 20 == 0 && fs::exists(opt.outDir / "STOP");
+            if ((stopSignal || stopFile) && next < times.size()) {
+                const fs::path file = writeCheckpointNow();
+                out.snapshot(sim, "stopped_state");
+                if (stopFile) fs::remove(opt.outDir / "STOP");
+                res.stopped = true;
+                if (!opt.quiet)
+                    fmt::print(stderr, "\nblastsph: stopped at t = {:.6e} s (step {}); checkpoint {}\n"
+                               "blastsph: resume with: blastsph run {} -o {} --restart {}\n",
+                               sim.time(), sim.steps(), file.string(), spec.file.string(), opt.outDir.string(), file.string());
+                break;
+            }
+            const bool simDue = sim.time() >= nextCheckpoint * (1 - 1e-12);
+            const bool wallDue = opt.checkpointWallMinutes > 0 && wall() - lastCheckpointWall >= 60 * opt.checkpointWallMinutes;
+            if ((simDue || wallDue) && next < times.size()) {
+                writeCheckpointNow();
+                lastCheckpointWall = wall();
+                while (nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
+            }
         }
         progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
-        res.completed = true;
+        res.completed = !res.stopped;
         bool solids = false;
         for (const auto& m : spec.materials) solids |= m.isSolid() && m.solid->damage;
-        if (solids) {
+        if (solids && res.completed) {
             const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, opt.outDir / "fragments", 0.9);
             if (!opt.quiet) fmt::print(stderr, "{}", s);
         }
@@ -126,7 +231,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     JsonObject j;
     j.add("case", spec.name);
     j.add("dimension", static_cast<long>(D));
-    j.add("status", res.completed ? "completed" : "blow-up");
+    j.add("status", res.completed ? "completed" : res.stopped ? "stopped" : "blow-up");
     if (!res.completed) j.add("message", res.message);
     j.add("particles", static_cast<long>(sim.particles().size()));
     j.add("steps", res.steps);

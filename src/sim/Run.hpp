@@ -1,5 +1,7 @@
 // Whole runs: `blastsph run` (time loop, snapshots at the requested times, gauges, progress
-// line, summary.json, used_parameters.toml, blow-up handling) and `blastsph check`.
+// line, summary.json, used_parameters.toml, blow-up handling, checkpoints every so often and on a
+// graceful stop (SIGINT/SIGTERM or a file named STOP in the output directory), restart from a
+// checkpoint) and `blastsph check`.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -12,10 +14,14 @@ struct RunOptions {
     std::filesystem::path outDir;
     int threads = 0;       ///< 0: OpenMP default
     bool quiet = false;    ///< no progress output
+    double checkpointEvery = 0;         ///< simulated seconds between checkpoints (0: off)
+    double checkpointWallMinutes = 0;   ///< wall-clock minutes between checkpoints (0: off)
+    std::filesystem::path restart;      ///< continue from this checkpoint
 };
 
 struct RunResult {
     bool completed = false;
+    bool stopped = false;  ///< stopped on request (signal or STOP file); resumable
     std::string message;   ///< blow-up description when !completed
     long steps = 0;
     double wallSeconds = 0;

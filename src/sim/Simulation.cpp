@@ -24,6 +24,16 @@ Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(
 }
 
 template <int D>
+void Simulation<D>::restore(Particles<D> particles, std::vector<FlawTable> flaws, double time, double dt, long steps) {
+    P_ = std::move(particles);
+    flaws_ = std::move(flaws);
+    time_ = time;
+    dt_ = dt;
+    steps_ = steps;
+    rebuildRanges();
+}
+
+template <int D>
 void Simulation<D>::rebuildRanges() {
     ranges_.clear();
     const std::size_t n = P_.size();
@@ -182,8 +192,12 @@ std::string Simulation<D>::findBlowUp() const {
     else
         what = fmt::format("runaway velocity {:.6g} m/s (limit numerics.max_velocity = {:.6g})", P_.v[a].norm(), vmax);
     const Vec3 x = embed<D>(P_.x[a]);
-    return fmt::format("blow-up at t = {:.6e} s (step {}): particle {} (material '{}') at x = ({:.6g}, {:.6g}, {:.6g}) m has {}",
-                       time_, steps_, P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what);
+    return fmt::format("blow-up at t = {:.6e} s (step {}): particle {} (material '{}') at x = ({:.6g}, {:.6g}, {:.6g}) m has {}"
+                       " [rho {:.4g}, p {:.4g}, c {:.4g}, h {:.4g}, alpha {:.4g}, div v {:.4g}, |dv/dt| {:.4g}, de/dt {:.4g}, "
+                       "{} neighbours, dt {:.4g}]",
+                       time_, steps_, P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what, P_.rho[a],
+                       P_.p[a], P_.c[a], P_.h[a], P_.alpha[a], P_.divv[a], P_.dvdt[a].norm(), P_.dedt[a],
+                       grid_.count(a), dt_);
 }
 
 template <int D>

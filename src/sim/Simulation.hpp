@@ -50,6 +50,10 @@ public:
     Particles<D>& particles() { return P_; }
     const CaseSpec& spec() const { return spec_; }
     Conserved conserved() const;
+    const std::vector<FlawTable>& flaws() const { return flaws_; }
+    /// Continue from a checkpoint: particles (with their rates), flaws, time, step and dt as they
+    /// were after a completed step; the next step() proceeds exactly as the original run did.
+    void restore(Particles<D> particles, std::vector<FlawTable> flaws, double time, double dt, long steps);
     /// Index of the particle with the given original id (after reorderings).
     std::size_t indexOf(std::int64_t id) const { return indexOfId_[id]; }
     /// Check the state; returns an empty string if fine, else a description of the first bad particle.

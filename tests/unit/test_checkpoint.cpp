@@ -256,6 +256,25 @@ TEST(Checkpoint, RoundTripIsBitwise) {
     }
 }
 
+TEST(Checkpoint, RoundTripKeepsDroppedSolidArraysEmpty) {
+    // A gas-only run frees the solid arrays (Particles::dropSolidArrays): each field's own element
+    // count is stored, so empty arrays stay empty and the others keep their size.
+    TempDir dir;
+    const fs::path file = dir / "gas.ckpt";
+    Particles<2> P = randomParticles<2>(11, 21);
+    P.dropSolidArrays();
+    writeCheckpoint<2>(file, P, {}, sampleState(10));
+    Particles<2> Q = randomParticles<2>(5, 2);
+    std::vector<FlawTable> f;
+    CheckpointState s;
+    readCheckpoint<2>(file, Q, f, s);
+    EXPECT_EQ(Q.size(), 11u);
+    EXPECT_TRUE(Q.S.empty());
+    EXPECT_TRUE(Q.touchesRock.empty());
+    EXPECT_EQ(Q.rho.size(), 11u);
+    EXPECT_TRUE(arrayBytes(P) == arrayBytes(Q));
+}
+
 TEST(Checkpoint, RoundTripEmptyStateAndNoFlaws) {
     TempDir dir;
     const fs::path file = dir / "empty.ckpt";
