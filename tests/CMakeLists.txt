@@ -35,6 +35,7 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_rock_strength
   verify_interface
   verify_rock_blast
+  verify_restart
 )
 foreach(t ${BLASTSPH_VERIFICATION_TESTS})
   add_executable(${t} verification/${t}.cpp)

@@ -1,0 +1,168 @@
+// Restart, graceful stop and atomic output through the CLI:
+//  - a run stopped by a STOP file (at step 20) and restarted from its checkpoint gives outputs
+//    bitwise identical to an uninterrupted run (snapshots, profiles, gauges, PVD, summary except
+//    wall-clock figures), in 1D with burn and in 2D with damage;
+//  - SIGINT stops a run cleanly (exit code 4) with a checkpoint;
+//  - a run killed with SIGKILL at several moments leaves every file it wrote complete and readable;
+//  - a corrupted checkpoint is refused with a clear error.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/VtuReader.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string exe = BLASTSPH_EXE;
+const std::string cases = std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/";
+
+int sh(const std::string& cmd) {
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::string withoutWallClock(const std::string& json) {
+    std::istringstream in(json);
+    std::string line, out;
+    while (std::getline(in, line))
+        if (line.find("wall_time") == std::string::npos && line.find("per_s") == std::string::npos) out += line + "\n";
+    return out;
+}
+
+fs::path fresh(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("blastsph_restart_" + name + "_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    return d;
+}
+
+void expectSameOutputs(const fs::path& a, const fs::path& b) {
+    int files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(a)) {
+        if (!e.is_regular_file()) continue;
+        const fs::path rel = fs::relative(e.path(), a);
+        if (rel.filename() == "summary.json") {
+            EXPECT_EQ(withoutWallClock(slurp(e.path())), withoutWallClock(slurp(b / rel)));
+        } else {
+            ASSERT_TRUE(fs::exists(b / rel)) << rel;
+            EXPECT_TRUE(slurp(e.path()) == slurp(b / rel)) << "differs after restart: " << rel;
+        }
+        ++files;
+    }
+    EXPECT_GT(files, 5);
+}
+
+void stopAndRestartIsBitwiseIdentical(const std::string& caseFile) {
+    const fs::path a = fresh("A"), b = fresh("B");
+    ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + a.string() + " -q --threads 1"), 0);
+    fs::create_directories(b);
+    std::ofstream(b / "STOP") << "stop\n";  // stops at the first check (step 20)
+    ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1"), 4);
+    ASSERT_FALSE(fs::exists(b / "STOP")) << "the STOP file is consumed";
+    fs::path ckpt;
+    for (const auto& e : fs::directory_iterator(b / "checkpoints")) ckpt = e.path();
+    ASSERT_FALSE(ckpt.empty());
+    ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
+    fs::remove_all(b / "checkpoints");
+    fs::remove(b / "snapshots" / "stopped_state.vtu");
+    if (fs::exists(b / "profiles" / "stopped_state.csv")) fs::remove(b / "profiles" / "stopped_state.csv");
+    expectSameOutputs(a, b);
+    fs::remove_all(a);
+    fs::remove_all(b);
+}
+
+}  // namespace
+
+TEST(Restart, Tnt1dStoppedAndRestartedIsBitwiseIdentical) { stopAndRestartIsBitwiseIdentical("tnt_1d_short.toml"); }
+
+TEST(Restart, RockWithDamageStoppedAndRestartedIsBitwiseIdentical) {
+    stopAndRestartIsBitwiseIdentical("rock_small_short.toml");
+}
+
+TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
+    const fs::path d = fresh("sigint");
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        execl(exe.c_str(), exe.c_str(), "run", (cases + "rock_small_short.toml").c_str(), "-o", d.c_str(), "-q",
+              "--threads", "1", static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    for (int i = 0; i < 200 && !fs::exists(d / "snapshots" / "snap_0000.vtu"); ++i) usleep(50000);
+    usleep(300000);
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 4) << "stopped runs exit with code 4";
+    EXPECT_TRUE(fs::exists(d / "checkpoints"));
+    EXPECT_TRUE(fs::exists(d / "snapshots" / "stopped_state.vtu"));
+    fs::remove_all(d);
+}
+
+TEST(Restart, SigkillLeavesEveryFileIntact) {
+    for (int delayMs : {150, 400, 800, 1300, 2000}) {
+        const fs::path d = fresh("kill" + std::to_string(delayMs));
+        const pid_t pid = fork();
+        ASSERT_GE(pid, 0);
+        if (pid == 0) {
+            execl(exe.c_str(), exe.c_str(), "run", (cases + "tnt_1d_short.toml").c_str(), "-o", d.c_str(), "-q",
+                  "--threads", "1", "--checkpoint-every", "0.5e-6", static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        usleep(delayMs * 1000);
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+        if (!fs::exists(d)) continue;
+        for (const auto& e : fs::recursive_directory_iterator(d)) {
+            if (!e.is_regular_file()) continue;
+            const std::string name = e.path().filename().string();
+            if (name.find(".tmp.") != std::string::npos) continue;  // an unfinished temporary, never a target name
+            const std::string text = slurp(e.path());
+            if (e.path().extension() == ".vtu") {
+                EXPECT_NO_THROW(blastsph::readVtu(e.path())) << e.path();
+            } else if (e.path().extension() == ".csv" || e.path().extension() == ".pvd" ||
+                       e.path().extension() == ".toml" || e.path().extension() == ".json") {
+                ASSERT_FALSE(text.empty()) << e.path();
+                EXPECT_EQ(text.back(), '\n') << "truncated: " << e.path();
+            } else if (e.path().extension() == ".bsph") {
+                EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + (d / "resumed").string() +
+                             " -q --threads 1 --restart " + e.path().string()),
+                          0)
+                    << "checkpoint not usable: " << e.path();
+                break;
+            }
+        }
+        fs::remove_all(d);
+    }
+}
+
+TEST(Restart, CorruptCheckpointIsRefused) {
+    const fs::path d = fresh("corrupt");
+    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + d.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    fs::path ckpt;
+    for (const auto& e : fs::directory_iterator(d / "checkpoints")) ckpt = e.path();
+    ASSERT_FALSE(ckpt.empty());
+    std::string bytes = slurp(ckpt);
+    bytes[bytes.size() / 2] ^= 0x5A;
+    std::ofstream(ckpt, std::ios::binary) << bytes;
+    const fs::path err = d / "err.txt";
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + d.string() + " -q --restart " + ckpt.string() + " 2> " +
+                 err.string()),
+              1);
+    EXPECT_NE(slurp(err).find("checksum"), std::string::npos) << slurp(err);
+    fs::remove_all(d);
+}
