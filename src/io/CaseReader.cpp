@@ -140,6 +140,8 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.hMaxFactor = t.positive("h_max_factor", n.hMaxFactor);
     if (n.hMaxFactor < 1.0) t.fail("h_max_factor", "must be at least 1");
     n.maxVelocity = t.positive("max_velocity", n.maxVelocity);
+    n.minDensityRatio = t.nonNegative("min_density_ratio", n.minDensityRatio);
+    if (n.minDensityRatio >= 1) t.fail("min_density_ratio", "must be below 1");
     n.artificialStress = t.boolean("artificial_stress", n.artificialStress);
     const std::string iface = t.string("interface_form", "density_product");
     if (iface != "density_product" && iface != "paper")

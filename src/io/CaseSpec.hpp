@@ -64,6 +64,7 @@ struct NumericsSpec {
     double betaOverAlpha = 2.0;
     double hMaxFactor = 4.0;          ///< h <= hMaxFactor * h0
     double maxVelocity = 1.0e5;       ///< runaway-velocity limit, m/s
+    double minDensityRatio = 1e-3;    ///< density cut-off: rho >= ratio * initial density (gas escaping to vacuum)
     double artificialStressEpsilon = 0.3;
     double artificialStressN = 4;
     bool artificialStress = true;

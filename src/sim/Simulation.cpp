@@ -29,6 +29,7 @@ void Simulation<D>::restore(Particles<D> particles, std::vector<FlawTable> flaws
     flaws_ = std::move(flaws);
     time_ = time;
     dt_ = dt;
+    dtInitial_ = dt;
     steps_ = steps;
     rebuildRanges();
 }
@@ -80,6 +81,7 @@ template <int D>
 void Simulation<D>::initialise() {
     computeRates();
     dt_ = stableTimeStep();
+    dtInitial_ = dt_;
     if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
 }
 
@@ -113,16 +115,17 @@ void Simulation<D>::kickDrift(double dt) {
     // Half kick of every evolved field, drift of x with the XSPH velocity, then predict the
     // full-step values at which the next rates are evaluated.
     const double eps = spec_.numerics.xsphEpsilon;
+    const double rhoMin = spec_.numerics.minDensityRatio;
     const std::size_t n = P_.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         P_.vHalf[a] = P_.v[a] + 0.5 * dt * P_.dvdt[a];
-        P_.rhoHalf[a] = P_.rho[a] + 0.5 * dt * P_.drhodt[a];
+        P_.rhoHalf[a] = std::max(P_.rho[a] + 0.5 * dt * P_.drhodt[a], rhoMin * P_.rho0[a]);
         P_.eHalf[a] = P_.e[a] + 0.5 * dt * P_.dedt[a];
         P_.alphaHalf[a] = P_.alpha[a] + 0.5 * dt * P_.dalphadt[a];
         P_.x[a] += dt * (P_.vHalf[a] + eps * P_.xsph[a]);
         P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
-        P_.rho[a] = P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a];
+        P_.rho[a] = std::max(P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a], rhoMin * P_.rho0[a]);
         P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
         P_.alpha[a] = P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a];
     }
@@ -141,10 +144,11 @@ template <int D>
 void Simulation<D>::kick(double dt) {
     const std::size_t n = P_.size();
     const auto& nu = spec_.numerics;
+    const double rhoMin = nu.minDensityRatio;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
-        P_.rho[a] = P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a];
+        P_.rho[a] = std::max(P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a], rhoMin * P_.rho0[a]);
         P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
         P_.alpha[a] = std::clamp(P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a], nu.alphaMin, nu.alphaMax);
     }
@@ -169,6 +173,9 @@ void Simulation<D>::step(double maxDt) {
     updateState();
     dt_ = stableTimeStep();
     if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
+    if (dt_ < 1e-6 * dtInitial_)
+        throw BlowUpError(fmt::format("blow-up at t = {:.6e} s (step {}): the time step collapsed to {:.3e} s "
+                                      "(initial {:.3e} s)", time_, steps_, dt_, dtInitial_));
 }
 
 template <int D>

@@ -84,7 +84,7 @@ private:
     std::vector<FlawTable> flaws_;  ///< per material (empty unless a solid with damage)
     std::vector<std::size_t> indexOfId_;
     bool hasSolid_ = false;
-    double time_ = 0, dt_ = 0;
+    double time_ = 0, dt_ = 0, dtInitial_ = 0;
     long steps_ = 0;
 };
 
