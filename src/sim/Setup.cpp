@@ -74,7 +74,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             if (mat.isSolid())
                 for (const auto& jt : spec.joints) {
                     const double w = jt.width > 0 ? jt.width : r.spacing;
-                    if (std::abs((p - jt.point).dot(jt.normal)) <= 0.5 * w)
+                    if (std::abs((p - jt.point).dot(jt.normal)) <= 0.5 * w * (1.0 + 1e-9))
                         P.flawStrength[a] = std::min(P.flawStrength[a], jt.strengthFactor);
                 }
             P.burnTime[a] = std::numeric_limits<double>::infinity();
