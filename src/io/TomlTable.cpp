@@ -81,26 +81,26 @@ double TomlTable::nonNegative(std::string_view key, double fallback) const {
     return v;
 }
 
-long TomlTable::integer(std::string_view key, long fallback) const {
-    const toml::node* n = node(key);
-    long v = fallback;
+/// An optional value of exactly type T (no conversion), echoed.
+template <class T>
+static T exactValue(const TomlTable& t, const toml::node* n, std::string_view key, T fallback, const char* what) {
+    T v = fallback;
     if (n) {
-        auto i = n->value_exact<int64_t>();
-        if (!i) fail(key, "must be an integer");
-        v = static_cast<long>(*i);
+        auto x = n->value_exact<T>();
+        if (!x) t.fail(key, what);
+        v = *x;
     }
+    return v;
+}
+
+long TomlTable::integer(std::string_view key, long fallback) const {
+    const long v = static_cast<long>(exactValue<int64_t>(*this, node(key), key, fallback, "must be an integer"));
     echo(key, toml::value<int64_t>(v));
     return v;
 }
 
 bool TomlTable::boolean(std::string_view key, bool fallback) const {
-    const toml::node* n = node(key);
-    bool v = fallback;
-    if (n) {
-        auto b = n->value_exact<bool>();
-        if (!b) fail(key, "must be true or false");
-        v = *b;
-    }
+    const bool v = exactValue<bool>(*this, node(key), key, fallback, "must be true or false");
     echo(key, toml::value<bool>(v));
     return v;
 }

@@ -7,7 +7,8 @@
 //          particle's flaws with activation strain <= sigma1/E (undamaged sigma1); in a joint band
 //          (case [[joint]]) the strain is divided by the joint's strength factor (weaker flaws).
 //  after each kick: Drucker-Prager return mapping (rate-dependent sigma_c of Zhao 2000), damage
-//          monotone and capped at n_act/n_tot.
+//          monotone and capped at n_act/n_tot; rock whose density has fallen 1% below rho0 has
+//          separated and gets D = 1 (docs/design.md).
 #pragma once
 #include <cstddef>
 

@@ -33,8 +33,7 @@ template <bool Solids>
 void Simulation<D>::pairPass1Impl() {
     using K = CubicSpline<D>;
     const std::size_t n = P_.size();
-    std::vector<std::uint8_t> isSolid(spec_.materials.size());
-    for (std::size_t k = 0; k < isSolid.size(); ++k) isSolid[k] = spec_.materials[k].isSolid();
+    const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     constexpr bool solids = Solids;
     const bool volumeForm = spec_.numerics.volumeContinuity;
 #pragma omp parallel for schedule(static)
@@ -102,8 +101,7 @@ void Simulation<D>::pairPass2Impl() {
     using K = CubicSpline<D>;
     const auto& nu = spec_.numerics;
     const std::size_t n = P_.size();
-    std::vector<std::uint8_t> isSolid(spec_.materials.size());
-    for (std::size_t k = 0; k < isSolid.size(); ++k) isSolid[k] = spec_.materials[k].isSolid();
+    const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool useR = Solids && nu.artificialStress;
     const bool productForm = nu.interfaceProductForm;
     const double nR = nu.artificialStressN;

@@ -17,6 +17,7 @@ Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(
     for (std::size_t k = 0; k < spec_.materials.size(); ++k) {
         const Material& m = spec_.materials[k];
         hasSolid_ |= m.isSolid();
+        isSolidMaterial_.push_back(m.isSolid());
         if (m.isSolid() && m.solid->damage) flaws_[k] = assignFlaws<D>(P_, static_cast<int>(k), *m.solid);
     }
     if (!hasSolid_) P_.dropSolidArrays();

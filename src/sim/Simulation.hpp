@@ -81,6 +81,7 @@ private:
     SolidContext solidContext(int material) const;
 
     std::vector<MaterialRange> ranges_;
+    std::vector<std::uint8_t> isSolidMaterial_;  ///< per material: rock (for the pair loops)
     std::vector<FlawTable> flaws_;  ///< per material (empty unless a solid with damage)
     std::vector<std::size_t> indexOfId_;
     bool hasSolid_ = false;
