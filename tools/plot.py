@@ -861,8 +861,63 @@ def plot_rock_2d(args):
     print(json.dumps({k: v for k, v in metrics.items() if k != "fig16"}, indent=2, default=float))
 
 
+def plot_fragments(args):
+    """Fragments coloured by id, damage with the crushed zone and cracks marked, passing curve with
+    the Rosin-Rammler and Swebrec fits (from RUN_DIR/fragments, written by rock runs)."""
+    import matplotlib.pyplot as plt
+    from plotlib.io import read_vtu
+    fdir = Path(args.run_dir) / "fragments"
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    pts, data = read_vtu(str(fdir / "fragments.vtu"))
+    rep = json.loads((fdir / "fragments.json").read_text())
+    frag = np.asarray(data["fragment"]).ravel()
+    dmg = np.asarray(data["damage"]).ravel()
+    mat = np.asarray(data["material"]).ravel()
+    x, y = pts[:, 0] * 1e3, pts[:, 1] * 1e3
+    fig, ax = plt.subplots(1, 2, figsize=(12, 5.5))
+    rng = np.random.default_rng(1)
+    colours = rng.permutation(max(int(frag.max()) + 1, 1))
+    ok = frag >= 0
+    ax[0].scatter(x[~ok], y[~ok], s=1, c="0.85")
+    ax[0].scatter(x[ok], y[ok], s=2, c=colours[frag[ok].astype(int)], cmap="tab20")
+    ax[0].set_title(f"{rep.get('fragments', 0)} fragments (damage < {rep.get('damage_threshold', 0.9)}); grey: damaged")
+    rock = mat == 0
+    sc = ax[1].scatter(x[rock], y[rock], s=2, c=dmg[rock], cmap="magma_r", vmin=0, vmax=1)
+    fig.colorbar(sc, ax=ax[1], label="damage D")
+    for h in rep.get("holes", {}).values():
+        c = np.asarray(h["centre"]) * 1e3
+        t = np.linspace(0, 2 * np.pi, 200)
+        r = h["crushed_radius"] * 1e3
+        ax[1].plot(c[0] + r * np.cos(t), c[1] + r * np.sin(t), "c--", lw=1.5, label="crushed zone")
+        for ang, length in zip(h.get("crack_angles", []), h.get("crack_lengths", [])):
+            r0 = h["hole_radius"] * 1e3
+            r1 = r0 + length * 1e3
+            ax[1].plot([c[0] + r0 * np.cos(ang), c[0] + r1 * np.cos(ang)],
+                       [c[1] + r0 * np.sin(ang), c[1] + r1 * np.sin(ang)], "c-", lw=2)
+    ax[1].set_title("damage, crushed zone (dashed) and radial cracks (lines)")
+    for a in ax:
+        a.set_aspect("equal")
+        a.set_xlabel("x (mm)")
+        a.set_ylabel("y (mm)")
+    savefig(fig, out / "fragments_map.png")
+    pc = fdir / "passing.csv"
+    if pc.exists():
+        d = np.genfromtxt(pc, delimiter=",", names=True)
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        ax.semilogx(d["size"] * 1e3, d["passing"], "k.", ms=3, label="fragments (mass passing)")
+        ax.semilogx(d["size"] * 1e3, d["rosin_rammler"], "b-", label="Rosin-Rammler fit")
+        ax.semilogx(d["size"] * 1e3, d["swebrec"], "r--", label="Swebrec fit")
+        ax.set_xlabel("equivalent diameter (mm)")
+        ax.set_ylabel("mass fraction passing")
+        ax.legend()
+        savefig(fig, out / "fragments_passing.png")
+    else:
+        print("note: no passing.csv (fewer than two fragments)")
+
+
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
-         "rock_2d": plot_rock_2d}
+         "rock_2d": plot_rock_2d, "fragments": plot_fragments}
 
 
 def main(argv=None):

@@ -5,6 +5,7 @@
 #include "analysis/Fragments.hpp"
 #include "analysis/SizeDistribution.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
 
 namespace blastsph {
@@ -21,6 +22,15 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
     const FragmentReport report = findFragments<D>(P, solids, opt);
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, report);
+    {   // per-particle fragment ids with damage, for maps (tools/plot.py fragments) and ParaView
+        std::vector<std::array<double, 3>> pts(P.size());
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const Vec3 x = embed<D>(P.x[a]);
+            pts[a] = {x[0], x[1], x[2]};
+        }
+        VtuField damage{"damage", 1, P.damage}, material{"material", 1, std::vector<double>(P.material.begin(), P.material.end())};
+        writeVtu(dir / "fragments.vtu", pts, {fragmentVtuField(report), damage, material}, 0.0);
+    }
     std::string s = fmt::format("fragments: {} (damage < {}), intact mass {:.4g} of {:.4g}\n", report.fragments.size(),
                                 damageThreshold, report.intactMass, report.solidMass);
     for (std::size_t k = 0; k < report.holes.size(); ++k) {
