@@ -59,14 +59,12 @@ std::string exactSolutionCsv(const CaseSpec& spec, double t, int points) {
         const double xd = spec.detonators.front().position[0], td = spec.detonators.front().time;
         TaylorWave wave(*jwl, spec.exact.end == "rigid_wall" ? DetonationEnd::RigidWall : DetonationEnd::FreeSurface);
         // Include the region escaping past the free surface.
-        const double span = hi - lo;
         const double xlo = spec.exact.end == "free_surface" ? lo + std::min(0.0, wave.escapeVelocity() * (t - td)) : lo;
         for (int i = 0; i < points; ++i) {
             const double x = xlo + (hi - xlo) * i / (points - 1);
             const DetonationPoint s = wave.sample(x - xd, t - td);
             csv += fmt::format("{},{},{},{},{}\n", x, s.rho, s.p, s.u, s.Y);
         }
-        (void)span;
     } else {
         throw InputError(spec.file.string(), 0, "exact", "the case has no [exact] section");
     }

@@ -17,9 +17,7 @@ namespace blastsph {
 struct IdealGas {
     double gamma = 1.4;
     double pressure(double rho, double e) const { return (gamma - 1.0) * rho * e; }
-    double soundSpeed2(double rho, double e) const {
-        return std::max(gamma * (gamma - 1.0) * e, 0.0) + 0.0 * rho;
-    }
+    double soundSpeed2(double /*rho*/, double e) const { return std::max(gamma * (gamma - 1.0) * e, 0.0); }
 };
 
 struct LinearSolid {

@@ -84,12 +84,6 @@ void Simulation<D>::pairPass1Impl() {
 }
 
 template <int D>
-void Simulation<D>::interfaceStress() {
-    // Interface stresses are computed inside pass 1; nothing else to do (kept as a named stage
-    // of the step sequence so that a later treatment can be dropped in here).
-}
-
-template <int D>
 void Simulation<D>::pairPass2() {
     if (hasSolid_) pairPass2Impl<true>();
     else pairPass2Impl<false>();
@@ -165,7 +159,6 @@ void Simulation<D>::pairPass2Impl() {
 
 #define BLASTSPH_INSTANTIATE(D)                     \
     template void Simulation<D>::pairPass1();       \
-    template void Simulation<D>::interfaceStress(); \
     template void Simulation<D>::pairPass2();
 BLASTSPH_INSTANTIATE(1)
 BLASTSPH_INSTANTIATE(2)

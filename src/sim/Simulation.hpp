@@ -66,7 +66,6 @@ private:
     void pairPass1();
     template <bool Solids> void pairPass1Impl();
     template <bool Solids> void pairPass2Impl();
-    void interfaceStress();
     void pairPass2();
     void localRates();
     double stableTimeStep() const;
