@@ -88,8 +88,14 @@ struct Particles {
     void reorder(const std::vector<std::size_t>& order) {
         forEachArray([&order](auto& a) {
             if (a.empty()) return;
-            auto old = a;
-            for (std::size_t i = 0; i < order.size(); ++i) a[i] = old[order[i]];
+            // One scratch buffer per element type, swapped with the array: after the first
+            // reordering no memory is allocated (fresh pages cost more than the copy itself).
+            static std::decay_t<decltype(a)> scratch;  // reorder() runs on one thread; the copy inside is parallel
+            scratch.resize(a.size());
+            const std::size_t n = order.size();
+#pragma omp parallel for schedule(static)
+            for (std::size_t i = 0; i < n; ++i) scratch[i] = a[order[i]];
+            a.swap(scratch);
         });
     }
 };
