@@ -148,7 +148,8 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
         t.fail("interface_form", "must be \"density_product\" or \"paper\" (Eq. 28 as printed)");
     n.interfaceProductForm = iface == "density_product";
     n.artificialStressEpsilon = t.nonNegative("artificial_stress_epsilon", n.artificialStressEpsilon);
-    n.artificialStressN = t.positive("artificial_stress_n", n.artificialStressN);
+    n.artificialStressN = t.integer("artificial_stress_n", n.artificialStressN);
+    if (n.artificialStressN < 1 || n.artificialStressN > 16) t.fail("artificial_stress_n", "must be an integer from 1 to 16");
     n.reorderEvery = t.integer("reorder_every", n.reorderEvery);
     if (n.reorderEvery < 0) t.fail("reorder_every", "must not be negative");
     n.maxSteps = t.integer("max_steps", n.maxSteps);

@@ -66,7 +66,7 @@ struct NumericsSpec {
     double maxVelocity = 1.0e5;       ///< runaway-velocity limit, m/s
     double minDensityRatio = 1e-3;    ///< density cut-off: rho >= ratio * initial density (gas escaping to vacuum)
     double artificialStressEpsilon = 0.3;
-    double artificialStressN = 4;
+    long artificialStressN = 4;       ///< exponent n of f_ab^n (Eq. 28-29), an integer
     bool artificialStress = true;
     bool interfaceProductForm = true; ///< gas-rock pairs: (sigma_a + sigma~_b)/(rho_a rho_b) (else Eq. 28 as printed)
     long reorderEvery = 50;           ///< steps between storage reorderings (0 = never)

@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "sim/Simulation.hpp"
+#include "physics/ArtificialStress.hpp"
 #include "sph/Kernel.hpp"
 
 namespace blastsph {
@@ -98,7 +99,7 @@ void Simulation<D>::pairPass2Impl() {
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool useR = Solids && nu.artificialStress;
     const bool productForm = nu.interfaceProductForm;
-    const double nR = nu.artificialStressN;
+    const int nR = static_cast<int>(nu.artificialStressN);
     const double betaOverAlpha = nu.betaOverAlpha;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
@@ -144,8 +145,7 @@ void Simulation<D>::pairPass2Impl() {
             if (useR && (solidA || solidB)) {
                 // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
                 const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
-                const double f = W / K::value(dd, hab);
-                T += (P_.artificialStress[a] + P_.artificialStress[b]) * std::pow(f, nR);
+                T += (P_.artificialStress[a] + P_.artificialStress[b]) * artificialStressFactor(W, K::value(dd, hab), nR);
             }
             const Vec TgradW = T * gradW;
             const double mb = P_.mass[b];
