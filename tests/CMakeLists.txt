@@ -17,6 +17,7 @@ set(BLASTSPH_UNIT_TESTS
   test_fragments
   test_size_distribution
   test_checkpoint
+  test_unreacted
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)
@@ -43,3 +44,13 @@ foreach(t ${BLASTSPH_VERIFICATION_TESTS})
   target_compile_definitions(${t} PRIVATE BLASTSPH_EXE="$<TARGET_FILE:blastsph>")
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS verification TIMEOUT 900)
 endforeach()
+
+# The short fuzz run of the case-file and checkpoint readers (issue 6): tools/fuzz.sh builds the
+# libFuzzer harnesses with clang-14 + ASan + UBSan in its own build tree (about 2 min on 2 cores)
+# and runs each for 30 s; any crash, sanitizer report, leak or timeout fails the test.
+option(BLASTSPH_FUZZ_IN_TESTS "Run the 30 s libFuzzer runs as part of ctest" ON)
+if(BLASTSPH_FUZZ_IN_TESTS)
+  add_test(NAME fuzz_readers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz.sh 30)
+  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1200
+    ENVIRONMENT "BLASTSPH_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
+endif()

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages blastsph needs, only those that are missing.
 set -e
 PKGS="build-essential cmake g++ libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev \
-libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy python3-meshio"
+libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy python3-meshio \
+clang-14 libclang-rt-14-dev libomp-14-dev"
 MISSING=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -58,6 +58,7 @@ static Material readMaterialBody(const TomlTable& t, Material m) {
         j.E0 = t.positive("E0");
         j.Dcj = t.positive("D_cj");
         j.Pcj = t.positive("P_cj", 0.25 * m.rho0 * j.Dcj * j.Dcj);
+        j.Ku = t.nonNegative("unreacted_bulk_modulus", 0.0);
         m.eos = j;
         m.e0 = j.e0();
     } else if (type == "ideal_gas") {
@@ -91,6 +92,7 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
             m.solid->plasticity = t.boolean("plasticity", m.solid->plasticity);
             m.solid->seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<long>(m.solid->seed)));
         }
+        if (auto* j = std::get_if<Jwl>(&m.eos)) j->Ku = t.nonNegative("unreacted_bulk_modulus", j->Ku);
         m.source = path.string() + " (" + m.source + ")";
     } else {
         m = readMaterialBody(t, m);
@@ -147,6 +149,14 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     if (iface != "density_product" && iface != "paper")
         t.fail("interface_form", "must be \"density_product\" or \"paper\" (Eq. 28 as printed)");
     n.interfaceProductForm = iface == "density_product";
+    const std::string work = t.string("interface_energy", "own_pressure");
+    if (work != "own_pressure" && work != "even")
+        t.fail("interface_energy", "must be \"own_pressure\" (the gas gets the work of its own pressure) or \"even\" (Eq. 21)");
+    n.interfaceOwnPressureWork = work == "own_pressure";
+    const std::string rates = t.string("solid_rates", "solid_neighbours");
+    if (rates != "solid_neighbours" && rates != "all_neighbours")
+        t.fail("solid_rates", "must be \"solid_neighbours\" or \"all_neighbours\"");
+    n.solidRatesFromSolids = rates == "solid_neighbours";
     n.artificialStressEpsilon = t.nonNegative("artificial_stress_epsilon", n.artificialStressEpsilon);
     n.artificialStressN = t.integer("artificial_stress_n", n.artificialStressN);
     if (n.artificialStressN < 1 || n.artificialStressN > 16) t.fail("artificial_stress_n", "must be an integer from 1 to 16");
@@ -215,6 +225,8 @@ CaseSpec readCase(const fs::path& file) {
         j.width = t.nonNegative("width", 0.0);
         j.strengthFactor = t.positive("strength_factor", 0.1);
         if (j.strengthFactor > 1) t.fail("strength_factor", "must lie in (0, 1]");
+        j.initialDamage = t.nonNegative("initial_damage", 0.0);
+        if (j.initialDamage > 1) t.fail("initial_damage", "must lie in [0, 1]");
         t.finish();
         c.joints.push_back(j);
     }

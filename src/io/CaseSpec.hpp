@@ -40,12 +40,14 @@ struct GaugeSpec {
 };
 
 /// A joint (discontinuity plane; a line in 2D): rock particles within width/2 of the plane get
-/// flaws weakened by strengthFactor (activation strains scaled by it).
+/// flaws weakened by strengthFactor (activation strains scaled by it) and start with tensile
+/// damage initialDamage (1: an open joint that carries no tension).
 struct JointSpec {
     Vec3 point = Vec3::Zero();
     Vec3 normal = Vec3::UnitX();   ///< unit normal of the plane
     double width = 0;              ///< band width, m (default: one spacing of the particles)
     double strengthFactor = 0.1;   ///< in (0, 1]
+    double initialDamage = 0;      ///< in [0, 1]
 };
 
 struct BurnSpec {
@@ -69,6 +71,8 @@ struct NumericsSpec {
     long artificialStressN = 4;       ///< exponent n of f_ab^n (Eq. 28-29), an integer
     bool artificialStress = true;
     bool interfaceProductForm = true; ///< gas-rock pairs: (sigma_a + sigma~_b)/(rho_a rho_b) (else Eq. 28 as printed)
+    bool solidRatesFromSolids = true; ///< a solid's drho/dt and grad v from its solid neighbours only (else from all)
+    bool interfaceOwnPressureWork = true; ///< gas-rock pairs: the gas gets the work of its own pressure, the rock the rest (else the even split of Eq. 21)
     long reorderEvery = 50;           ///< steps between storage reorderings (0 = never)
     long maxSteps = 50'000'000;
 };

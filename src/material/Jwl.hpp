@@ -18,6 +18,13 @@ struct Jwl {
     double E0 = 0;     ///< chemical energy per unit initial volume, J/m^3
     double Dcj = 0;    ///< detonation velocity, m/s (program burn lighting speed)
     double Pcj = 0;    ///< nominal CJ pressure, Pa (reference only; the exact value is computed)
+    /// Bulk modulus of the unreacted explosive, Pa (0 = physics.md's zero-pressure unreacted
+    /// explosive). With K_u > 0 a compressed, unburnt part carries p_u = K_u (rho/rho0 - 1) >= 0, and
+    /// a partly burnt one p = Y p_JWL + (1 - Y) p_u (docs/design.md, "Unreacted explosive").
+    double Ku = 0;
+
+    /// Pressure of the unreacted explosive at rho (no tension).
+    double unreactedPressure(double rho) const { return Ku > 0 && rho > rho0 ? Ku * (rho / rho0 - 1.0) : 0.0; }
 
     /// Initial specific internal energy e0 = E0/rho0.
     double e0() const { return E0 / rho0; }

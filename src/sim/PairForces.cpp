@@ -1,9 +1,15 @@
 // The SPH pair loops, gather style: each particle a loops over its own neighbours b and writes only
 // its own results (no atomics; identical for any thread count). Kernel W(r, h_ab), h_ab = (h_a+h_b)/2.
+// With solids the sums run in two passes (pass 2 needs the interface stresses of pass 1); without
+// solids pass 2 needs nothing from pass 1 and both run in one neighbour loop (pairPassGas).
 //  pass 1: drho_a/dt = sum_b m_b (v_a - v_b) . grad_a W_ab                          (Eq. 19)
 //          or, numerics.continuity = "volume": rho_a sum_b (m_b/rho_b) (v_a - v_b) . grad_a W_ab
 //          grad v_a  = sum_b (m_b/rho_b) (v_b - v_a) (x) grad_a W_ab
 //          XSPH      = sum_b (m_b/rho_ab) (v_b - v_a) W_ab                           (section 3.3)
+//          For a rock particle the first two sums run over its rock neighbours only (default,
+//          numerics.solid_rates = "solid_neighbours"): with the neighbour volumes m_b/rho_b of
+//          expanded products the gas's own compression and sliding would otherwise count as the
+//          rock's strain rate (docs/design.md). "all_neighbours" sums over every neighbour.
 //          gas next to rock: Shepard-interpolated rock stress sigma^_b                (Eq. 25)
 //  interface: sigma~ = 2 sigma_gas - sigma^ on the diagonal, sigma^ off it           (Eqs. 26-27, as
 //          corrected in physics.md section 6)
@@ -15,6 +21,13 @@
 //          sigma_a/rho_a^2 + sigma~_b/rho_b^2: with expanded products (rho_gas << rho_rock) the printed
 //          form scales the traction on the rock by rho_rock/rho_gas and drives it to runaway speeds
 //          (docs/design.md). "paper" keeps Eq. 28 as printed.
+//          Energy of a gas-rock pair (numerics.interface_energy = "own_pressure", the default): the
+//          pair's work m_a m_b v_ab.(T_ab grad W) is shared so that the gas particle g gets the work
+//          of its own pressure, m_g de_g/dt = m_g m_r (p_g/(rho_a rho_b)) v_ab.grad W (rho_g^2 in
+//          place of rho_a rho_b with "paper"), and the rock particle the rest, viscous work
+//          included; the sum is Eq. 21's, so energy is still conserved exactly. "even" keeps
+//          Eq. 21's half-and-half split, which hands an expanded product particle half the work of
+//          the rock's stress (docs/design.md).
 #include <cmath>
 
 #include "sim/Simulation.hpp"
@@ -23,46 +36,119 @@
 
 namespace blastsph {
 
+namespace {
+
+/// Geometry of a pair (a, b): x_ab, r, h_ab = (h_a + h_b)/2, W(r, h_ab) and grad_a W_ab.
 template <int D>
-void Simulation<D>::pairPass1() {
-    if (hasSolid_) pairPass1Impl<true>();
-    else pairPass1Impl<false>();
+struct PairKernel {
+    typename Dim<D>::Vec xab, gradW;
+    double r = 0, hab = 0, W = 0;
+
+    /// False for coincident particles (no direction, no pair force).
+    template <class Parts>
+    bool set(const Parts& P, const typename Dim<D>::Vec& xa, double ha, std::size_t b) {
+        xab = xa - P.x[b];
+        r = xab.norm();
+        hab = 0.5 * (ha + P.h[b]);
+        if (r < 1e-9 * hab) return false;
+        double dW;
+        CubicSpline<D>::valueAndDerivative(r, hab, W, dW);
+        gradW = xab * (dW / r);
+        return true;
+    }
+};
+
+/// Monaghan artificial viscosity Pi_ab, Eqs. 22-23 (beta = betaOverAlpha alpha); vx = v_ab . x_ab.
+inline double monaghanPi(double vx, double r, double hab, double alpha, double cbar, double rhobar,
+                         double betaOverAlpha) {
+    if (vx >= 0) return 0;
+    const double mu = hab * vx / (r * r + 0.01 * hab * hab);
+    return (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) / rhobar;
+}
+
+}  // namespace
+
+template <int D>
+void Simulation<D>::pairForces() {
+    if (hasSolid_) {
+        pairPass1();  // includes the interface stresses of gas next to rock (Eqs. 25-27)
+        pairPass2();
+    } else {
+        pairPassGas();
+    }
 }
 
 template <int D>
-template <bool Solids>
-void Simulation<D>::pairPass1Impl() {
-    using K = CubicSpline<D>;
+void Simulation<D>::pairPassGas() {
+    // Without solids pass 2 needs nothing from pass 1: both in one neighbour loop, the same sums
+    // in the same order as pairPass1 and pairPass2 would give.
+    const std::size_t n = P_.size();
+    const bool volumeForm = spec_.numerics.volumeContinuity;
+    const double betaOverAlpha = spec_.numerics.betaOverAlpha;
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+        const Vec xa = P_.x[a], va = P_.v[a];
+        const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
+        double drho = 0, dedt = 0;
+        Tensor gradv = Tensor::Zero();
+        Vec xsph = Vec::Zero(), acc = Vec::Zero();
+        PairKernel<D> k;
+        for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
+            const std::size_t b = *it;
+            if (!k.set(P_, xa, ha, b)) continue;
+            const Vec vba = P_.v[b] - va;
+            const double mb = P_.mass[b], rhob = P_.rho[b];
+            xsph += (mb / (0.5 * (rhoa + rhob))) * k.W * vba;
+            drho -= mb * vba.dot(k.gradW);
+            gradv += (mb / rhob) * vba * k.gradW.transpose();
+            const Vec vab = va - P_.v[b];
+            const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
+                                         0.5 * (rhoa + rhob), betaOverAlpha);
+            Tensor T = P_.sigmaOverRho2[a] + P_.sigmaOverRho2[b];
+            T.diagonal().array() -= Pi;
+            const Vec TgradW = T * k.gradW;
+            acc += mb * TgradW;
+            dedt -= 0.5 * mb * vab.dot(TgradW);
+        }
+        P_.drhodt[a] = volumeForm ? -rhoa * gradv.trace() : drho;
+        P_.gradv[a] = gradv;
+        P_.divv[a] = gradv.trace();
+        P_.xsph[a] = xsph;
+        P_.dvdt[a] = acc;
+        P_.dedt[a] = dedt;
+    }
+}
+
+template <int D>
+void Simulation<D>::pairPass1() {
     const std::size_t n = P_.size();
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
-    constexpr bool solids = Solids;
     const bool volumeForm = spec_.numerics.volumeContinuity;
+    const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a];
-        const bool gasA = !Solids || !isSolid[P_.material[a]];
+        const bool gasA = !isSolid[P_.material[a]];
         double drho = 0;
         Tensor gradv = Tensor::Zero();
         Vec xsph = Vec::Zero();
         Mat3 rockSum = Mat3::Zero();
         double rockWeight = 0;
+        PairKernel<D> k;
         for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
             const std::size_t b = *it;
-            const Vec xab = xa - P_.x[b];
-            const double r = xab.norm();
-            const double hab = 0.5 * (ha + P_.h[b]);
-            if (r < 1e-9 * hab) continue;  // coincident particles: no direction, no pair force
-            double W, dW;
-            K::valueAndDerivative(r, hab, W, dW);
-            const Vec gradW = xab * (dW / r);
+            if (!k.set(P_, xa, ha, b)) continue;
             const Vec vba = P_.v[b] - va;
             const double mb = P_.mass[b], rhob = P_.rho[b];
-            drho -= mb * vba.dot(gradW);
-            gradv += (mb / rhob) * vba * gradW.transpose();
-            xsph += (mb / (0.5 * (rhoa + rhob))) * W * vba;
-            if (solids && gasA && isSolid[P_.material[b]]) {  // compiled out without solids
-                const double w = (mb / rhob) * W;
+            xsph += (mb / (0.5 * (rhoa + rhob))) * k.W * vba;
+            // a solid's density rate and velocity gradient come from its solid neighbours only
+            // (numerics.solid_rates, see the header comment)
+            if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) continue;
+            drho -= mb * vba.dot(k.gradW);
+            gradv += (mb / rhob) * vba * k.gradW.transpose();
+            if (gasA && isSolid[P_.material[b]]) {
+                const double w = (mb / rhob) * k.W;
                 rockSum += w * P_.stress[b];
                 rockWeight += w;
             }
@@ -71,7 +157,7 @@ void Simulation<D>::pairPass1Impl() {
         P_.gradv[a] = gradv;
         P_.divv[a] = gradv.trace();
         P_.xsph[a] = xsph;
-        if (solids && gasA) {
+        if (gasA) {
             P_.touchesRock[a] = rockWeight > 0;
             if (rockWeight > 0) {
                 // Eqs. 25-27: interface stress of the dummy gas particle
@@ -86,55 +172,40 @@ void Simulation<D>::pairPass1Impl() {
 
 template <int D>
 void Simulation<D>::pairPass2() {
-    if (hasSolid_) pairPass2Impl<true>();
-    else pairPass2Impl<false>();
-}
-
-template <int D>
-template <bool Solids>
-void Simulation<D>::pairPass2Impl() {
     using K = CubicSpline<D>;
     const auto& nu = spec_.numerics;
     const std::size_t n = P_.size();
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
-    const bool useR = Solids && nu.artificialStress;
+    const bool useR = nu.artificialStress;
     const bool productForm = nu.interfaceProductForm;
+    const bool ownPressureWork = nu.interfaceOwnPressureWork;
     const int nR = static_cast<int>(nu.artificialStressN);
     const double betaOverAlpha = nu.betaOverAlpha;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        const bool solidA = Solids && isSolid[P_.material[a]];
-        const bool ifaceA = Solids && !solidA && P_.touchesRock[a];
+        const bool solidA = isSolid[P_.material[a]];
+        const bool ifaceA = !solidA && P_.touchesRock[a];
         Vec acc = Vec::Zero();
         double dedt = 0;
         for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
             const std::size_t b = *it;
-            const bool solidB = Solids && isSolid[P_.material[b]];
-            const Vec xab = xa - P_.x[b];
-            const double r = xab.norm();
-            const double hab = 0.5 * (ha + P_.h[b]);
-            if (r < 1e-9 * hab) continue;  // coincident particles: no direction, no pair force
-            double W, dW;
-            K::valueAndDerivative(r, hab, W, dW);
-            const Vec gradW = xab * (dW / r);
+            const bool solidB = isSolid[P_.material[b]];
+            PairKernel<D> k;
+            if (!k.set(P_, xa, ha, b)) continue;
+            const double W = k.W, hab = k.hab;
+            const Vec gradW = k.gradW;
             const Vec vab = va - P_.v[b];
-            // Monaghan artificial viscosity, Eqs. 22-23 with beta = 2 alpha
-            double Pi = 0;
-            const double vx = vab.dot(xab);
-            if (vx < 0) {
-                const double mu = hab * vx / (r * r + 0.01 * hab * hab);
-                const double alpha = 0.5 * (alphaa + P_.alpha[b]);
-                const double cbar = 0.5 * (ca + P_.c[b]), rhobar = 0.5 * (rhoa + P_.rho[b]);
-                Pi = (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) / rhobar;
-            }
+            const double Pi = monaghanPi(vab.dot(k.xab), k.r, hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
+                                         0.5 * (rhoa + P_.rho[b]), betaOverAlpha);
             // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
-            const Tensor& sa = (Solids && ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
-            const Tensor& sb = (Solids && !solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
+            const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
+            const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
                                                                          : P_.sigmaOverRho2[b];
             Tensor T;
-            if (Solids && productForm && solidA != solidB) {
+            const bool gasRock = solidA != solidB;
+            if (gasRock && productForm) {
                 // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
                 const double q = rhoa / P_.rho[b];
                 T = sa * q + sb / q;
@@ -150,18 +221,24 @@ void Simulation<D>::pairPass2Impl() {
             const Vec TgradW = T * gradW;
             const double mb = P_.mass[b];
             acc += mb * TgradW;
-            dedt -= 0.5 * mb * vab.dot(TgradW);
+            if (gasRock && ownPressureWork) {
+                // the gas side's share: the work of its own pressure only
+                const double pGas = solidA ? P_.p[b] : P_.p[a];
+                const double rhoGas = solidA ? P_.rho[b] : rhoa;
+                const double pOverRho2 = pGas / (productForm ? rhoa * P_.rho[b] : rhoGas * rhoGas);
+                const double gasShare = -vab.dot(gradW) * pOverRho2;
+                dedt -= mb * (solidA ? vab.dot(TgradW) - gasShare : gasShare);
+            } else {
+                dedt -= 0.5 * mb * vab.dot(TgradW);
+            }
         }
         P_.dvdt[a] = acc;
         P_.dedt[a] = dedt;
     }
 }
 
-#define BLASTSPH_INSTANTIATE(D)                     \
-    template void Simulation<D>::pairPass1();       \
-    template void Simulation<D>::pairPass2();
-BLASTSPH_INSTANTIATE(1)
-BLASTSPH_INSTANTIATE(2)
-BLASTSPH_INSTANTIATE(3)
+template void Simulation<1>::pairForces();
+template void Simulation<2>::pairForces();
+template void Simulation<3>::pairForces();
 
 }  // namespace blastsph

@@ -1,6 +1,7 @@
 // Per-particle physics of a rate evaluation, dispatched once per material range:
 //  - smoothing length h = h0 (rho0/rho)^(1/d), capped at h_max (physics.md section 1);
-//  - program burn (Eqs. 1-2) and JWL pressure p = Y p_JWL (Eq. 4, floored at 0), ideal gas;
+//  - program burn (Eqs. 1-2) and JWL pressure p = Y p_JWL (Eq. 4, floored at 0) plus (1 - Y) p_u of
+//    the unreacted explosive when it has a bulk modulus (opt-in, docs/design.md), ideal gas;
 //  - solids: p = K(rho/rho0 - 1), sigma = -p I + S, damaged stress (Eqs. 9-13), artificial stress;
 //  - local rates: viscosity switch (Eq. 24), Jaumann rate of S, damage growth.
 #include <algorithm>
@@ -36,8 +37,14 @@ struct GasStateUpdate {
             double Y = time >= P.burnTime[a] ? 1.0 : 0.0;  // Eq. 1 (zero-width reaction zone)
             if (dtb > 0) Y = std::clamp((time - P.burnTime[a]) / dtb, 0.0, 1.0);
             P.burnFraction[a] = std::max(P.burnFraction[a], Y);  // never decreasing
-            const double p = std::max(P.burnFraction[a] * j.pressure(P.rho[a], P.e[a]), 0.0);  // Eq. 4, p0 = 0
-            P.c[a] = std::sqrt(j.soundSpeed2(P.rho[a], P.e[a]));
+            const double Yb = P.burnFraction[a];
+            double p = std::max(Yb * j.pressure(P.rho[a], P.e[a]), 0.0);  // Eq. 4, p0 = 0
+            double c2 = j.soundSpeed2(P.rho[a], P.e[a]);
+            if (j.Ku > 0 && Yb < 1) {  // unreacted explosive with a stiffness (opt-in)
+                p += (1 - Yb) * j.unreactedPressure(P.rho[a]);
+                c2 = std::max(c2, j.Ku / j.rho0);
+            }
+            P.c[a] = std::sqrt(c2);
             finish(a, p);
         }
     }

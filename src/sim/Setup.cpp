@@ -1,5 +1,6 @@
 #include "sim/Setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -74,8 +75,11 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             if (mat.isSolid())
                 for (const auto& jt : spec.joints) {
                     const double w = jt.width > 0 ? jt.width : r.spacing;
-                    if (std::abs((p - jt.point).dot(jt.normal)) <= 0.5 * w * (1.0 + 1e-9))
+                    if (std::abs((p - jt.point).dot(jt.normal)) <= 0.5 * w * (1.0 + 1e-9)) {
                         P.flawStrength[a] = std::min(P.flawStrength[a], jt.strengthFactor);
+                        P.damage[a] = std::max(P.damage[a], jt.initialDamage);  // never decreases later
+                        P.damageRoot[a] = std::cbrt(P.damage[a]);
+                    }
                 }
             P.burnTime[a] = std::numeric_limits<double>::infinity();
             if (const Jwl* j = std::get_if<Jwl>(&mat.eos))

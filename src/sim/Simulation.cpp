@@ -72,8 +72,7 @@ void Simulation<D>::computeRates() {
         reorderByCell();
         grid_.build(P_.x, P_.h);
     }
-    pairPass1();  // includes the interface stresses of gas next to rock (Eqs. 25-27)
-    pairPass2();
+    pairForces();
     localRates();
 }
 

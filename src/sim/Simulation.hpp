@@ -63,10 +63,10 @@ private:
     void computeRates();
     void reorderByCell();
     void updateState();
-    void pairPass1();
-    template <bool Solids> void pairPass1Impl();
-    template <bool Solids> void pairPass2Impl();
-    void pairPass2();
+    void pairForces();   ///< all pair sums of a rate evaluation (PairForces.cpp)
+    void pairPass1();    ///< with solids: continuity, grad v, XSPH, interface stresses
+    void pairPass2();    ///< with solids: momentum and energy
+    void pairPassGas();  ///< without solids: both passes in one neighbour loop
     void localRates();
     double stableTimeStep() const;
     void kickDrift(double dt);

@@ -35,6 +35,18 @@
 // (C) Equilibrium: the run of (B) without the pulse must stay at rest near the contact:
 //     |p - p0| (gas), |-sigma_xx - p0| (rock) within 5 mm of it below 1e-3 p0 (a tenth of the
 //     pulse, so that it cannot bias (B)).
+// (D) Expanded products against compressed rock (the state next to the hole late in a blast): a
+//     light gas (rho 10 kg/m^3, gamma 1.4, p_g = 1 MPa) against rock pre-compressed in uniaxial
+//     strain to sigma_xx = -500 MPa. The rock releases towards the gas and drives a weak shock into
+//     it (piston speed u from the rock's release path = the gas shock's u(p)); the exact gas
+//     pressure behind that shock is about 1.3 p_g. Target: the gas plateau between the shock and
+//     the contact within 10 % of it. With numerics.interface_energy = "even" (Eq. 21's half-and-
+//     half split) the gas next to the rock receives half the work of the rock's 500 MPa stress and
+//     its pressure runs far above (reported, not asserted); "own_pressure" (the default) gives the
+//     gas the work of its own pressure. Momentum and energy (own_pressure) are asserted; the
+//     smallest gas-rock gap is reported only: at this contrast the contact particles overlap by
+//     about a quarter of a spacing with either split (with the gas taking half of the pair's
+//     viscous work they did not, but that variant blew up the paper-resolution blast).
 // Both (A) targets: the rock plateau and the gas plateau (between the rarefaction tail and the
 // contact) each within 10 % of p*. The case uses continuity = "volume" as the rock-blast cases do
 // (with Eq. 19 the light gas next to rock blows up: docs/design.md).
@@ -74,7 +86,7 @@ struct Gas {
 
 constexpr int kRock = 0, kGas = 1;  // material indices in gas_rock_1d.toml
 
-CaseSpec interfaceCase(const Gas& g, double gasLength, double rockLength, bool productForm) {
+CaseSpec interfaceCase(const Gas& g, double gasLength, double rockLength, bool productForm, bool ownPressureWork = true) {
     CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/gas_rock_1d.toml");
     Material& gas = spec.materials[kGas];
     std::get<IdealGas>(gas.eos).gamma = g.gamma;
@@ -84,6 +96,7 @@ CaseSpec interfaceCase(const Gas& g, double gasLength, double rockLength, bool p
     spec.regions[0].shape.lo.x() = -gasLength;
     spec.regions[1].shape.hi.x() = rockLength;
     spec.numerics.interfaceProductForm = productForm;
+    spec.numerics.interfaceOwnPressureWork = ownPressureWork;
     return spec;
 }
 
@@ -121,6 +134,16 @@ double exactContact(const Gas& g, const RockPath& r) {
         (ug(m) > r.u(r.rhoAt(m)) ? lo : hi) = m;
     }
     return 0.5 * (lo + hi);
+}
+
+/// Rock in uniaxial strain pre-compressed to -sigma_xx = pRock: density and deviator.
+void preCompress(Particles<1>& P, const RockPath& rock, double G, double pRock) {
+    const double rhoR = rock.rhoAt(pRock), lr = std::log(rhoR / rock.rho0);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        if (P.material[a] != kRock) continue;
+        P.S[a] = Mat3::Zero();
+        P.S[a].diagonal() << -4 * G / 3 * lr, 2 * G / 3 * lr, 2 * G / 3 * lr;
+    }
 }
 
 struct Watch {
@@ -230,12 +253,9 @@ PulseResult weakPulse(bool productForm) {
     const double gamma = g.gamma, dx = spec.regions[0].spacing;
     auto initial = [&](bool pulse) {
         Particles<1> P = setupParticles<1>(spec);
-        const double lr = std::log(rhoR / rock.rho0);
+        preCompress(P, rock, s.G, g.p);
         for (std::size_t a = 0; a < P.size(); ++a) {
-            if (P.material[a] == kRock) {
-                P.S[a] = Mat3::Zero();
-                P.S[a].diagonal() << -4 * s.G / 3 * lr, 2 * s.G / 3 * lr, 2 * s.G / 3 * lr;
-            } else if (pulse) {
+            if (pulse && P.material[a] == kGas) {
                 const double x = P.x[a][0];
                 const double dp = amp * std::exp(-0.5 * (x - xc) * (x - xc) / (w * w));
                 const double rho = g.rho + dp / (cg * cg);
@@ -293,6 +313,80 @@ PulseResult weakPulse(bool productForm) {
 
 const Gas kDense{2000.0, 3.0, 0.5e9}, kLight{100.0, 1.4, 1e8};
 
+/// (D): gas plateau pressure over the exact one, for one energy split.
+double expandedProducts(bool ownPressureWork) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Gas g{10.0, 1.4, 1e6};
+    const double pRock = 5e8, T = 15e-6;
+    CaseSpec spec = interfaceCase(g, 0.03, 0.08, true, ownPressureWork);
+    const SolidModel& s = *spec.materials[kRock].solid;
+    const RockPath rock{s.K, s.G, spec.materials[kRock].rho0};
+    const double rhoR = rock.rhoAt(pRock);
+    spec.regions[1].density = rhoR;
+    // Contact: the rock releases from (rhoR, u = 0) along its simple wave, the gas is shocked by a
+    // piston: p_gas(u) = p_g + rho_g u U_s, U_s = (gamma+1)/4 u + sqrt(((gamma+1)/4 u)^2 + c_g^2).
+    auto shock = [&](double u) {
+        const double q = 0.25 * (g.gamma + 1) * u;
+        return g.p + g.rho * u * (q + std::sqrt(q * q + g.c() * g.c()));
+    };
+    double lo = 0, hi = 1e4;  // piston speed
+    for (int i = 0; i < 60; ++i) {
+        const double u = 0.5 * (lo + hi);
+        // rock stress at the contact for this release speed: find rho* with u(rhoR) - u(rho*) = u
+        double rl = rock.rho0 * 0.5, rh = rhoR;
+        for (int k = 0; k < 60; ++k) {
+            const double rm = 0.5 * (rl + rh);
+            (rock.u(rhoR) - rock.u(rm) > u ? rl : rh) = rm;
+        }
+        (rock.stress(0.5 * (rl + rh)) > shock(u) ? lo : hi) = u;
+    }
+    const double u = 0.5 * (lo + hi), pStar = shock(u);
+    const double q = 0.25 * (g.gamma + 1) * u, Us = q + std::sqrt(q * q + g.c() * g.c());
+    Particles<1> P0 = setupParticles<1>(spec);
+    preCompress(P0, rock, s.G, pRock);
+    Watch watch;
+    double plateau = 0, eDrift = 0;
+    double e0 = 0;
+    {
+        Simulation<1> sim(spec, std::move(P0));
+        sim.initialise();
+        const Conserved c0 = sim.conserved();
+        e0 = c0.kinetic + c0.internal;
+        watch(sim);
+        while (sim.time() < T * (1 - 1e-13)) {
+            sim.step(T - sim.time());
+            watch(sim);
+        }
+        const Conserved c = sim.conserved();
+        eDrift = std::abs(c.kinetic + c.internal - e0);
+        const auto& P = sim.particles();
+        const double h = 1.2 * spec.regions[0].spacing;
+        double sum = 0;
+        int n = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const double x = P.x[a][0];
+            if (P.material[a] == kGas && x > -0.8 * Us * T && x < -u * T - 5 * h) sum += P.p[a], ++n;
+        }
+        plateau = n > 0 ? sum / n : 0;
+    }
+    const std::string what = std::string("expanded products, ") + (ownPressureWork ? "own_pressure" : "even");
+    std::printf("Interface %s: piston speed %.2f m/s, shock %.1f m/s, exact gas pressure %.4f MPa (p_g %.2f MPa); "
+                "gas plateau %.4f MPa (%+.2f %%); total energy change %.3e J of %.3e J; %.1f s\n",
+                what.c_str(), u, Us, pStar / 1e6, g.p / 1e6, plateau / 1e6, 100 * (plateau / pStar - 1), eDrift, e0,
+                seconds(t0));
+    // energy scale: the gas's internal energy plus the elastic energy stored in the compressed rock
+    const double scale = e0 + pRock * pRock / (2 * (s.K + 4 * s.G / 3)) * 0.08;
+    std::printf("Interface %s: total energy change / (gas internal + rock elastic energy) = %.2e\n", what.c_str(),
+                eDrift / scale);
+    // Momentum is asserted; the gap is reported: at this 500:1 stress contrast the first gas particle
+    // overlaps the first rock particle by about a quarter spacing with either split (docs/validation.md).
+    EXPECT_LE(watch.maxDrift, 1e-10 * watch.maxScale) << what << ": momentum not conserved";
+    std::printf("Interface %s (reported, not asserted): smallest gas-rock gap %.3e m (spacing %.3e m)\n", what.c_str(),
+                watch.minGap, spec.regions[0].spacing);
+    if (ownPressureWork) EXPECT_LE(eDrift, 1e-3 * scale) << what << ": total energy not conserved";
+    return plateau / pStar;
+}
+
 
 PulseResult weakPulseCached(bool productForm) {
     static std::map<bool, PulseResult> cache;
@@ -340,3 +434,15 @@ TEST(Interface, WeakPulseTransmissionPaperForm) { expectPulse(false); }
 // contact below 1e-3 p0 (a tenth of the weak pulse, so that it cannot bias the check above).
 TEST(Interface, EquilibriumAtRestDensityProduct) { expectEquilibrium(true); }
 TEST(Interface, EquilibriumAtRestPaperForm) { expectEquilibrium(false); }
+// Expanded products next to compressed rock get the work of their own pressure: the gas shocked
+// by the releasing rock has the exact shock pressure within 10 %.
+TEST(Interface, ExpandedProductsOwnPressureWork) {
+    const double r = expandedProducts(true);
+    EXPECT_NEAR(r, 1.0, 0.10) << "gas plateau / exact shock pressure";
+    EXPECT_GT(r, 0.0) << "no gas particles in the plateau window";
+}
+TEST(Interface, ExpandedProductsEvenSplitReported) {
+    const double r = expandedProducts(false);
+    std::printf("Interface (even split, reported, not asserted): gas plateau / exact = %.3f: %s\n", r,
+                std::abs(r - 1) <= 0.10 ? "meets the target" : "MISSES the target");
+}
