@@ -29,19 +29,52 @@ int definiteness(const Mat3& s) {
 
 Mat3 symmetrised(const Mat3& s) { return 0.5 * (s + s.transpose()); }
 
+// True when z is a principal direction (sigma_xz = sigma_yz = 0 exactly): every stress of a 1D or
+// 2D (plane-strain) run, whose velocity gradient has no z row or column.
+bool zIsPrincipal(const Mat3& s) { return s(0, 2) == 0.0 && s(1, 2) == 0.0 && s(2, 0) == 0.0 && s(2, 1) == 0.0; }
+
+// Closed form for that case: the in-plane 2x2 block [[a, b], [b, d]] has the principal values
+// m +- r, m = (a + d)/2, r = hypot((a - d)/2, b), at the angle theta = atan2(2b, a - d)/2 (stable,
+// no cancellation in the directions); sigma_zz is the third. Sorted descending.
+void planeFrame(const Mat3& s, Vec3& values, Mat3* vectors) {
+    const double a = s(0, 0), d = s(1, 1), b = 0.5 * (s(0, 1) + s(1, 0));
+    const double m = 0.5 * (a + d), r = std::hypot(0.5 * (a - d), b);
+    double lam[3] = {m + r, m - r, s(2, 2)};
+    Vec3 dir[3] = {Vec3::Zero(), Vec3::Zero(), Vec3::UnitZ()};
+    if (vectors) {
+        const double theta = 0.5 * std::atan2(2.0 * b, a - d), c = std::cos(theta), sn = std::sin(theta);
+        dir[0] = Vec3(c, sn, 0.0);
+        dir[1] = Vec3(-sn, c, 0.0);
+    }
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, [&](int i, int j) { return lam[i] > lam[j]; });
+    for (int k = 0; k < 3; ++k) {
+        values(k) = lam[order[k]];
+        if (vectors) vectors->col(k) = dir[order[k]];
+    }
+}
+
 }  // namespace
 
 void principalFrame(const Mat3& sigma, Vec3& values, Mat3& vectors) {
+    const Mat3 s = symmetrised(sigma);
+    if (zIsPrincipal(s)) return planeFrame(s, values, &vectors);
     Eigen::SelfAdjointEigenSolver<Mat3> es;
-    es.compute(symmetrised(sigma), Eigen::ComputeEigenvectors);
+    es.compute(s, Eigen::ComputeEigenvectors);
     // Eigen sorts ascending; reverse to sigma1 >= sigma2 >= sigma3.
     values = es.eigenvalues().reverse();
     vectors = es.eigenvectors().rowwise().reverse();
 }
 
 Vec3 principalStresses(const Mat3& sigma) {
+    const Mat3 s = symmetrised(sigma);
+    Vec3 values;
+    if (zIsPrincipal(s)) {
+        planeFrame(s, values, nullptr);
+        return values;
+    }
     Eigen::SelfAdjointEigenSolver<Mat3> es;
-    es.compute(symmetrised(sigma), Eigen::EigenvaluesOnly);
+    es.compute(s, Eigen::EigenvaluesOnly);
     return es.eigenvalues().reverse();
 }
 

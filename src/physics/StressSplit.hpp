@@ -7,10 +7,12 @@
 // Tension is positive. Damage D in [0, 1] weakens tension only; compression is carried in full.
 // Units: stresses in Pa (any consistent unit works; the functions are homogeneous of degree 1).
 //
-// Eigen-decomposition: Eigen::SelfAdjointEigenSolver::compute (Householder tridiagonalisation +
-// implicit QL). computeDirect (closed form) was measured to lose up to ~1e-8 relative accuracy
-// for nearly degenerate principal stresses (common: sigma_yy = sigma_zz in 1D uniaxial strain and
-// in plane strain), QL stays at ~1e-15 and costs ~300 ns against ~150 ns, so QL is used.
+// Eigen-decomposition: when z is a principal direction (sigma_xz = sigma_yz = 0, every 1D and 2D
+// plane-strain stress) the in-plane 2x2 block is solved in closed form (hypot/atan2, accurate to
+// round-off, ~10 times cheaper); otherwise Eigen::SelfAdjointEigenSolver::compute (Householder
+// tridiagonalisation + implicit QL). Eigen's computeDirect (closed-form 3x3) was measured to lose
+// up to ~1e-8 relative accuracy for nearly degenerate principal stresses (sigma_yy = sigma_zz in
+// 1D uniaxial strain), so it is not used.
 // Cheap exact-sign fast paths skip the decomposition for all-compressive and all-tensile stress.
 #pragma once
 #include "core/Dim.hpp"

@@ -58,6 +58,31 @@ struct PairKernel {
     }
 };
 
+/// The pass-1 sums of a particle a: density rate (Eq. 19), velocity gradient and XSPH velocity.
+template <int D>
+struct KinematicSums {
+    using Vec = typename Dim<D>::Vec;
+    using Tensor = typename Dim<D>::Tensor;
+    double drho = 0;
+    Tensor gradv = Tensor::Zero();
+    Vec xsph = Vec::Zero();
+
+    void addXsph(double mb, double rhoa, double rhob, double W, const Vec& vba) {
+        xsph += (mb / (0.5 * (rhoa + rhob))) * W * vba;
+    }
+    void addRates(double mb, double rhob, const Vec& gradW, const Vec& vba) {
+        drho -= mb * vba.dot(gradW);
+        gradv += (mb / rhob) * vba * gradW.transpose();
+    }
+    template <class Parts>
+    void store(Parts& P, std::size_t a, double rhoa, bool volumeForm) const {
+        P.drhodt[a] = volumeForm ? -rhoa * gradv.trace() : drho;
+        P.gradv[a] = gradv;
+        P.divv[a] = gradv.trace();
+        P.xsph[a] = xsph;
+    }
+};
+
 /// Monaghan artificial viscosity Pi_ab, Eqs. 22-23 (beta = betaOverAlpha alpha); vx = v_ab . x_ab.
 inline double monaghanPi(double vx, double r, double hab, double alpha, double cbar, double rhobar,
                          double betaOverAlpha) {
@@ -89,18 +114,17 @@ void Simulation<D>::pairPassGas() {
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        double drho = 0, dedt = 0;
-        Tensor gradv = Tensor::Zero();
-        Vec xsph = Vec::Zero(), acc = Vec::Zero();
+        KinematicSums<D> sums;
+        double dedt = 0;
+        Vec acc = Vec::Zero();
         PairKernel<D> k;
         for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
             const std::size_t b = *it;
             if (!k.set(P_, xa, ha, b)) continue;
             const Vec vba = P_.v[b] - va;
             const double mb = P_.mass[b], rhob = P_.rho[b];
-            xsph += (mb / (0.5 * (rhoa + rhob))) * k.W * vba;
-            drho -= mb * vba.dot(k.gradW);
-            gradv += (mb / rhob) * vba * k.gradW.transpose();
+            sums.addXsph(mb, rhoa, rhob, k.W, vba);
+            sums.addRates(mb, rhob, k.gradW, vba);
             const Vec vab = va - P_.v[b];
             const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
                                          0.5 * (rhoa + rhob), betaOverAlpha);
@@ -110,10 +134,7 @@ void Simulation<D>::pairPassGas() {
             acc += mb * TgradW;
             dedt -= 0.5 * mb * vab.dot(TgradW);
         }
-        P_.drhodt[a] = volumeForm ? -rhoa * gradv.trace() : drho;
-        P_.gradv[a] = gradv;
-        P_.divv[a] = gradv.trace();
-        P_.xsph[a] = xsph;
+        sums.store(P_, a, rhoa, volumeForm);
         P_.dvdt[a] = acc;
         P_.dedt[a] = dedt;
     }
@@ -130,9 +151,7 @@ void Simulation<D>::pairPass1() {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a];
         const bool gasA = !isSolid[P_.material[a]];
-        double drho = 0;
-        Tensor gradv = Tensor::Zero();
-        Vec xsph = Vec::Zero();
+        KinematicSums<D> sums;
         Mat3 rockSum = Mat3::Zero();
         double rockWeight = 0;
         PairKernel<D> k;
@@ -141,22 +160,18 @@ void Simulation<D>::pairPass1() {
             if (!k.set(P_, xa, ha, b)) continue;
             const Vec vba = P_.v[b] - va;
             const double mb = P_.mass[b], rhob = P_.rho[b];
-            xsph += (mb / (0.5 * (rhoa + rhob))) * k.W * vba;
+            sums.addXsph(mb, rhoa, rhob, k.W, vba);
             // a solid's density rate and velocity gradient come from its solid neighbours only
             // (numerics.solid_rates, see the header comment)
             if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) continue;
-            drho -= mb * vba.dot(k.gradW);
-            gradv += (mb / rhob) * vba * k.gradW.transpose();
+            sums.addRates(mb, rhob, k.gradW, vba);
             if (gasA && isSolid[P_.material[b]]) {
                 const double w = (mb / rhob) * k.W;
                 rockSum += w * P_.stress[b];
                 rockWeight += w;
             }
         }
-        P_.drhodt[a] = volumeForm ? -rhoa * gradv.trace() : drho;
-        P_.gradv[a] = gradv;
-        P_.divv[a] = gradv.trace();
-        P_.xsph[a] = xsph;
+        sums.store(P_, a, rhoa, volumeForm);
         if (gasA) {
             P_.touchesRock[a] = rockWeight > 0;
             if (rockWeight > 0) {

@@ -1,3 +1,4 @@
+// Cell-list neighbour search; see NeighborGrid.hpp for the one- and two-level layouts.
 #include "sph/NeighborGrid.hpp"
 
 #include <algorithm>
@@ -6,37 +7,95 @@
 namespace blastsph {
 
 template <int D>
+std::int64_t NeighborGrid<D>::Cells::cellIndex(const Vec& x) const {
+    std::int64_t lin = 0, stride = 1;
+    for (int k = 0; k < D; ++k) {
+        const auto ck = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x[k] - origin[k]) / cell)), 0,
+                                                 dims[k] - 1);
+        lin += ck * stride;
+        stride *= dims[k];
+    }
+    return lin;
+}
+
+template <int D>
 template <class F>
-void NeighborGrid<D>::forCandidates(std::size_t a, const std::vector<Vec>& x, F&& f) const {
-    Eigen::Matrix<std::int64_t, D, 1> c;
-    for (int k = 0; k < D; ++k)
-        c[k] = std::clamp<std::int64_t>(
-            static_cast<std::int64_t>(std::floor((x[a][k] - origin_[k]) / cell_)), 0, dims_[k] - 1);
-    // Loop over the block of cells within `reach_` cells of c, in a fixed order.
+void NeighborGrid<D>::Cells::forCandidates(const Vec& x, int reach, F&& f) const {
+    if (members.empty()) return;
+    // The block of cells within `reach` cells of x's cell, in a fixed order.
     Eigen::Matrix<std::int64_t, D, 1> lo, hi;
     for (int k = 0; k < D; ++k) {
-        lo[k] = std::max<std::int64_t>(c[k] - reach_, 0);
-        hi[k] = std::min<std::int64_t>(c[k] + reach_, dims_[k] - 1);
+        const auto c = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x[k] - origin[k]) / cell)), 0,
+                                                dims[k] - 1);
+        lo[k] = std::max<std::int64_t>(c - reach, 0);
+        hi[k] = std::min<std::int64_t>(c + reach, dims[k] - 1);
     }
     auto visitCell = [&](std::int64_t lin) {
-        for (std::int64_t s = cellStart_[lin]; s < cellStart_[lin + 1]; ++s) f(sorted_[s]);
+        for (std::int64_t s = start[lin]; s < start[lin + 1]; ++s) f(members[s]);
     };
     if constexpr (D == 1) {
         for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i);
     } else if constexpr (D == 2) {
         for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-            for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i + dims_[0] * j);
+            for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i + dims[0] * j);
     } else {
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
             for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-                for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
-                    visitCell(i + dims_[0] * (j + dims_[1] * k));
+                for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i + dims[0] * (j + dims[1] * k));
+    }
+}
+
+template <int D>
+void NeighborGrid<D>::setUpCells(Cells& g, double side, const Vec& lo, const Vec& hi, double maxCells) const {
+    // Widen the cells if there would be too many of them (a few escaping particles must not
+    // create a huge grid).
+    g.cell = side;
+    for (;;) {
+        double total = 1;
+        for (int k = 0; k < D; ++k) total *= std::floor((hi[k] - lo[k]) / g.cell) + 1;
+        if (total <= maxCells) break;
+        g.cell *= 1.25;
+    }
+    g.origin = lo;
+    for (int k = 0; k < D; ++k) g.dims[k] = static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / g.cell)) + 1;
+}
+
+template <int D>
+void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
+                                const std::vector<std::uint8_t>& inCoarse, bool coarse) {
+    // Stable counting sort of the grid's particles (in index order) into its cells.
+    std::int64_t ncell = 1;
+    for (int k = 0; k < D; ++k) ncell *= g.dims[k];
+    g.start.assign(ncell + 1, 0);
+    g.members.clear();
+    g.hmax = 0;
+    const std::size_t n = x.size();
+    for (std::size_t a = 0; a < n; ++a) {
+        if (static_cast<bool>(inCoarse[a]) != coarse) continue;
+        const std::int64_t c = coarse ? g.cellIndex(x[a]) : cellOf_[a];
+        ++g.start[c + 1];
+        g.hmax = std::max(g.hmax, h[a]);
+    }
+    for (std::int64_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
+    g.members.resize(static_cast<std::size_t>(g.start[ncell]));
+    std::vector<std::int64_t> fill(g.start.begin(), g.start.end() - 1);
+    for (std::size_t a = 0; a < n; ++a) {
+        if (static_cast<bool>(inCoarse[a]) != coarse) continue;
+        const std::int64_t c = coarse ? g.cellIndex(x[a]) : cellOf_[a];
+        g.members[fill[c]++] = static_cast<std::uint32_t>(a);
     }
 }
 
 template <int D>
 void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h) {
     const std::size_t n = x.size();
+    if (n == 0) {
+        offset_.assign(1, 0);
+        chunkLists_.clear();
+        fine_.members.clear();
+        coarse_.members.clear();
+        return;
+    }
     Vec lo = Vec::Constant(1e300), hi = Vec::Constant(-1e300);
     double hmax = 0;
     for (std::size_t a = 0; a < n; ++a) {
@@ -44,67 +103,52 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         hi = hi.cwiseMax(x[a]);
         hmax = std::max(hmax, h[a]);
     }
-    if (n == 0) { offset_.assign(1, 0); chunkLists_.clear(); return; }
-    // Cells of side hmax, searched two cells around (support 2 h_ab <= 2 hmax): fewer candidates
-    // than 2hmax cells searched one around. Widen the cells if there would be too many of them
-    // (a few escaping particles must not create a huge grid).
-    reach_ = 2;
-    cell_ = hmax;
+    // Two levels only when the largest h exceeds twice the 90th percentile.
+    hScratch_.assign(h.begin(), h.end());
+    const std::size_t k90 = std::min(n - 1, static_cast<std::size_t>(0.9 * static_cast<double>(n)));
+    std::nth_element(hScratch_.begin(), hScratch_.begin() + static_cast<std::ptrdiff_t>(k90), hScratch_.end());
+    const double h90 = hScratch_[k90];
+    const bool twoLevel = hmax > 2.0 * h90;
     const double maxCells = 4.0 * static_cast<double>(n) + 64.0;
-    for (;;) {
-        double total = 1;
-        for (int k = 0; k < D; ++k) total *= std::floor((hi[k] - lo[k]) / cell_) + 1;
-        if (total <= maxCells) break;
-        cell_ *= 1.25;
-    }
-    origin_ = lo;
-    std::int64_t ncell = 1;
-    for (int k = 0; k < D; ++k) {
-        dims_[k] = static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / cell_)) + 1;
-        ncell *= dims_[k];
-    }
+    setUpCells(fine_, twoLevel ? h90 : hmax, lo, hi, maxCells);
+    inCoarse_.assign(n, 0);
+    if (twoLevel)
+        for (std::size_t a = 0; a < n; ++a) inCoarse_[a] = h[a] > h90;
     cellOf_.resize(n);
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) {
-        std::int64_t lin = 0, stride = 1;
-        for (int k = 0; k < D; ++k) {
-            auto ck = std::clamp<std::int64_t>(
-                static_cast<std::int64_t>(std::floor((x[a][k] - origin_[k]) / cell_)), 0, dims_[k] - 1);
-            lin += ck * stride;
-            stride *= dims_[k];
-        }
-        cellOf_[a] = lin;
-    }
-    // Stable counting sort into cells.
-    cellStart_.assign(ncell + 1, 0);
-    for (std::size_t a = 0; a < n; ++a) ++cellStart_[cellOf_[a] + 1];
-    for (std::int64_t c = 0; c < ncell; ++c) cellStart_[c + 1] += cellStart_[c];
-    sorted_.resize(n);
-    {
-        std::vector<std::int64_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-        for (std::size_t a = 0; a < n; ++a) sorted_[fill[cellOf_[a]]++] = static_cast<std::uint32_t>(a);
+    for (std::size_t a = 0; a < n; ++a) cellOf_[a] = fine_.cellIndex(x[a]);
+    fillCells(fine_, x, h, inCoarse_, false);
+    if (twoLevel) {
+        setUpCells(coarse_, std::max(hmax, fine_.cell), lo, hi, maxCells);
+        fillCells(coarse_, x, h, inCoarse_, true);
+    } else {
+        coarse_.members.clear();
     }
     // One pass over fixed chunks of particles (the partition does not depend on the thread
     // count), each into its own buffer, which the pair loops read directly.
-    auto isNeighbor = [&](std::size_t a, std::size_t b) {
-        if (a == b) return false;
-        const double hab = 0.5 * (h[a] + h[b]);
-        return (x[a] - x[b]).squaredNorm() < 4.0 * hab * hab;
+    auto reach = [&](const Cells& g, double ha) {
+        // candidates b need |x_ab| < h_a + h_b <= h_a + g.hmax
+        return std::max(1, static_cast<int>(std::ceil((ha + g.hmax) / g.cell)));
     };
-    const std::size_t chunkSize = kChunk;
-    const std::size_t nChunks = (n + chunkSize - 1) / chunkSize;
+    const std::size_t nChunks = (n + kChunk - 1) / kChunk;
     chunkLists_.resize(nChunks);
     offset_.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t ch = 0; ch < nChunks; ++ch) {
         auto& buf = chunkLists_[ch];
         buf.clear();
-        const std::size_t a0 = ch * chunkSize, a1 = std::min(n, a0 + chunkSize);
+        const std::size_t a0 = ch * kChunk, a1 = std::min(n, a0 + kChunk);
         for (std::size_t a = a0; a < a1; ++a) {
             const std::size_t before = buf.size();
-            forCandidates(a, x, [&](std::uint32_t b) {
-                if (isNeighbor(a, b)) buf.push_back(b);
-            });
+            const Vec xa = x[a];
+            const double ha = h[a];
+            auto take = [&](std::uint32_t b) {
+                if (b == a) return;
+                const double hab = 0.5 * (ha + h[b]);
+                if ((xa - x[b]).squaredNorm() < 4.0 * hab * hab) buf.push_back(b);
+            };
+            fine_.forCandidates(xa, reach(fine_, ha), take);
+            coarse_.forCandidates(xa, reach(coarse_, ha), take);
             offset_[a + 1] = buf.size() - before;
         }
     }

@@ -1,8 +1,14 @@
 // Cell-list neighbour search, O(N), rebuilt every step (architecture.md "Neighbour grid").
-// Cells are cubes of side >= max(h), searched two cells around; particles are counting-sorted into cells (stable, so the
-// result does not depend on the thread count). Neighbour lists are stored in CSR form (one buffer
-// per fixed chunk of 512 particles) and hold
-// every b != a with r_ab < 2 h_ab, h_ab = (h_a + h_b)/2 (Eq. 15 with k = 2).
+// Neighbour lists hold every b != a with r_ab < 2 h_ab, h_ab = (h_a + h_b)/2 (Eq. 15 with k = 2),
+// in CSR form (one buffer per fixed chunk of 512 particles).
+// Particles are counting-sorted into cubic cells (stable, so the result does not depend on the
+// thread count). One level when the smoothing lengths are alike: cells of side max(h), searched
+// two cells around. When a few particles have a much larger h (products expanded into vacuum or
+// into a blast hole: h grows up to h_max_factor h0), cells sized by them would give every other
+// particle many times the candidates it needs; then the particles with h above the 90th percentile
+// h90 go into a second, coarse grid of side max(h), the rest into a fine grid of side h90, and each
+// particle searches both, as far as its own h plus the largest h in that grid requires. The
+// candidates of the fine grid come first, then those of the coarse grid, each in a fixed cell order.
 // The grid reads positions and smoothing lengths only (a narrow interface): ghost or halo
 // particles can be appended to those arrays later.
 #pragma once
@@ -30,21 +36,33 @@ public:
     std::size_t count(std::size_t a) const { return offset_[a + 1] - offset_[a]; }
     std::size_t totalPairs() const { return offset_.empty() ? 0 : offset_.back(); }
 
-    /// Linear cell index of every particle after the last build (for storage reordering).
+    /// Linear (fine-grid) cell index of every particle after the last build (storage reordering).
     const std::vector<std::int64_t>& cellOf() const { return cellOf_; }
+    /// Number of particles in the coarse grid after the last build (0: one level).
+    std::size_t coarseCount() const { return coarse_.members.size(); }
 
 private:
-    template <class F>
-    void forCandidates(std::size_t a, const std::vector<Vec>& x, F&& f) const;
+    /// A uniform cell list over a subset of the particles.
+    struct Cells {
+        double cell = 0;   ///< side
+        double hmax = 0;   ///< largest h of the members
+        Vec origin;
+        Eigen::Matrix<std::int64_t, D, 1> dims;
+        std::vector<std::int64_t> start;     ///< CSR offsets per cell
+        std::vector<std::uint32_t> members;  ///< particle indices sorted by cell (stable)
+        std::int64_t cellIndex(const Vec& x) const;
+        template <class F>
+        void forCandidates(const Vec& x, int reach, F&& f) const;
+    };
+    void setUpCells(Cells& g, double side, const Vec& lo, const Vec& hi, double maxCells) const;
+    void fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
+                   const std::vector<std::uint8_t>& inCoarse, bool coarse);
 
-    double cell_ = 0;
-    int reach_ = 2;
+    Cells fine_, coarse_;
     std::vector<std::vector<std::uint32_t>> chunkLists_;
-    Vec origin_;
-    Eigen::Matrix<std::int64_t, D, 1> dims_;
     std::vector<std::int64_t> cellOf_;
-    std::vector<std::int64_t> cellStart_;
-    std::vector<std::uint32_t> sorted_;
+    std::vector<std::uint8_t> inCoarse_;
+    std::vector<double> hScratch_;
     static constexpr std::size_t kChunk = 512;  ///< particles per neighbour-list chunk
     std::vector<std::size_t> offset_;           ///< global prefix of neighbour counts
 };

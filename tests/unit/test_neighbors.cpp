@@ -266,3 +266,29 @@ TEST(NeighborGrid, EmptyAndSingle) {
     EXPECT_EQ(*g.begin(0), 1u);
     EXPECT_EQ(*g.begin(1), 0u);
 }
+
+// Large-h particles inside the cloud (expanded products among the rest): 5% with 4 h and 1% with
+// 8 h, mixed in. The grid goes to two levels (a coarse grid holds them) and must still find
+// exactly the brute-force sets, in 1D, 2D and 3D.
+template <int D>
+void bigHTest(std::uint64_t seed, double hmin) {
+    Cloud<D> c = randomCloud<D>(seed, 2000, 1.0, hmin, 0);
+    std::mt19937_64 rng(seed + 7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (double& h : c.h) {
+        const double r = u(rng);
+        if (r < 0.01) h *= 8.0;
+        else if (r < 0.06) h *= 4.0;
+    }
+    NeighborGrid<D> g;
+    g.build(c.x, c.h);
+    EXPECT_GT(g.coarseCount(), 0u) << "D = " << D << ": the two-level grid was not used";
+    EXPECT_LT(g.coarseCount(), c.x.size() / 5);
+    expectEqualsBruteForce(c, g);
+}
+
+TEST(NeighborGrid, LargeSmoothingLengthsInsideTheCloud) {
+    bigHTest<1>(41, 2e-3);
+    bigHTest<2>(42, 0.015);
+    bigHTest<3>(43, 0.05);
+}

@@ -2,6 +2,8 @@
 // physics.md section 4 "damaged stress"). Tension positive; stresses in Pa.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -153,4 +155,34 @@ TEST(StressSplit, PartialDamageScalesTensileOnly) {
     // D = 0 (and negative D, clamped) leaves sigma unchanged
     EXPECT_EQ(damagedStress(s, 0.0), s);
     EXPECT_EQ(damagedStress(s, -0.5), s);
+}
+
+// Plane strain (sigma_xz = sigma_yz = 0) takes the closed-form 2x2 path: principal values,
+// orthonormal eigenvectors and the tensile part against the constructed ones (a diagonal tensor
+// rotated about z), including a nearly degenerate in-plane pair and sigma_zz equal to an
+// in-plane value.
+TEST(StressSplit, PlaneStrainClosedFormMatchesConstruction) {
+    std::mt19937_64 g(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int it = 0; it < 2000; ++it) {
+        const double th = 3.2 * u(g);
+        Mat3 Q = Mat3::Identity();
+        Q(0, 0) = std::cos(th), Q(0, 1) = -std::sin(th), Q(1, 0) = std::sin(th), Q(1, 1) = std::cos(th);
+        const double a = 1e9 * u(g);
+        const double b = (it % 3 == 0) ? a * (1.0 + 1e-9) : 1e9 * u(g);
+        const double c = (it % 5 == 0) ? a : 1e9 * u(g);
+        Mat3 s = rotatedDiagonal(Q, Vec3(a, b, c));
+        s(0, 2) = s(1, 2) = s(2, 0) = s(2, 1) = 0.0;  // exactly block form, as in a 2D run
+        double sorted[3] = {a, b, c};
+        std::sort(sorted, sorted + 3, [](double x, double y) { return x > y; });
+        const Vec3 p = principalStresses(s);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(p(k), sorted[k], 1e-14 * 3e9);
+        Vec3 lam;
+        Mat3 n;
+        principalFrame(s, lam, n);
+        EXPECT_LT((n.transpose() * n - Mat3::Identity()).norm(), 1e-14);
+        for (int i = 0; i < 3; ++i) EXPECT_LT((s * n.col(i) - lam(i) * n.col(i)).norm(), 1e-14 * 3e9);
+        const Mat3 plusExact = rotatedDiagonal(Q, Vec3(std::max(a, 0.0), std::max(b, 0.0), std::max(c, 0.0)));
+        EXPECT_LT((tensilePart(s) - plusExact).norm(), 1e-14 * 3e9);
+    }
 }
