@@ -206,3 +206,56 @@ TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
     EXPECT_TRUE(fs::exists(outDir / "used_parameters.toml"));
     fs::remove_all(dir);
 }
+
+// An output directory that cannot be created (its parent is a regular file) is an error before
+// the run starts: exit 1, a message naming the path, nothing written.
+TEST(BadOutputDirectory, UncreatableDirectoryIsAnErrorBeforeTheRun) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_output_{}_file", ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path file = dir / "good.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
+    std::ofstream(dir / "plainfile") << "not a directory\n";
+    const fs::path outDir = dir / "plainfile" / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet", quote(file.string()), quote(outDir.string())));
+    std::cout << "[UncreatableDirectory] exit " << r.exitCode << ", stderr: " << r.err;
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find(outDir.string()), std::string::npos) << r.err;
+    EXPECT_EQ(readFile(dir / "plainfile"), "not a directory\n");
+    fs::remove_all(dir);
+}
+
+// A disk that fills up during the run (simulated with a file-size limit, `ulimit -f`, and SIGXFSZ
+// ignored so that write() fails with EFBIG as it would with ENOSPC): a clear error naming the file
+// being written, exit 1, and no half-written file left behind (the temporary is removed; files
+// finished before the limit stay complete).
+TEST(BadOutputDirectory, FullDiskDuringTheRunIsAClearError) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_output_{}_full", ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path file = dir / "good.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
+    const fs::path outDir = dir / "out";
+    const fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
+    // 16 blocks (of 512 or 1024 bytes, depending on the shell): enough for used_parameters.toml
+    // (about 1.4 kB), too little for the first snapshot.
+    const std::string cmd = fmt::format("sh -c 'ulimit -f 16; trap \"\" XFSZ; exec \"$0\" \"$@\"' {} run {} -o {} --quiet >{} 2>{}",
+                                        quote(BLASTSPH_EXE), quote(file.string()), quote(outDir.string()),
+                                        quote(outFile.string()), quote(errFile.string()));
+    const int status = std::system(cmd.c_str());
+    const int code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+    const std::string err = readFile(errFile);
+    std::cout << "[FullDisk] exit " << code << ", stderr: " << err;
+    EXPECT_EQ(code, 1) << err;
+    EXPECT_NE(err.find("cannot write file"), std::string::npos) << err;
+    EXPECT_NE(err.find(outDir.string()), std::string::npos) << err;
+    // no temporary or truncated file anywhere under the output directory
+    for (const auto& e : fs::recursive_directory_iterator(outDir)) {
+        if (!e.is_regular_file()) continue;
+        const std::string name = e.path().filename().string();
+        EXPECT_EQ(name.find(".tmp"), std::string::npos) << "temporary left behind: " << e.path();
+        EXPECT_NE(e.path().extension(), ".vtu") << "a snapshot was written past the limit: " << e.path();
+    }
+    EXPECT_TRUE(fs::exists(outDir / "used_parameters.toml"));
+    fs::remove_all(dir);
+}
