@@ -96,12 +96,27 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         coarse_.members.clear();
         return;
     }
+    // Bounding box and largest h, over fixed chunks in parallel (min/max are exact in any order).
+    const std::size_t nChunks = (n + kChunk - 1) / kChunk;
+    std::vector<Vec> loC(nChunks), hiC(nChunks);
+    std::vector<double> hmaxC(nChunks);
+#pragma omp parallel for schedule(static)
+    for (std::size_t ch = 0; ch < nChunks; ++ch) {
+        Vec l = Vec::Constant(1e300), u = Vec::Constant(-1e300);
+        double m = 0;
+        for (std::size_t a = ch * kChunk; a < std::min(n, (ch + 1) * kChunk); ++a) {
+            l = l.cwiseMin(x[a]);
+            u = u.cwiseMax(x[a]);
+            m = std::max(m, h[a]);
+        }
+        loC[ch] = l, hiC[ch] = u, hmaxC[ch] = m;
+    }
     Vec lo = Vec::Constant(1e300), hi = Vec::Constant(-1e300);
     double hmax = 0;
-    for (std::size_t a = 0; a < n; ++a) {
-        lo = lo.cwiseMin(x[a]);
-        hi = hi.cwiseMax(x[a]);
-        hmax = std::max(hmax, h[a]);
+    for (std::size_t ch = 0; ch < nChunks; ++ch) {
+        lo = lo.cwiseMin(loC[ch]);
+        hi = hi.cwiseMax(hiC[ch]);
+        hmax = std::max(hmax, hmaxC[ch]);
     }
     // Two levels only when the largest h exceeds twice the 90th percentile.
     hScratch_.assign(h.begin(), h.end());
@@ -130,7 +145,6 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         // candidates b need |x_ab| < h_a + h_b <= h_a + g.hmax
         return std::max(1, static_cast<int>(std::ceil((ha + g.hmax) / g.cell)));
     };
-    const std::size_t nChunks = (n + kChunk - 1) / kChunk;
     chunkLists_.resize(nChunks);
     offset_.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1)
@@ -152,7 +166,17 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
             offset_[a + 1] = buf.size() - before;
         }
     }
-    for (std::size_t a = 0; a < n; ++a) offset_[a + 1] += offset_[a];
+    // Prefix sum of the counts: chunk totals serially, then each chunk's own in parallel.
+    std::vector<std::size_t> chunkStart(nChunks + 1, 0);
+    for (std::size_t ch = 0; ch < nChunks; ++ch) chunkStart[ch + 1] = chunkStart[ch] + chunkLists_[ch].size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t ch = 0; ch < nChunks; ++ch) {
+        std::size_t run = chunkStart[ch];
+        for (std::size_t a = ch * kChunk; a < std::min(n, (ch + 1) * kChunk); ++a) {
+            run += offset_[a + 1];
+            offset_[a + 1] = run;
+        }
+    }
 }
 
 template class NeighborGrid<1>;
