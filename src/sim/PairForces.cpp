@@ -209,10 +209,8 @@ void Simulation<D>::pairPass2() {
             const bool solidB = isSolid[P_.material[b]];
             PairKernel<D> k;
             if (!k.set(P_, xa, ha, b)) continue;
-            const double W = k.W, hab = k.hab;
-            const Vec gradW = k.gradW;
             const Vec vab = va - P_.v[b];
-            const double Pi = monaghanPi(vab.dot(k.xab), k.r, hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
+            const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
                                          0.5 * (rhoa + P_.rho[b]), betaOverAlpha);
             // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
             const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
@@ -231,9 +229,9 @@ void Simulation<D>::pairPass2() {
             if (useR && (solidA || solidB)) {
                 // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
                 const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
-                T += (P_.artificialStress[a] + P_.artificialStress[b]) * artificialStressFactor(W, K::value(dd, hab), nR);
+                T += (P_.artificialStress[a] + P_.artificialStress[b]) * artificialStressFactor(k.W, K::value(dd, k.hab), nR);
             }
-            const Vec TgradW = T * gradW;
+            const Vec TgradW = T * k.gradW;
             const double mb = P_.mass[b];
             acc += mb * TgradW;
             if (gasRock && ownPressureWork) {
@@ -241,7 +239,7 @@ void Simulation<D>::pairPass2() {
                 const double pGas = solidA ? P_.p[b] : P_.p[a];
                 const double rhoGas = solidA ? P_.rho[b] : rhoa;
                 const double pOverRho2 = pGas / (productForm ? rhoa * P_.rho[b] : rhoGas * rhoGas);
-                const double gasShare = -vab.dot(gradW) * pOverRho2;
+                const double gasShare = -vab.dot(k.gradW) * pOverRho2;
                 dedt -= mb * (solidA ? vab.dot(TgradW) - gasShare : gasShare);
             } else {
                 dedt -= 0.5 * mb * vab.dot(TgradW);

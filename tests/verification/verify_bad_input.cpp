@@ -47,18 +47,28 @@ struct CliResult {
 
 /// Runs BLASTSPH_EXE with the arguments, stdout and stderr captured in files under `dir`; under
 /// coreutils `timeout` where available, so that a hanging run fails (exit code 124) instead of
-/// blocking the suite.
-CliResult runCli(const fs::path& dir, const std::string& args, int timeoutSeconds = 300) {
+/// blocking the suite. `wrapper`, if given, is a command that execs the executable with its
+/// arguments after changing the environment (e.g. a resource limit).
+CliResult runCli(const fs::path& dir, const std::string& args, int timeoutSeconds = 300,
+                 const std::string& wrapper = "") {
     const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
     const std::string guard = fs::exists("/usr/bin/timeout") ? fmt::format("/usr/bin/timeout {} ", timeoutSeconds) : "";
-    const std::string cmd =
-        fmt::format("{}{} {} >{} 2>{}", guard, quote(BLASTSPH_EXE), args, quote(out.string()), quote(err.string()));
+    const std::string cmd = fmt::format("{}{}{} {} >{} 2>{}", guard, wrapper.empty() ? "" : wrapper + " ",
+                                        quote(BLASTSPH_EXE), args, quote(out.string()), quote(err.string()));
     const int status = std::system(cmd.c_str());
     CliResult r;
     if (status != -1 && WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
     r.out = readFile(out);
     r.err = readFile(err);
     return r;
+}
+
+/// An empty scratch directory for one test, unique to this process.
+fs::path freshDir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_{}_{}", name, ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
 }
 
 struct BadCase {
@@ -125,9 +135,7 @@ const BadCase kCases[] = {
 class BadInputCli : public ::testing::TestWithParam<BadCase> {
 protected:
     void SetUp() override {
-        dir_ = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_{}", ::getpid(), GetParam().name);
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
+        dir_ = freshDir(std::string("bad_input_") + GetParam().name);
     }
     void TearDown() override { fs::remove_all(dir_); }
     fs::path dir_;
@@ -166,9 +174,7 @@ INSTANTIATE_TEST_SUITE_P(ErrorClasses, BadInputCli, ::testing::ValuesIn(kCases),
 
 // `check` reports the same errors with the same exit code.
 TEST(BadInputCliCheck, CheckSubcommandReportsTheSameError) {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_check", ::getpid());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = freshDir("bad_input_check");
     const std::string text = GAS_HEAD GAS_REGION "\n[numerics]\ncfll = 0.3\n";
     const fs::path file = dir / "bad.toml";
     std::ofstream(file, std::ios::binary) << text;
@@ -179,9 +185,7 @@ TEST(BadInputCliCheck, CheckSubcommandReportsTheSameError) {
 }
 
 TEST(BadInputCliCheck, MissingCaseFile) {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_missing", ::getpid());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = freshDir("bad_input_missing");
     const fs::path outDir = dir / "out";
     const CliResult r = runCli(dir, fmt::format("run {} -o {}", quote((dir / "nope.toml").string()), quote(outDir.string())));
     std::cout << "[MissingCaseFile] exit " << r.exitCode << ", stderr: " << r.err;
@@ -193,9 +197,7 @@ TEST(BadInputCliCheck, MissingCaseFile) {
 
 // Control: the same set-up with a valid case succeeds and writes its output directory.
 TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_input_{}_control", ::getpid());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = freshDir("bad_input_control");
     const fs::path file = dir / "good.toml";
     std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
     const fs::path outDir = dir / "out" / "run";
@@ -210,9 +212,7 @@ TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
 // An output directory that cannot be created (its parent is a regular file) is an error before
 // the run starts: exit 1, a message naming the path, nothing written.
 TEST(BadOutputDirectory, UncreatableDirectoryIsAnErrorBeforeTheRun) {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_output_{}_file", ::getpid());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = freshDir("bad_output_file");
     const fs::path file = dir / "good.toml";
     std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
     std::ofstream(dir / "plainfile") << "not a directory\n";
@@ -230,25 +230,18 @@ TEST(BadOutputDirectory, UncreatableDirectoryIsAnErrorBeforeTheRun) {
 // being written, exit 1, and no half-written file left behind (the temporary is removed; files
 // finished before the limit stay complete).
 TEST(BadOutputDirectory, FullDiskDuringTheRunIsAClearError) {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_verify_bad_output_{}_full", ::getpid());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = freshDir("bad_output_full");
     const fs::path file = dir / "good.toml";
     std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
     const fs::path outDir = dir / "out";
-    const fs::path outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
     // 16 blocks (of 512 or 1024 bytes, depending on the shell): enough for used_parameters.toml
     // (about 1.4 kB), too little for the first snapshot.
-    const std::string cmd = fmt::format("sh -c 'ulimit -f 16; trap \"\" XFSZ; exec \"$0\" \"$@\"' {} run {} -o {} --quiet >{} 2>{}",
-                                        quote(BLASTSPH_EXE), quote(file.string()), quote(outDir.string()),
-                                        quote(outFile.string()), quote(errFile.string()));
-    const int status = std::system(cmd.c_str());
-    const int code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-    const std::string err = readFile(errFile);
-    std::cout << "[FullDisk] exit " << code << ", stderr: " << err;
-    EXPECT_EQ(code, 1) << err;
-    EXPECT_NE(err.find("cannot write file"), std::string::npos) << err;
-    EXPECT_NE(err.find(outDir.string()), std::string::npos) << err;
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet", quote(file.string()), quote(outDir.string())), 300,
+                               "sh -c 'ulimit -f 16; trap \"\" XFSZ; exec \"$0\" \"$@\"'");
+    std::cout << "[FullDisk] exit " << r.exitCode << ", stderr: " << r.err;
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find("cannot write file"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(outDir.string()), std::string::npos) << r.err;
     // no temporary or truncated file anywhere under the output directory
     for (const auto& e : fs::recursive_directory_iterator(outDir)) {
         if (!e.is_regular_file()) continue;
