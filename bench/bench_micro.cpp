@@ -12,17 +12,17 @@
 
 using namespace blastsph;
 
-static void BM_KernelValueAndDerivative(benchmark::State& state) {
+static void BM_KernelValueAndDerivativeInv(benchmark::State& state) {
     double r = 0.1, acc = 0;
     for (auto _ : state) {
         double W, dW;
-        CubicSpline<2>::valueAndDerivative(r, 1.0, W, dW);
+        CubicSpline<2>::valueAndDerivativeInv(r, 1.0, W, dW);
         acc += W + dW;
         r = r < 1.9 ? r + 1e-3 : 0.1;
     }
     benchmark::DoNotOptimize(acc);
 }
-BENCHMARK(BM_KernelValueAndDerivative);
+BENCHMARK(BM_KernelValueAndDerivativeInv);
 
 static void BM_NeighborGrid2d(benchmark::State& state) {
     const int n = static_cast<int>(state.range(0));

@@ -28,6 +28,13 @@ struct Jwl {
 
     /// Initial specific internal energy e0 = E0/rho0.
     double e0() const { return E0 / rho0; }
+    struct PressureAndSound {
+        double p;   ///< pressure, Pa; may be negative when strongly expanded
+        double c2;  ///< squared sound speed, floored at a small positive value
+    };
+    /// Pressure and squared sound speed of fully reacted products at (rho, e), from one pair of
+    /// exponentials.
+    PressureAndSound pressureAndSoundSpeed2(double rho, double e) const;
     /// Pressure of fully reacted products at (rho, e); may be negative when strongly expanded.
     double pressure(double rho, double e) const;
     /// Squared sound speed of fully reacted products at (rho, e), floored at a small positive value.

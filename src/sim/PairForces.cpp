@@ -28,6 +28,7 @@
 //          included; the sum is Eq. 21's, so energy is still conserved exactly. "even" keeps
 //          Eq. 21's half-and-half split, which hands an expanded product particle half the work of
 //          the rock's stress (docs/design.md).
+#include <algorithm>
 #include <cmath>
 
 #include "sim/Simulation.hpp"
@@ -51,9 +52,11 @@ struct PairKernel {
         r = xab.norm();
         hab = 0.5 * (ha + P.h[b]);
         if (r < 1e-9 * hab) return false;
+        // one division for both 1/h_ab and 1/r
+        const double inv = 1.0 / (r * hab);
         double dW;
-        CubicSpline<D>::valueAndDerivative(r, hab, W, dW);
-        gradW = xab * (dW / r);
+        CubicSpline<D>::valueAndDerivativeInv(r, r * inv, W, dW);  // 1/h_ab = r inv
+        gradW = xab * (dW * (hab * inv));  // 1/r = h_ab inv
         return true;
     }
 };
@@ -67,12 +70,12 @@ struct KinematicSums {
     Tensor gradv = Tensor::Zero();
     Vec xsph = Vec::Zero();
 
-    void addXsph(double mb, double rhoa, double rhob, double W, const Vec& vba) {
-        xsph += (mb / (0.5 * (rhoa + rhob))) * W * vba;
-    }
-    void addRates(double mb, double rhob, const Vec& gradW, const Vec& vba) {
+    /// mbOverRhoBar = m_b / rho_ab, rho_ab = (rho_a + rho_b)/2
+    void addXsph(double mbOverRhoBar, double W, const Vec& vba) { xsph += (mbOverRhoBar * W) * vba; }
+    /// volume = m_b / rho_b
+    void addRates(double mb, double volume, const Vec& gradW, const Vec& vba) {
         drho -= mb * vba.dot(gradW);
-        gradv += (mb / rhob) * vba * gradW.transpose();
+        gradv += volume * vba * gradW.transpose();
     }
     template <class Parts>
     void store(Parts& P, std::size_t a, double rhoa, bool volumeForm) const {
@@ -83,12 +86,22 @@ struct KinematicSums {
     }
 };
 
+/// 1/rho_b and 1/rho_ab (rho_ab = (rho_a + rho_b)/2) from one division.
+struct PairDensity {
+    double invRhoB, invRhoBar;
+    PairDensity(double rhoa, double rhob) {
+        const double inv = 1.0 / (rhob * (rhoa + rhob));
+        invRhoB = (rhoa + rhob) * inv;
+        invRhoBar = 2.0 * rhob * inv;
+    }
+};
+
 /// Monaghan artificial viscosity Pi_ab, Eqs. 22-23 (beta = betaOverAlpha alpha); vx = v_ab . x_ab.
-inline double monaghanPi(double vx, double r, double hab, double alpha, double cbar, double rhobar,
+inline double monaghanPi(double vx, double r, double hab, double alpha, double cbar, double invRhoBar,
                          double betaOverAlpha) {
-    if (vx >= 0) return 0;
-    const double mu = hab * vx / (r * r + 0.01 * hab * hab);
-    return (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) / rhobar;
+    // branch-free: mu = 0 (so Pi = 0) for separating pairs, whose sign is unpredictable
+    const double mu = hab * std::min(vx, 0.0) / (r * r + 0.01 * hab * hab);
+    return (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) * invRhoBar;
 }
 
 }  // namespace
@@ -122,15 +135,16 @@ void Simulation<D>::pairPassGas() {
             const std::size_t b = *it;
             if (!k.set(P_, xa, ha, b)) continue;
             const Vec vba = P_.v[b] - va;
-            const double mb = P_.mass[b], rhob = P_.rho[b];
-            sums.addXsph(mb, rhoa, rhob, k.W, vba);
-            sums.addRates(mb, rhob, k.gradW, vba);
-            const Vec vab = va - P_.v[b];
+            const double mb = P_.mass[b];
+            const PairDensity rb(rhoa, P_.rho[b]);
+            sums.addXsph(mb * rb.invRhoBar, k.W, vba);
+            sums.addRates(mb, mb * rb.invRhoB, k.gradW, vba);
+            const Vec vab = -vba;
             const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
-                                         0.5 * (rhoa + rhob), betaOverAlpha);
-            Tensor T = P_.sigmaOverRho2[a] + P_.sigmaOverRho2[b];
-            T.diagonal().array() -= Pi;
-            const Vec TgradW = T * k.gradW;
+                                         rb.invRhoBar, betaOverAlpha);
+            // T grad W with T = sigma_a/rho_a^2 + sigma_b/rho_b^2 - Pi I (the diagonal term applied
+            // to grad W directly: no tensor written back through memory per pair)
+            const Vec TgradW = (P_.sigmaOverRho2[a] + P_.sigmaOverRho2[b]) * k.gradW - Pi * k.gradW;
             acc += mb * TgradW;
             dedt -= 0.5 * mb * vab.dot(TgradW);
         }
@@ -159,14 +173,15 @@ void Simulation<D>::pairPass1() {
             const std::size_t b = *it;
             if (!k.set(P_, xa, ha, b)) continue;
             const Vec vba = P_.v[b] - va;
-            const double mb = P_.mass[b], rhob = P_.rho[b];
-            sums.addXsph(mb, rhoa, rhob, k.W, vba);
+            const double mb = P_.mass[b];
+            const PairDensity rb(rhoa, P_.rho[b]);
+            sums.addXsph(mb * rb.invRhoBar, k.W, vba);
             // a solid's density rate and velocity gradient come from its solid neighbours only
             // (numerics.solid_rates, see the header comment)
             if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) continue;
-            sums.addRates(mb, rhob, k.gradW, vba);
+            sums.addRates(mb, mb * rb.invRhoB, k.gradW, vba);
             if (gasA && isSolid[P_.material[b]]) {
-                const double w = (mb / rhob) * k.W;
+                const double w = (mb * rb.invRhoB) * k.W;
                 rockSum += w * P_.stress[b];
                 rockWeight += w;
             }
@@ -210,8 +225,9 @@ void Simulation<D>::pairPass2() {
             PairKernel<D> k;
             if (!k.set(P_, xa, ha, b)) continue;
             const Vec vab = va - P_.v[b];
+            const double rhob = P_.rho[b];
             const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
-                                         0.5 * (rhoa + P_.rho[b]), betaOverAlpha);
+                                         2.0 / (rhoa + rhob), betaOverAlpha);
             // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
             const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
             const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
@@ -220,25 +236,24 @@ void Simulation<D>::pairPass2() {
             const bool gasRock = solidA != solidB;
             if (gasRock && productForm) {
                 // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
-                const double q = rhoa / P_.rho[b];
+                const double q = rhoa / rhob;
                 T = sa * q + sb / q;
             } else {
                 T = sa + sb;
             }
-            T.diagonal().array() -= Pi;
             if (useR && (solidA || solidB)) {
                 // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
                 const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
                 T += (P_.artificialStress[a] + P_.artificialStress[b]) * artificialStressFactor(k.W, K::value(dd, k.hab), nR);
             }
-            const Vec TgradW = T * k.gradW;
+            const Vec TgradW = T * k.gradW - Pi * k.gradW;  // the viscous term -Pi I applied directly
             const double mb = P_.mass[b];
             acc += mb * TgradW;
             if (gasRock && ownPressureWork) {
                 // the gas side's share: the work of its own pressure only
                 const double pGas = solidA ? P_.p[b] : P_.p[a];
-                const double rhoGas = solidA ? P_.rho[b] : rhoa;
-                const double pOverRho2 = pGas / (productForm ? rhoa * P_.rho[b] : rhoGas * rhoGas);
+                const double rhoGas = solidA ? rhob : rhoa;
+                const double pOverRho2 = pGas / (productForm ? rhoa * rhob : rhoGas * rhoGas);
                 const double gasShare = -vab.dot(k.gradW) * pOverRho2;
                 dedt -= mb * (solidA ? vab.dot(TgradW) - gasShare : gasShare);
             } else {

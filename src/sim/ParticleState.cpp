@@ -38,8 +38,9 @@ struct GasStateUpdate {
             if (dtb > 0) Y = std::clamp((time - P.burnTime[a]) / dtb, 0.0, 1.0);
             P.burnFraction[a] = std::max(P.burnFraction[a], Y);  // never decreasing
             const double Yb = P.burnFraction[a];
-            double p = std::max(Yb * j.pressure(P.rho[a], P.e[a]), 0.0);  // Eq. 4, p0 = 0
-            double c2 = j.soundSpeed2(P.rho[a], P.e[a]);
+            const Jwl::PressureAndSound products = j.pressureAndSoundSpeed2(P.rho[a], P.e[a]);
+            double p = std::max(Yb * products.p, 0.0);  // Eq. 4, p0 = 0
+            double c2 = products.c2;
             if (j.Ku > 0 && Yb < 1) {  // unreacted explosive with a stiffness (opt-in)
                 p += (1 - Yb) * j.unreactedPressure(P.rho[a]);
                 c2 = std::max(c2, j.Ku / j.rho0);

@@ -3,6 +3,7 @@
 // with s = r/h and G_d = 1/h (1D), 15/(7 pi h^2) (2D), 3/(2 pi h^3) (3D; physics.md section 1
 // corrects the paper's 1/(2 pi h^3)).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -31,21 +32,15 @@ struct CubicSpline {
         else return 0.0;
         return norm() / hPow(h) * w;
     }
-    /// W and dW/dr together (one division), for the pair loops.
-    static void valueAndDerivative(double r, double h, double& W, double& dW) {
-        const double hinv = 1.0 / h;
+    /// W and dW/dr together for the pair loops, hinv = 1/h given (a caller can share one
+    /// division with 1/r). Branch-free form of Eq. 18: with t = max(2 - s, 0), q = max(1 - s, 0),
+    /// W = G_d (t^3 - 4 q^3)/6 and dW/ds = G_d (2 q^2 - t^2/2).
+    static void valueAndDerivativeInv(double r, double hinv, double& W, double& dW) {
         const double s = r * hinv;
         const double g = norm() * hPow(hinv);
-        if (s < 1.0) {
-            W = g * (2.0 / 3.0 - s * s + 0.5 * s * s * s);
-            dW = g * hinv * (-2.0 * s + 1.5 * s * s);
-        } else if (s < 2.0) {
-            const double t = 2.0 - s;
-            W = g * t * t * t / 6.0;
-            dW = -0.5 * g * hinv * t * t;
-        } else {
-            W = dW = 0;
-        }
+        const double t = std::max(2.0 - s, 0.0), q = std::max(1.0 - s, 0.0);
+        W = g * (t * t * t - 4.0 * q * q * q) * (1.0 / 6.0);
+        dW = g * hinv * (2.0 * q * q - 0.5 * t * t);
     }
     /// dW/dr (r, h); the gradient is (x_ab / r) dW/dr.
     static double derivative(double r, double h) {

@@ -20,9 +20,10 @@ std::int64_t NeighborGrid<D>::Cells::cellIndex(const Vec& x) const {
 
 template <int D>
 template <class F>
-void NeighborGrid<D>::Cells::forCandidates(const Vec& x, int reach, F&& f) const {
+void NeighborGrid<D>::Cells::forCandidateRuns(const Vec& x, int reach, F&& f) const {
     if (members.empty()) return;
-    // The block of cells within `reach` cells of x's cell, in a fixed order.
+    // The block of cells within `reach` cells of x's cell; cells i = lo..hi of one row are
+    // consecutive in the linear index, so their members are one run of slots.
     Eigen::Matrix<std::int64_t, D, 1> lo, hi;
     for (int k = 0; k < D; ++k) {
         const auto c = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x[k] - origin[k]) / cell)), 0,
@@ -30,18 +31,14 @@ void NeighborGrid<D>::Cells::forCandidates(const Vec& x, int reach, F&& f) const
         lo[k] = std::max<std::int64_t>(c - reach, 0);
         hi[k] = std::min<std::int64_t>(c + reach, dims[k] - 1);
     }
-    auto visitCell = [&](std::int64_t lin) {
-        for (std::int64_t s = start[lin]; s < start[lin + 1]; ++s) f(members[s]);
-    };
+    auto row = [&](std::int64_t first) { f(start[first], start[first + hi[0] - lo[0] + 1]); };
     if constexpr (D == 1) {
-        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i);
+        row(lo[0]);
     } else if constexpr (D == 2) {
-        for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-            for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i + dims[0] * j);
+        for (std::int64_t j = lo[1]; j <= hi[1]; ++j) row(lo[0] + dims[0] * j);
     } else {
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-            for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-                for (std::int64_t i = lo[0]; i <= hi[0]; ++i) visitCell(i + dims[0] * (j + dims[1] * k));
+            for (std::int64_t j = lo[1]; j <= hi[1]; ++j) row(lo[0] + dims[0] * (j + dims[1] * k));
     }
 }
 
@@ -78,11 +75,16 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
     }
     for (std::int64_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
     g.members.resize(static_cast<std::size_t>(g.start[ncell]));
+    g.xs.resize(g.members.size());
+    g.hs.resize(g.members.size());
     std::vector<std::int64_t> fill(g.start.begin(), g.start.end() - 1);
     for (std::size_t a = 0; a < n; ++a) {
         if (static_cast<bool>(inCoarse[a]) != coarse) continue;
         const std::int64_t c = coarse ? g.cellIndex(x[a]) : cellOf_[a];
-        g.members[fill[c]++] = static_cast<std::uint32_t>(a);
+        const std::int64_t slot = fill[c]++;
+        g.members[slot] = static_cast<std::uint32_t>(a);
+        g.xs[slot] = x[a];
+        g.hs[slot] = h[a];
     }
 }
 
@@ -146,29 +148,40 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         return std::max(1, static_cast<int>(std::ceil((ha + g.hmax) / g.cell)));
     };
     chunkLists_.resize(nChunks);
+    chunkUsed_.assign(nChunks, 0);
     offset_.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t ch = 0; ch < nChunks; ++ch) {
-        auto& buf = chunkLists_[ch];
-        buf.clear();
+        auto& buf = chunkLists_[ch];  // kept at its largest size between builds; chunkUsed_ holds the length
         const std::size_t a0 = ch * kChunk, a1 = std::min(n, a0 + kChunk);
+        std::size_t used = 0;
         for (std::size_t a = a0; a < a1; ++a) {
-            const std::size_t before = buf.size();
+            const std::size_t before = used;
             const Vec xa = x[a];
             const double ha = h[a];
-            auto take = [&](std::uint32_t b) {
-                if (b == a) return;
-                const double hab = 0.5 * (ha + h[b]);
-                if ((xa - x[b]).squaredNorm() < 4.0 * hab * hab) buf.push_back(b);
+            // Branch-free take: every candidate is written, the count advances only for a
+            // neighbour (about half the candidates are not, an unpredictable branch otherwise).
+            auto takeRun = [&](const Cells& g, std::int64_t s0, std::int64_t s1) {
+                if (buf.size() < used + static_cast<std::size_t>(s1 - s0)) buf.resize(2 * (used + (s1 - s0)) + 64);
+                std::uint32_t* out = buf.data() + used;
+                std::size_t m = 0;
+                for (std::int64_t s = s0; s < s1; ++s) {
+                    const std::uint32_t b = g.members[s];
+                    const double hab = 0.5 * (ha + g.hs[s]);
+                    out[m] = b;
+                    m += static_cast<std::size_t>(((xa - g.xs[s]).squaredNorm() < 4.0 * hab * hab) & (b != a));
+                }
+                used += m;
             };
-            fine_.forCandidates(xa, reach(fine_, ha), take);
-            coarse_.forCandidates(xa, reach(coarse_, ha), take);
-            offset_[a + 1] = buf.size() - before;
+            fine_.forCandidateRuns(xa, reach(fine_, ha), [&](auto s0, auto s1) { takeRun(fine_, s0, s1); });
+            coarse_.forCandidateRuns(xa, reach(coarse_, ha), [&](auto s0, auto s1) { takeRun(coarse_, s0, s1); });
+            offset_[a + 1] = used - before;
         }
+        chunkUsed_[ch] = used;
     }
     // Prefix sum of the counts: chunk totals serially, then each chunk's own in parallel.
     std::vector<std::size_t> chunkStart(nChunks + 1, 0);
-    for (std::size_t ch = 0; ch < nChunks; ++ch) chunkStart[ch + 1] = chunkStart[ch] + chunkLists_[ch].size();
+    for (std::size_t ch = 0; ch < nChunks; ++ch) chunkStart[ch + 1] = chunkStart[ch] + chunkUsed_[ch];
 #pragma omp parallel for schedule(static)
     for (std::size_t ch = 0; ch < nChunks; ++ch) {
         std::size_t run = chunkStart[ch];

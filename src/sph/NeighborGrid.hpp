@@ -50,9 +50,13 @@ private:
         Eigen::Matrix<std::int64_t, D, 1> dims;
         std::vector<std::int64_t> start;     ///< CSR offsets per cell
         std::vector<std::uint32_t> members;  ///< particle indices sorted by cell (stable)
+        std::vector<Vec> xs;                 ///< positions of the members, in member order
+        std::vector<double> hs;              ///< smoothing lengths of the members
         std::int64_t cellIndex(const Vec& x) const;
+        /// Calls f(s0, s1) for each run [s0, s1) of member slots in the cells within `reach`
+        /// cells of x (a row of cells is one run), in a fixed order.
         template <class F>
-        void forCandidates(const Vec& x, int reach, F&& f) const;
+        void forCandidateRuns(const Vec& x, int reach, F&& f) const;
     };
     void setUpCells(Cells& g, double side, const Vec& lo, const Vec& hi, double maxCells) const;
     void fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
@@ -60,6 +64,7 @@ private:
 
     Cells fine_, coarse_;
     std::vector<std::vector<std::uint32_t>> chunkLists_;
+    std::vector<std::size_t> chunkUsed_;  ///< entries in use at the front of each chunk's list
     std::vector<std::int64_t> cellOf_;
     std::vector<std::uint8_t> inCoarse_;
     std::vector<double> hScratch_;

@@ -249,3 +249,23 @@ void checkSupport() {
 TEST(Kernel, ZeroBeyondSupport1D) { checkSupport<1>(); }
 TEST(Kernel, ZeroBeyondSupport2D) { checkSupport<2>(); }
 TEST(Kernel, ZeroBeyondSupport3D) { checkSupport<3>(); }
+
+// The branch-free form used by the pair loops, valueAndDerivativeInv, must give the piecewise
+// Eq. 18 and its derivative at every s, including beyond the support (0) and at s = 1 and 2.
+template <int D>
+void checkBranchFreeForm() {
+    for (double h : {1.0, 0.3, 4e-5}) {
+        const double wScale = CubicSpline<D>::norm() / CubicSpline<D>::hPow(h);
+        for (int i = 0; i <= 250; ++i) {
+            const double r = 0.01 * i * h;
+            double W, dW;
+            CubicSpline<D>::valueAndDerivativeInv(r, 1.0 / h, W, dW);
+            EXPECT_NEAR(W, CubicSpline<D>::value(r, h), 1e-14 * wScale) << "D = " << D << " s = " << 0.01 * i;
+            EXPECT_NEAR(dW, CubicSpline<D>::derivative(r, h), 1e-14 * wScale / h) << "D = " << D << " s = " << 0.01 * i;
+        }
+    }
+}
+
+TEST(Kernel, BranchFreeFormMatchesEq18In1D) { checkBranchFreeForm<1>(); }
+TEST(Kernel, BranchFreeFormMatchesEq18In2D) { checkBranchFreeForm<2>(); }
+TEST(Kernel, BranchFreeFormMatchesEq18In3D) { checkBranchFreeForm<3>(); }
