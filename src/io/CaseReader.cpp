@@ -1,4 +1,5 @@
 // Case-file reader: TOML -> CaseSpec (see CaseSpec.hpp and README.md "Writing a case").
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -227,8 +228,12 @@ CaseSpec readCase(const fs::path& file) {
         if (j.strengthFactor > 1) t.fail("strength_factor", "must lie in (0, 1]");
         j.initialDamage = t.nonNegative("initial_damage", 0.0);
         if (j.initialDamage > 1) t.fail("initial_damage", "must lie in [0, 1]");
+        j.aperture = t.nonNegative("aperture", 0.0);
         t.finish();
         c.joints.push_back(j);
+        const auto open = std::count_if(c.joints.begin(), c.joints.end(), [](const JointSpec& k) { return k.aperture > 0; });
+        if (open > kMaxOpenJoints)
+            t.fail("aperture", "at most " + std::to_string(kMaxOpenJoints) + " joints may have an aperture");
     }
     {
         auto t = *top.optionalTable("burn");

@@ -41,13 +41,18 @@ struct GaugeSpec {
 
 /// A joint (discontinuity plane; a line in 2D): rock particles within width/2 of the plane get
 /// flaws weakened by strengthFactor (activation strains scaled by it) and start with tensile
-/// damage initialDamage (1: an open joint that carries no tension).
+/// damage initialDamage (1: a joint that carries no tension). With an aperture the joint is an
+/// open gap: no rock particle is placed within aperture/2 of the plane, so the gap's faces are
+/// free surfaces until they close (docs/design.md, "Joints").
+inline constexpr int kMaxOpenJoints = 30;  ///< joints with an aperture in one case
+
 struct JointSpec {
     Vec3 point = Vec3::Zero();
     Vec3 normal = Vec3::UnitX();   ///< unit normal of the plane
     double width = 0;              ///< band width, m (default: one spacing of the particles)
     double strengthFactor = 0.1;   ///< in (0, 1]
     double initialDamage = 0;      ///< in [0, 1]
+    double aperture = 0;           ///< open gap, m (0: a closed joint)
 };
 
 struct BurnSpec {

@@ -48,6 +48,7 @@ constexpr FieldInfo kFields[] = {
     {"burnInterval", Kind::F64},
     {"flawSlot", Kind::I32},
     {"flawStrength", Kind::F64},
+    {"body", Kind::I32},
     // evolved state
     {"x", Kind::Vec},
     {"v", Kind::Vec},

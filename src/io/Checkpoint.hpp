@@ -34,7 +34,8 @@
 
 namespace blastsph {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+/// 2: adds the per-particle `body` (open joints); version 1 files are refused.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 /// A checkpoint that cannot be read: what() is "checkpoint '<file>': <problem>", where problem
 /// names the failure (bad magic, unsupported version, dimension mismatch, field list mismatch,

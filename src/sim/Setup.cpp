@@ -37,6 +37,26 @@ static double initialEnergy(const RegionSpec& r, const Material& m, double rho) 
     return m.e0;
 }
 
+/// True where a joint with an aperture leaves an open gap (no rock particle there).
+static bool inJointGap(const std::vector<JointSpec>& joints, const Vec3& p) {
+    for (const auto& jt : joints)
+        if (jt.aperture > 0 && std::abs((p - jt.point).dot(jt.normal)) < 0.5 * jt.aperture) return true;
+    return false;
+}
+
+/// The rock body of a point between open joints: 1 + one bit per open joint (set on the side its
+/// normal points to); 0 when the case has no open joint (every rock particle in one body).
+static int jointBody(const std::vector<JointSpec>& joints, const Vec3& p) {
+    int body = 0, bit = 0;
+    for (const auto& jt : joints) {
+        if (!(jt.aperture > 0)) continue;
+        if ((p - jt.point).dot(jt.normal) > 0) body |= 1 << bit;
+        ++bit;
+        body |= 1 << kMaxOpenJoints;  // marks "cut by open joints" (never 0)
+    }
+    return body;
+}
+
 template <int D>
 Particles<D> setupParticles(const CaseSpec& spec) {
     Particles<D> P;
@@ -56,7 +76,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             bool painted = false;  // a later region claims this point
             for (std::size_t rj = ri + 1; rj < spec.regions.size() && !painted; ++rj)
                 painted = spec.regions[rj].shape.contains(p);
-            if (painted) continue;
+            if (painted || (mat.isSolid() && inJointGap(spec.joints, p))) continue;
             const std::size_t a = P.size();
             P.resize(a + 1);
             P.id[a] = static_cast<std::int64_t>(a);
@@ -72,6 +92,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             P.spacing[a] = r.spacing;
             P.alpha[a] = spec.numerics.alphaInitial;
             P.flawStrength[a] = 1.0;
+            if (mat.isSolid()) P.body[a] = jointBody(spec.joints, p);
             if (mat.isSolid())
                 for (const auto& jt : spec.joints) {
                     const double w = jt.width > 0 ? jt.width : r.spacing;

@@ -21,6 +21,7 @@ Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(
         if (m.isSolid() && m.solid->damage) flaws_[k] = assignFlaws<D>(P_, static_cast<int>(k), *m.solid);
     }
     if (!hasSolid_) P_.dropSolidArrays();
+    hasOpenJoints_ = std::any_of(P_.body.begin(), P_.body.end(), [](int b) { return b != 0; });
     rebuildRanges();
 }
 
@@ -32,6 +33,7 @@ void Simulation<D>::restore(Particles<D> particles, std::vector<FlawTable> flaws
     dt_ = dt;
     dtInitial_ = dt;
     steps_ = steps;
+    hasOpenJoints_ = std::any_of(P_.body.begin(), P_.body.end(), [](int b) { return b != 0; });
     rebuildRanges();
 }
 
@@ -66,11 +68,15 @@ void Simulation<D>::reorderByCell() {
 template <int D>
 void Simulation<D>::computeRates() {
     updateState();
-    grid_.build(P_.x, P_.h);
+    auto buildGrid = [&] {
+        const typename NeighborGrid<D>::Bodies bodies{P_.body, P_.spacing};
+        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr);
+    };
+    buildGrid();
     const long every = spec_.numerics.reorderEvery;
     if (every > 0 && steps_ % every == 0) {
         reorderByCell();
-        grid_.build(P_.x, P_.h);
+        buildGrid();
     }
     pairForces();
     localRates();

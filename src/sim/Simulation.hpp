@@ -77,6 +77,7 @@ private:
     const CaseSpec& spec_;
     Particles<D> P_;
     NeighborGrid<D> grid_;
+    bool hasOpenJoints_ = false;  ///< rock cut into bodies by joints with an aperture
     SolidContext solidContext(int material) const;
 
     std::vector<MaterialRange> ranges_;

@@ -89,7 +89,7 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
 }
 
 template <int D>
-void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h) {
+void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies) {
     const std::size_t n = x.size();
     if (n == 0) {
         offset_.assign(1, 0);
@@ -168,8 +168,15 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
                 for (std::int64_t s = s0; s < s1; ++s) {
                     const std::uint32_t b = g.members[s];
                     const double hab = 0.5 * (ha + g.hs[s]);
+                    const double r2 = (xa - g.xs[s]).squaredNorm();
+                    bool take = (r2 < 4.0 * hab * hab) & (b != a);
+                    if (bodies) {
+                        const int ia = bodies->id[a], ib = bodies->id[b];
+                        const double touch = 0.5 * (bodies->spacing[a] + bodies->spacing[b]);
+                        take &= (ia == ib) | (ia == 0) | (ib == 0) | (r2 < touch * touch);
+                    }
                     out[m] = b;
-                    m += static_cast<std::size_t>(((xa - g.xs[s]).squaredNorm() < 4.0 * hab * hab) & (b != a));
+                    m += static_cast<std::size_t>(take);
                 }
                 used += m;
             };

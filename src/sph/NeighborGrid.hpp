@@ -10,7 +10,10 @@
 // particle searches both, as far as its own h plus the largest h in that grid requires. The
 // candidates of the fine grid come first, then those of the coarse grid, each in a fixed cell order.
 // The grid reads positions and smoothing lengths only (a narrow interface): ghost or halo
-// particles can be appended to those arrays later.
+// particles can be appended to those arrays later. Optionally it also takes bodies separated by
+// open joints: two particles of different non-zero bodies are neighbours only while they touch
+// (r_ab < (s_a + s_b)/2 with s the particle spacing), so the faces of an open gap do not
+// interact through the kernel before the gap has closed (docs/design.md, "Joints").
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -24,8 +27,15 @@ class NeighborGrid {
 public:
     using Vec = typename Dim<D>::Vec;
 
-    /// Build cells and neighbour lists for positions x with smoothing lengths h.
-    void build(const std::vector<Vec>& x, const std::vector<double>& h);
+    /// Bodies cut apart by open joints: body id per particle (0 = interacts with every body) and
+    /// particle spacing s (two bodies touch where r_ab < (s_a + s_b)/2).
+    struct Bodies {
+        const std::vector<int>& id;
+        const std::vector<double>& spacing;
+    };
+
+    /// Build cells and neighbour lists for positions x with smoothing lengths h (and bodies).
+    void build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies = nullptr);
 
     /// Neighbours of particle a: [begin(a), end(a)) into indices().
     const std::uint32_t* begin(std::size_t a) const {

@@ -26,6 +26,7 @@ struct Particles {
     std::vector<double> burnInterval; ///< Delta t_b of Eq. 2
     std::vector<int> flawSlot;        ///< row in the material's flaw table (solids with damage), else -1
     std::vector<double> flawStrength; ///< scales the flaw activation strains (joints < 1), default 1
+    std::vector<int> body;            ///< rock body between open joints (1 + side bits), 0 = not cut
 
     // evolved state
     std::vector<Vec> x, v;
@@ -59,7 +60,7 @@ struct Particles {
     /// Apply f to every per-particle array (used to resize and permute them together).
     template <class F>
     void forEachArray(F&& f) {
-        f(id); f(material); f(mass); f(rho0); f(h0); f(spacing); f(burnTime); f(burnInterval); f(flawSlot); f(flawStrength);
+        f(id); f(material); f(mass); f(rho0); f(h0); f(spacing); f(burnTime); f(burnInterval); f(flawSlot); f(flawStrength); f(body);
         f(x); f(v); f(rho); f(e); f(alpha); f(S); f(damage); f(damageRoot); f(plasticStrain);
         f(vHalf); f(rhoHalf); f(eHalf); f(alphaHalf); f(damageRootHalf); f(SHalf);
         f(h); f(p); f(c); f(burnFraction); f(sigmaOverRho2); f(artificialStress); f(stress);

@@ -391,6 +391,22 @@ TEST_F(CaseReaderTest, NegativeMaterialDensity) {
     expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "rho0 = -1.2"), "material[0].rho0");
 }
 
+TEST_F(CaseReaderTest, NegativeJointAperture) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "segment", min = 0.0, max = 1.0 }
+
+[[joint]]
+point = 0.5
+normal = 1.0
+aperture = -1e-3
+)";
+    const fs::path f = write("negative_aperture.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "aperture = -1e-3"), "joint[0].aperture");
+}
+
 TEST_F(CaseReaderTest, DetonatorOutsideExplosive) {
     std::string text = kTnt;
     text.replace(text.find("position = 0.0"), 14, "position = 0.5");

@@ -359,7 +359,7 @@ TEST_F(CheckpointCorruption, WrongMagic) {
 }
 
 TEST_F(CheckpointCorruption, WrongVersion) {
-    for (std::uint32_t v : {0u, 2u, 0x01000000u}) {
+    for (std::uint32_t v : {0u, kCheckpointVersion - 1, kCheckpointVersion + 1, 0x01000000u}) {
         std::string b = bytes_;
         put<std::uint32_t>(b, kOffVersion, v);
         fixup(b);

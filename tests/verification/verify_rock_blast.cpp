@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "VerifyUtil.hpp"
+#include "sph/NeighborGrid.hpp"
 
 using namespace blastsph;
 
@@ -79,4 +80,87 @@ TEST(BlastDesign, JointBandDamagesNoLessThanIntactRock) {
         EXPECT_GE(jointed[k], intact[k] - 0.005) << "at " << times[k];
     }
     EXPECT_GT(jointed.back(), intact.back()) << "at 17.7 us";
+}
+
+TEST(BlastDesign, JointApertureLeavesAnOpenGap) {
+    const CaseSpec spec = verify::loadCase("rock_open_joint_2d.toml");
+    const Particles<2> P = setupParticles<2>(spec);
+    const Particles<2> intact = setupParticles<2>(verify::loadCase("rock_blast_2d_small.toml"));
+    int gapFaces = 0;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        if (P.material[a] != 0) {
+            EXPECT_EQ(P.body[a], 0) << "the explosive is not cut into bodies";
+            continue;
+        }
+        const double d = P.x[a][0] - 0.03;
+        EXPECT_GE(std::abs(d), 1e-3) << "rock particle inside the 2 mm gap";
+        gapFaces += std::abs(d) < 2e-3;
+        EXPECT_EQ(P.body[a], d > 0 ? (1 | 1 << kMaxOpenJoints) : 1 << kMaxOpenJoints) << "x = " << P.x[a][0];
+    }
+    EXPECT_EQ(P.size() + 200, intact.size()) << "the gap removes the two lattice columns on the line";
+    EXPECT_EQ(gapFaces, 200) << "one column of 100 particles on each face of the gap";
+}
+
+TEST(BlastDesign, FacesOfAnOpenGapAreNotNeighboursUntilTheyTouch) {
+    // Two columns 2 mm apart (a 1 mm gap between 1 mm particles), h = 1.2 mm: within the kernel
+    // support (2.4 mm) they are neighbours as one body, not as two bodies; moved to 0.9 mm apart
+    // (touching: closer than one spacing) the facing particles are neighbours again.
+    std::vector<Dim<2>::Vec> x;
+    std::vector<double> h, s;
+    std::vector<int> body;
+    for (int side = 0; side < 2; ++side)
+        for (int j = 0; j < 10; ++j) {
+            x.emplace_back(side * 2e-3, j * 1e-3);
+            h.push_back(1.2e-3);
+            s.push_back(1e-3);
+            body.push_back(side + 1);
+        }
+    auto acrossPairs = [&](const std::vector<int>* ids) {
+        NeighborGrid<2> g;
+        if (ids) {
+            const NeighborGrid<2>::Bodies bodies{*ids, s};
+            g.build(x, h, &bodies);
+        } else {
+            g.build(x, h);
+        }
+        int across = 0;
+        for (std::size_t a = 0; a < x.size(); ++a)
+            for (auto it = g.begin(a); it != g.end(a); ++it) across += (a < 10) != (*it < 10);
+        return across;
+    };
+    EXPECT_GT(acrossPairs(nullptr), 0) << "one body: the columns interact through the kernel";
+    EXPECT_EQ(acrossPairs(&body), 0) << "two bodies 2 mm apart do not";
+    const std::vector<int> unCut(x.size(), 0);
+    EXPECT_GT(acrossPairs(&unCut), 0) << "body 0 interacts with every body";
+    for (std::size_t a = 10; a < x.size(); ++a) x[a][0] = 0.9e-3;
+    EXPECT_EQ(acrossPairs(&body), 2 * 10) << "touching: each particle and the one facing it (the next is 1.35 mm off)";
+}
+
+TEST(BlastDesign, OpenJointShieldsTheRockBeyondIt) {
+    // Mean damage of the rock 4-16 mm beyond the joint line x = 30 mm (34 < x < 46 mm, |y| < 10 mm)
+    // and of its mirror image on the other side of the hole (-46 < x < -34 mm), at 17.7 us: the
+    // outgoing wave (c_p 3143 m/s) has crossed the mirror region and reflected from the free face
+    // by then. The open gap (aperture 2 mm) reflects the wave, so the rock beyond it stays far
+    // less damaged than its mirror image. (The weak band without a gap has no effect beyond it:
+    // docs/validation.md.)
+    auto meanDamage = [](const Simulation<2>& sim, double x0, double x1) {
+        const auto& P = sim.particles();
+        double sum = 0;
+        int n = 0;
+        for (std::size_t a = 0; a < P.size(); ++a)
+            if (P.material[a] == 0 && P.x[a][0] > x0 && P.x[a][0] < x1 && std::abs(P.x[a][1]) < 0.01) {
+                sum += P.damage[a];
+                ++n;
+            }
+        return sum / n;
+    };
+    double beyond = 0, mirror = 0;
+    verify::runTo<2>(verify::loadCase("rock_open_joint_2d.toml"), {17.7e-6}, [&](const Simulation<2>& sim) {
+        beyond = meanDamage(sim, 0.034, 0.046);
+        mirror = meanDamage(sim, -0.046, -0.034);
+    });
+    std::printf("mean damage 4-16 mm beyond the open joint / on the mirror side at 17.7 us: %.3f / %.3f\n", beyond,
+                mirror);
+    EXPECT_GT(mirror, 0.3) << "the wave damages the rock on the side without the joint";
+    EXPECT_LT(beyond, 0.25 * mirror) << "the open joint shields the rock beyond it";
 }
