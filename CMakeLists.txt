@@ -11,6 +11,13 @@ endif()
 option(BLASTSPH_TESTS "Build the test suite" ON)
 option(BLASTSPH_BENCH "Build the benchmarks" ON)
 option(BLASTSPH_SANITIZE "Build with ASan and UBSan" OFF)
+# Off by default so that a build runs on any x86-64 machine; on (-march=native: AVX2/FMA on
+# current CPUs) the slab runs about 7% faster (docs/benchmarks.md), and results differ from the
+# portable build's in the last bits (fused multiply-adds).
+option(BLASTSPH_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+if(BLASTSPH_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

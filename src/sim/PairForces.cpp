@@ -29,6 +29,7 @@
 //          Eq. 21's half-and-half split, which hands an expanded product particle half the work of
 //          the rock's stress (docs/design.md).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "sim/Simulation.hpp"
@@ -118,37 +119,66 @@ void Simulation<D>::pairForces() {
 
 template <int D>
 void Simulation<D>::pairPassGas() {
-    // Without solids pass 2 needs nothing from pass 1: both in one neighbour loop, the same sums
-    // in the same order as pairPass1 and pairPass2 would give.
+    // Without solids pass 2 needs nothing from pass 1: both in one neighbour loop. Gas stress is
+    // isotropic, sigma/rho^2 = -(p/rho^2) I, so T_ab = -(p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab) I is a
+    // scalar s_ab: dv_a/dt = sum_b m_b s_ab grad_a W_ab and, with g_ab = v_ba . grad_a W_ab,
+    // de_a/dt = 1/2 sum_b m_b s_ab g_ab (Eq. 21), drho_a/dt = -sum_b m_b g_ab (Eq. 19) and
+    // div v_a = sum_b (m_b/rho_b) g_ab. Gas needs no velocity-gradient tensor (only solids use it).
     const std::size_t n = P_.size();
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const double betaOverAlpha = spec_.numerics.betaOverAlpha;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        KinematicSums<D> sums;
-        double dedt = 0;
-        Vec acc = Vec::Zero();
-        PairKernel<D> k;
-        for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
-            const std::size_t b = *it;
-            if (!k.set(P_, xa, ha, b)) continue;
-            const Vec vba = P_.v[b] - va;
-            const double mb = P_.mass[b];
-            const PairDensity rb(rhoa, P_.rho[b]);
-            sums.addXsph(mb * rb.invRhoBar, k.W, vba);
-            sums.addRates(mb, mb * rb.invRhoB, k.gradW, vba);
-            const Vec vab = -vba;
-            const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
-                                         rb.invRhoBar, betaOverAlpha);
-            // T grad W with T = sigma_a/rho_a^2 + sigma_b/rho_b^2 - Pi I (the diagonal term applied
-            // to grad W directly: no tensor written back through memory per pair)
-            const Vec TgradW = (P_.sigmaOverRho2[a] + P_.sigmaOverRho2[b]) * k.gradW - Pi * k.gradW;
-            acc += mb * TgradW;
-            dedt -= 0.5 * mb * vab.dot(TgradW);
+        const double sa = P_.sigmaOverRho2[a](0, 0);  // -p_a/rho_a^2
+        double dedt = 0, drho = 0, divv = 0;
+        Vec acc = Vec::Zero(), xsph = Vec::Zero();
+        // Blocks of neighbours: first the geometry of the whole block (r, W, dW/dr / r: a loop
+        // without loads through the neighbour list, which the compiler vectorises), then the sums.
+        const std::uint32_t* list = grid_.begin(a);
+        const std::size_t count = grid_.count(a);
+        constexpr std::size_t kBlock = 32;
+        std::array<Vec, kBlock> xab;
+        std::array<double, kBlock> r2, hab, W, dWr, r;
+        for (std::size_t j0 = 0; j0 < count; j0 += kBlock) {
+            const std::size_t m = std::min(kBlock, count - j0);
+            for (std::size_t j = 0; j < m; ++j) {
+                const std::size_t b = list[j0 + j];
+                xab[j] = xa - P_.x[b];
+                r2[j] = xab[j].squaredNorm();
+                hab[j] = 0.5 * (ha + P_.h[b]);
+            }
+            for (std::size_t j = 0; j < m; ++j) {
+                r[j] = std::sqrt(r2[j]);
+                // coincident particles (r < 1e-9 h_ab): no direction, zero kernel terms
+                const bool apart = r[j] >= 1e-9 * hab[j];
+                const double inv = 1.0 / (apart ? r[j] * hab[j] : 1.0);
+                double w, dw;
+                CubicSpline<D>::valueAndDerivativeInv(r[j], r[j] * inv, w, dw);
+                W[j] = apart ? w : 0.0;
+                dWr[j] = apart ? dw * (hab[j] * inv) : 0.0;
+            }
+            for (std::size_t j = 0; j < m; ++j) {
+                const std::size_t b = list[j0 + j];
+                const Vec gradW = xab[j] * dWr[j];
+                const Vec vba = P_.v[b] - va;
+                const double mb = P_.mass[b];
+                const PairDensity rb(rhoa, P_.rho[b]);
+                xsph += (mb * rb.invRhoBar * W[j]) * vba;
+                const double g = vba.dot(gradW);
+                drho -= mb * g;
+                divv += mb * rb.invRhoB * g;
+                const double Pi = monaghanPi(-vba.dot(xab[j]), r[j], hab[j], 0.5 * (alphaa + P_.alpha[b]),
+                                             0.5 * (ca + P_.c[b]), rb.invRhoBar, betaOverAlpha);
+                const double sab = sa + P_.sigmaOverRho2[b](0, 0) - Pi;
+                acc += (mb * sab) * gradW;
+                dedt += 0.5 * mb * sab * g;
+            }
         }
-        sums.store(P_, a, rhoa, volumeForm);
+        P_.drhodt[a] = volumeForm ? -rhoa * divv : drho;
+        P_.divv[a] = divv;
+        P_.xsph[a] = xsph;
         P_.dvdt[a] = acc;
         P_.dedt[a] = dedt;
     }
@@ -160,7 +190,7 @@ void Simulation<D>::pairPass1() {
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a];
@@ -211,7 +241,7 @@ void Simulation<D>::pairPass2() {
     const bool ownPressureWork = nu.interfaceOwnPressureWork;
     const int nR = static_cast<int>(nu.artificialStressN);
     const double betaOverAlpha = nu.betaOverAlpha;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec xa = P_.x[a], va = P_.v[a];
         const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
