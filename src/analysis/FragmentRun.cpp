@@ -1,5 +1,6 @@
 #include "analysis/FragmentRun.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "analysis/Fragments.hpp"
@@ -7,6 +8,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
+#include "sim/Setup.hpp"
 
 namespace blastsph {
 
@@ -79,6 +81,15 @@ static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const st
         P.rho[a] = rho[a];
         P.h[a] = h[a];
         P.damage[a] = dmg[a];
+    }
+    // Bodies cut by open joints come from the initial lattice (snapshots do not store them).
+    if (std::any_of(spec.joints.begin(), spec.joints.end(), [](const JointSpec& j) { return j.aperture > 0; })) {
+        const Particles<D> initial = setupParticles<D>(spec);
+        for (std::size_t a = 0; a < n; ++a) {
+            if (P.id[a] < 0 || static_cast<std::size_t>(P.id[a]) >= initial.size())
+                throw std::runtime_error("snapshot particle id does not fit the case's particles");
+            P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
+        }
     }
     return fmt::format("snapshot at t = {:.6g} s\n", v.time) + writeFragmentAnalysis<D>(P, spec, dir, thr);
 }

@@ -360,9 +360,15 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
     }
     report.hbar = median(rockH);
 
-    // Bonds between intact kernel neighbours, unless cut by a non-intact particle (header).
+    // Bonds between intact kernel neighbours, unless cut by a non-intact particle (header). Rock
+    // cut into bodies by open joints is bonded across a joint only where the faces touch, as in
+    // the simulation's neighbour lists (docs/design.md, "Joints").
     NeighborGrid<D> grid;
-    grid.build(P.x, P.h);
+    const bool cut = P.body.size() == n && std::any_of(P.body.begin(), P.body.end(), [](int b) { return b != 0; });
+    std::vector<double> spacing(n);
+    for (std::size_t a = 0; a < n && cut; ++a) spacing[a] = spacingOf(P, a);
+    const typename NeighborGrid<D>::Bodies bodies{P.body, spacing};
+    grid.build(P.x, P.h, cut ? &bodies : nullptr);
     // Non-intact neighbours of every intact particle (CSR): the candidates that may cut its bonds.
     std::vector<std::size_t> brokenStart(n + 1, 0);
     std::vector<std::uint32_t> broken;

@@ -135,7 +135,8 @@ void Simulation<D>::pairPassGas() {
         double dedt = 0, drho = 0, divv = 0;
         Vec acc = Vec::Zero(), xsph = Vec::Zero();
         // Blocks of neighbours: first the geometry of the whole block (r, W, dW/dr / r: a loop
-        // without loads through the neighbour list, which the compiler vectorises), then the sums.
+        // without loads through the neighbour list, so the square roots and divisions of
+        // different neighbours overlap), then the sums. 9% faster than one pass (benchmarks.md).
         const std::uint32_t* list = grid_.begin(a);
         const std::size_t count = grid_.count(a);
         constexpr std::size_t kBlock = 32;

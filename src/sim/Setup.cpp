@@ -44,8 +44,9 @@ static bool inJointGap(const std::vector<JointSpec>& joints, const Vec3& p) {
     return false;
 }
 
-/// The rock body of a point between open joints: 1 + one bit per open joint (set on the side its
-/// normal points to); 0 when the case has no open joint (every rock particle in one body).
+/// The rock body of a point between open joints: one bit per open joint (set on the side its
+/// normal points to) plus the marker bit kMaxOpenJoints, so that it is never 0; 0 when the case
+/// has no open joint (every rock particle in one body, like gas).
 static int jointBody(const std::vector<JointSpec>& joints, const Vec3& p) {
     int body = 0, bit = 0;
     for (const auto& jt : joints) {

@@ -26,7 +26,7 @@ struct Particles {
     std::vector<double> burnInterval; ///< Delta t_b of Eq. 2
     std::vector<int> flawSlot;        ///< row in the material's flaw table (solids with damage), else -1
     std::vector<double> flawStrength; ///< scales the flaw activation strains (joints < 1), default 1
-    std::vector<int> body;            ///< rock body between open joints (1 + side bits), 0 = not cut
+    std::vector<int> body;            ///< rock body between open joints (side bits), 0 = not cut
 
     // evolved state
     std::vector<Vec> x, v;

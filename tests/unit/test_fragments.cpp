@@ -130,6 +130,28 @@ TEST(Fragments, UncutBlockIsOneFragment) {
     for (int f : R.fragmentOf) ASSERT_EQ(f, 0);
 }
 
+TEST(Fragments, BodiesCutByAnOpenJointAreSeparateUnlessTheyTouch) {
+    // A 40 x 20 block whose column i = 20 is removed (an open gap one spacing wide): the faces are
+    // 2 dx apart, within the kernel support 2.4 dx. One body: one fragment; two bodies (the
+    // simulation's open-joint sides): two, of 20 and 19 columns.
+    const std::array<int, 2> dims{40, 20};
+    const Particles<2> full = lattice<2>(dims, 0.01);
+    Particles<2> P;
+    for (std::size_t a = 0; a < full.size(); ++a) {
+        if (coord<2>(dims, a, 0) == 20) continue;
+        const std::size_t b = P.size();
+        P.resize(b + 1);
+        P.x[b] = full.x[a], P.v[b] = full.v[a], P.id[b] = static_cast<std::int64_t>(b);
+        P.material[b] = kRock, P.rho[b] = kRho, P.mass[b] = full.mass[a], P.h[b] = full.h[a];
+    }
+    EXPECT_EQ(findFragments(P, {kRock}).fragments.size(), 1u) << "one body: linked across the gap";
+    for (std::size_t a = 0; a < P.size(); ++a) P.body[a] = P.x[a][0] > 0.2 ? 3 : 2;
+    const FragmentReport R = findFragments(P, {kRock});
+    ASSERT_EQ(R.fragments.size(), 2u) << "two bodies: not linked across the open gap";
+    EXPECT_EQ(R.fragments[0].particles + R.fragments[1].particles, 780);
+    EXPECT_EQ(std::min(R.fragments[0].particles, R.fragments[1].particles), 380);
+}
+
 TEST(Fragments, GridOfOneParticleLinesGivesKSquaredPieces) {
     checkGridCut2D(60, {19, 39}, 1.0);           // 3 x 3
     checkGridCut2D(60, {14, 29, 44}, 1.0);       // 4 x 4
