@@ -364,7 +364,7 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
     // cut into bodies by open joints is bonded across a joint only where the faces touch, as in
     // the simulation's neighbour lists (docs/design.md, "Joints").
     NeighborGrid<D> grid;
-    const bool cut = P.body.size() == n && std::any_of(P.body.begin(), P.body.end(), [](int b) { return b != 0; });
+    const bool cut = P.body.size() == n && P.cutByOpenJoints();
     std::vector<double> spacing(n);
     for (std::size_t a = 0; a < n && cut; ++a) spacing[a] = spacingOf(P, a);
     const typename NeighborGrid<D>::Bodies bodies{P.body, spacing};

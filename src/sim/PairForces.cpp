@@ -40,6 +40,15 @@ namespace blastsph {
 
 namespace {
 
+/// W(r, h_ab) and (dW/dr)/r of a pair with r > 0, from one division for both 1/h_ab and 1/r.
+template <int D>
+inline void kernelTerms(double r, double hab, double& W, double& dWoverR) {
+    const double inv = 1.0 / (r * hab);
+    double dW;
+    CubicSpline<D>::valueAndDerivativeInv(r, r * inv, W, dW);  // 1/h_ab = r inv
+    dWoverR = dW * (hab * inv);                                // 1/r = h_ab inv
+}
+
 /// Geometry of a pair (a, b): x_ab, r, h_ab = (h_a + h_b)/2, W(r, h_ab) and grad_a W_ab.
 template <int D>
 struct PairKernel {
@@ -53,11 +62,9 @@ struct PairKernel {
         r = xab.norm();
         hab = 0.5 * (ha + P.h[b]);
         if (r < 1e-9 * hab) return false;
-        // one division for both 1/h_ab and 1/r
-        const double inv = 1.0 / (r * hab);
-        double dW;
-        CubicSpline<D>::valueAndDerivativeInv(r, r * inv, W, dW);  // 1/h_ab = r inv
-        gradW = xab * (dW * (hab * inv));  // 1/r = h_ab inv
+        double dWoverR;
+        kernelTerms<D>(r, hab, W, dWoverR);
+        gradW = xab * dWoverR;
         return true;
     }
 };
@@ -153,12 +160,8 @@ void Simulation<D>::pairPassGas() {
             for (std::size_t j = 0; j < m; ++j) {
                 r[j] = std::sqrt(r2[j]);
                 // coincident particles (r < 1e-9 h_ab): no direction, zero kernel terms
-                const bool apart = r[j] >= 1e-9 * hab[j];
-                const double inv = 1.0 / (apart ? r[j] * hab[j] : 1.0);
-                double w, dw;
-                CubicSpline<D>::valueAndDerivativeInv(r[j], r[j] * inv, w, dw);
-                W[j] = apart ? w : 0.0;
-                dWr[j] = apart ? dw * (hab[j] * inv) : 0.0;
+                if (r[j] >= 1e-9 * hab[j]) kernelTerms<D>(r[j], hab[j], W[j], dWr[j]);
+                else W[j] = dWr[j] = 0.0;
             }
             for (std::size_t j = 0; j < m; ++j) {
                 const std::size_t b = list[j0 + j];

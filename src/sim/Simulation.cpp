@@ -21,7 +21,7 @@ Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(
         if (m.isSolid() && m.solid->damage) flaws_[k] = assignFlaws<D>(P_, static_cast<int>(k), *m.solid);
     }
     if (!hasSolid_) P_.dropSolidArrays();
-    hasOpenJoints_ = std::any_of(P_.body.begin(), P_.body.end(), [](int b) { return b != 0; });
+    hasOpenJoints_ = P_.cutByOpenJoints();
     rebuildRanges();
 }
 
@@ -33,7 +33,7 @@ void Simulation<D>::restore(Particles<D> particles, std::vector<FlawTable> flaws
     dt_ = dt;
     dtInitial_ = dt;
     steps_ = steps;
-    hasOpenJoints_ = std::any_of(P_.body.begin(), P_.body.end(), [](int b) { return b != 0; });
+    hasOpenJoints_ = P_.cutByOpenJoints();
     rebuildRanges();
 }
 

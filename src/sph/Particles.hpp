@@ -57,6 +57,13 @@ struct Particles {
 
     std::size_t size() const { return x.size(); }
 
+    /// True when open joints cut the rock into bodies (some body id is not 0).
+    bool cutByOpenJoints() const {
+        for (int b : body)
+            if (b != 0) return true;
+        return false;
+    }
+
     /// Apply f to every per-particle array (used to resize and permute them together).
     template <class F>
     void forEachArray(F&& f) {
