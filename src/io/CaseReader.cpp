@@ -17,6 +17,23 @@ static fs::path resolveDataFile(const TomlTable& t, const std::string& rel, cons
     t.fail("file", "data file '" + rel + "' not found (looked next to the case file and in the data directory)");
 }
 
+// The damage model's switches, with the given values as defaults (so that a case can set them on
+// a rock from a data file): damage, damage_growth, damage_cap, min_flaws, seed (docs/design.md
+// "Crack growth law").
+static void readDamageSwitches(const TomlTable& t, SolidModel& s) {
+    s.damage = t.boolean("damage", s.damage);
+    const std::string growth = t.string("damage_growth", s.crackGrowth == CrackGrowth::Linear ? "linear" : "cube_root");
+    if (growth != "linear" && growth != "cube_root")
+        t.fail("damage_growth",
+               "must be \"linear\" (d(D^(1/3))/dt = n_act c_g/R_s) or \"cube_root\" (n_act^(1/3) c_g/R_s)");
+    s.crackGrowth = growth == "linear" ? CrackGrowth::Linear : CrackGrowth::CubeRoot;
+    s.damageCap = t.boolean("damage_cap", s.damageCap);
+    const long minFlaws = t.integer("min_flaws", s.minFlaws);
+    if (minFlaws < 1 || minFlaws > 1000000) t.fail("min_flaws", "must be an integer from 1 to 1000000");
+    s.minFlaws = static_cast<int>(minFlaws);
+    s.seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<long>(s.seed)));
+}
+
 static SolidModel readSolid(const TomlTable& t) {
     SolidModel s;
     s.E = t.positive("E");
@@ -31,7 +48,6 @@ static SolidModel readSolid(const TomlTable& t) {
     s.rateDependent = t.boolean("rate_dependent", true);
     s.zhaoA = t.nonNegative("zhao_A", 12.9e6);
     s.zhaoRate0 = t.positive("zhao_rate0", 0.05e6);
-    s.damage = t.boolean("damage", true);
     s.weibullM = t.positive("weibull_m", 9.0);
     if (t.has("weibull_k")) {
         s.weibullK = t.positive("weibull_k");
@@ -40,7 +56,7 @@ static SolidModel readSolid(const TomlTable& t) {
         const double vref = t.positive("weibull_vref", 5e-5);
         s.weibullK = 1.0 / (vref * std::pow(s.sigmaT / s.E, s.weibullM));
     }
-    s.seed = static_cast<std::uint64_t>(t.integer("seed", 1));
+    readDamageSwitches(t, s);
     return s;
 }
 
@@ -89,9 +105,8 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
         d.finish();
         // Switches a case may set on a material taken from a data file.
         if (m.solid) {
-            m.solid->damage = t.boolean("damage", m.solid->damage);
             m.solid->plasticity = t.boolean("plasticity", m.solid->plasticity);
-            m.solid->seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<long>(m.solid->seed)));
+            readDamageSwitches(t, *m.solid);
         }
         if (auto* j = std::get_if<Jwl>(&m.eos)) j->Ku = t.nonNegative("unreacted_bulk_modulus", j->Ku);
         m.source = path.string() + " (" + m.source + ")";

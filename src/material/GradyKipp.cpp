@@ -57,26 +57,27 @@ FlawTable::FlawTable(std::vector<std::size_t> offsets, std::vector<double> strai
 }
 
 FlawTable FlawTable::assign(std::size_t nParticles, double Vtotal, const Weibull& w,
-                            std::uint64_t seed) {
+                            std::uint64_t seed, int minFlaws) {
     if (!(Vtotal > 0.0) || !(w.k > 0.0) || !(w.m > 0.0))
         throw std::invalid_argument("FlawTable::assign: Vtotal, k and m must be > 0");
+    if (minFlaws < 1) throw std::invalid_argument("FlawTable::assign: minFlaws must be >= 1");
     if (nParticles > std::numeric_limits<std::uint32_t>::max())
         throw std::invalid_argument("FlawTable::assign: too many particles");
     FlawTable t;
     t.offsets_.assign(nParticles + 1, 0);
     if (nParticles == 0) return t;
 
-    // Pass 1: owner of every flaw j = 1, 2, ... until each particle has one (coupon collector).
+    // Pass 1: owner of every flaw j = 1, 2, ... until each particle has minFlaws (coupon collector).
     std::mt19937_64 rng(seed);
     std::vector<std::uint32_t> owner;
     const double n = static_cast<double>(nParticles);
-    owner.reserve(static_cast<std::size_t>(n * (std::log(n) + 1.0)) + 16);  // E = N H_N
+    owner.reserve(static_cast<std::size_t>(n * (std::log(n) + minFlaws)) + 16);  // E = N H_N for one
     std::vector<std::size_t>& count = t.offsets_;  // count[i + 1] = flaws of particle i
     std::size_t uncovered = nParticles;
     while (uncovered > 0) {
         const auto i = static_cast<std::uint32_t>(uniformBelow(rng, nParticles));
         owner.push_back(i);
-        if (count[i + 1]++ == 0) --uncovered;
+        if (++count[i + 1] == static_cast<std::size_t>(minFlaws)) --uncovered;
     }
     // Pass 2: CSR offsets, then strains in increasing j (so sorted within each particle).
     for (std::size_t i = 0; i < nParticles; ++i) t.offsets_[i + 1] += t.offsets_[i];

@@ -8,13 +8,18 @@
 // Flaw assignment (Benz & Asphaug 1995): flaw j = 1, 2, ... gets the activation strain
 //   eps_j = (j/(k V_total))^(1/m)
 // and goes to a uniformly random particle, until every particle holds at least one flaw
-// (about N ln N flaws in all). Seeded std::mt19937_64 (its output sequence is fixed by the C++
+// (about N ln N flaws in all; optionally until each holds at least minFlaws, Spheral's
+// minFlawsPerNode). Seeded std::mt19937_64 (its output sequence is fixed by the C++
 // standard) mapped to [0, N) by Lemire's unbiased multiply-and-reject, so the assignment is
 // reproducible on every platform. A particle's flaws come in increasing j and so are sorted.
 // Activation: local strain eps = sigma1/E, sigma1 the largest principal stress of the
 // undamaged stress; n_act = number of the particle's flaws with eps_j <= eps.
 // Growth (Benz & Asphaug 1995): d(D^(1/3))/dt = n_act c_g/R_s, c_g = 0.4 c_l (c_l the
-// longitudinal wave speed), R_s the particle radius (h); D in [0, 1], never decreasing, and
+// longitudinal wave speed), R_s the particle radius (h) -- physics.md's law, the default. Option
+// CrackGrowth::CubeRoot: d(D^(1/3))/dt = n_act^(1/3) c_g/R_s, so that D = n_act (c_g t/R_s)^3 for
+// flaws of one age, the sum of crack volumes of Grady & Kipp (1980); with it D grows as
+// rate^m t^(m+3) and the dynamic strength as rate^(3/(m+3)) (docs/design.md "Crack growth law").
+// D in [0, 1], never decreasing, and
 // D <= n_act/n_tot (n_tot the particle's flaw count), so that a particle fails fully only
 // when all its flaws are active.
 // Units: k in m^-3, m dimensionless, volumes m^3, E and stresses Pa, speeds m/s, R_s m, t s.
@@ -56,9 +61,10 @@ public:
     /// Throws std::invalid_argument otherwise.
     FlawTable(std::vector<std::size_t> offsets, std::vector<double> strains);
 
-    /// Benz & Asphaug (1995) assignment to nParticles particles of a body of volume Vtotal (m^3).
+    /// Benz & Asphaug (1995) assignment to nParticles particles of a body of volume Vtotal (m^3),
+    /// continued until every particle holds at least minFlaws flaws.
     static FlawTable assign(std::size_t nParticles, double Vtotal, const Weibull& w,
-                            std::uint64_t seed);
+                            std::uint64_t seed, int minFlaws = 1);
 
     std::size_t numParticles() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
     std::size_t totalFlaws() const { return strains_.size(); }
@@ -94,20 +100,30 @@ inline constexpr double kCrackSpeedFraction = 0.4;
 /// Local tensile strain eps = sigma1/E of the undamaged stress sigma (Pa; E in Pa).
 double localTensileStrain(const Mat3& sigmaUndamaged, double E);
 
-/// d(D^(1/3))/dt = n_act c_g/R_s with c_g = crackSpeedFraction c_l (1/s). cl in m/s, Rs in m.
-inline double damageRate(int nAct, double cl, double Rs,
+/// How the growth rate of D^(1/3) depends on the number of active flaws.
+enum class CrackGrowth {
+    Linear,    ///< n_act c_g/R_s (Benz & Asphaug 1995; physics.md, the default)
+    CubeRoot,  ///< n_act^(1/3) c_g/R_s (D = n_act crack volumes: Grady & Kipp's sum)
+};
+
+/// d(D^(1/3))/dt = n_act c_g/R_s (or n_act^(1/3) c_g/R_s) with c_g = crackSpeedFraction c_l
+/// (1/s). cl in m/s, Rs in m.
+inline double damageRate(int nAct, double cl, double Rs, CrackGrowth law = CrackGrowth::Linear,
                          double crackSpeedFraction = kCrackSpeedFraction) {
-    return nAct > 0 ? nAct * crackSpeedFraction * cl / Rs : 0.0;
+    if (nAct <= 0) return 0.0;
+    const double n = law == CrackGrowth::Linear ? nAct : std::cbrt(static_cast<double>(nAct));
+    return n * crackSpeedFraction * cl / Rs;
 }
 
 /// Advance the damage D over dt (s): D^(1/3) grows by damageRate dt, the result is capped at
 /// min(1, n_act/n_tot) and never below the old D (monotone). Returns the new D.
 inline double advanceDamage(double D, int nAct, int nTot, double cl, double Rs, double dt,
+                            CrackGrowth law = CrackGrowth::Linear,
                             double crackSpeedFraction = kCrackSpeedFraction) {
     if (nAct <= 0 || nTot <= 0 || !(dt > 0.0)) return D;
     const double cap = std::min(1.0, static_cast<double>(nAct) / nTot);
     if (D >= cap) return D;
-    const double cbrtD = std::cbrt(std::max(D, 0.0)) + damageRate(nAct, cl, Rs, crackSpeedFraction) * dt;
+    const double cbrtD = std::cbrt(std::max(D, 0.0)) + damageRate(nAct, cl, Rs, law, crackSpeedFraction) * dt;
     const double Dnew = std::min(cbrtD * cbrtD * cbrtD, cap);
     return std::max(D, Dnew);
 }

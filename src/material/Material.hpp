@@ -10,6 +10,7 @@
 #include <string>
 #include <variant>
 
+#include "material/GradyKipp.hpp"
 #include "material/Jwl.hpp"
 
 namespace blastsph {
@@ -39,6 +40,9 @@ struct SolidModel {
     // Grady-Kipp damage
     bool damage = true;
     double weibullM = 9, weibullK = 0;   ///< n(eps) = k eps^m per m^3
+    CrackGrowth crackGrowth = CrackGrowth::Linear;  ///< d(D^(1/3))/dt ~ n_act or n_act^(1/3)
+    bool damageCap = true;               ///< D <= n_act/n_tot (Benz & Asphaug), else D <= 1 only
+    int minFlaws = 1;                    ///< flaws are assigned until each particle has this many
     std::uint64_t seed = 1;
     double pWaveSpeed(double rho) const { return std::sqrt((K + 4.0 * G / 3.0) / rho); }
 };

@@ -48,6 +48,12 @@ double apexPressure(const Particles<D>& P, const SolidModel& s, std::size_t a) {
     return s.plasticity ? apexPressure(yieldSurface<D>(s, P.gradv[a])) : -1e300;
 }
 
+/// Largest damage the active flaws allow: n_act/n_tot (Benz & Asphaug 1995), or 1 with the cap off.
+double damageCap(const SolidModel& s, int nAct, int nTot) {
+    if (nAct <= 0) return 0.0;
+    return s.damageCap ? std::min(1.0, static_cast<double>(nAct) / nTot) : 1.0;
+}
+
 /// Undamaged stress -p I + S from the current density and deviator.
 template <int D>
 Mat3 undamagedStress(const Particles<D>& P, const SolidModel& s, const LinearSolid& eos, std::size_t a, double pApex) {
@@ -100,8 +106,8 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
             const double eps = localTensileStrain(undamagedStress(P, s, eos, a, pApex), s.E) / P.flawStrength[a];
             const int nAct = ctx.flaws->activeFlaws(static_cast<std::size_t>(P.flawSlot[a]), eps);
             const int nTot = ctx.flaws->flawCount(static_cast<std::size_t>(P.flawSlot[a]));
-            if (nAct > 0 && P.damage[a] < static_cast<double>(nAct) / nTot)
-                P.ddamageRootdt[a] = damageRate(nAct, P.c[a], P.h[a]);  // Grady-Kipp growth
+            if (nAct > 0 && P.damage[a] < damageCap(s, nAct, nTot))
+                P.ddamageRootdt[a] = damageRate(nAct, P.c[a], P.h[a], s.crackGrowth);  // Grady-Kipp growth
         }
     }
 }
@@ -123,11 +129,11 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::
             P.plasticStrain[a] += yield.returnMap(P.S[a], p, s.G, s.K);
         }
         if (damage && P.flawSlot[a] >= 0) {
-            // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995)
+            // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995) or 1
             const std::size_t slot = static_cast<std::size_t>(P.flawSlot[a]);
             const double eps = localTensileStrain(undamagedStress(P, s, eos, a, pApex), s.E) / P.flawStrength[a];
             const int nAct = ctx.flaws->activeFlaws(slot, eps);
-            const double cap = std::min(1.0, static_cast<double>(nAct) / ctx.flaws->flawCount(slot));
+            const double cap = damageCap(s, nAct, ctx.flaws->flawCount(slot));
             const double root = std::max(P.damageRoot[a], 0.0);
             double Dnew = std::max(P.damage[a], std::min(root * root * root, cap));
             // Volumetric failure: rock stretched by more than 1% in volume has separated (far past
@@ -150,7 +156,7 @@ FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s) {
         P.flawSlot[members[k]] = static_cast<int>(k);
         volume += std::pow(P.spacing[members[k]], 3);
     }
-    return FlawTable::assign(members.size(), volume, Weibull{s.weibullK, s.weibullM}, s.seed);
+    return FlawTable::assign(members.size(), volume, Weibull{s.weibullK, s.weibullM}, s.seed, s.minFlaws);
 }
 
 #define BLASTSPH_INSTANTIATE(D)                                                                             \

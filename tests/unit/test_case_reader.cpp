@@ -218,6 +218,9 @@ file = "mygas.toml"
 name = "rock"
 file = "data/rocks/paper_rock.toml"
 damage = false
+damage_growth = "cube_root"
+damage_cap = false
+min_flaws = 12
 
 [[region]]
 material = "g"
@@ -243,6 +246,23 @@ shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
     EXPECT_NEAR(r.solid->G, 17.83e9 / (2 * (1 + 0.271)), 1.0);
     EXPECT_FALSE(r.solid->damage);  // the case's switch wins over the data file
     EXPECT_TRUE(r.solid->plasticity);
+    EXPECT_EQ(r.solid->crackGrowth, CrackGrowth::CubeRoot);
+    EXPECT_FALSE(r.solid->damageCap);
+    EXPECT_EQ(r.solid->minFlaws, 12);
+    // the defaults: physics.md's growth law, cap and one flaw per particle at least
+    const CaseSpec d = readCase(write("two_defaults.toml", text.substr(0, text.find("damage_growth")) +
+                                                               text.substr(text.find("\n[[region]]"))));
+    EXPECT_EQ(d.materials[1].solid->crackGrowth, CrackGrowth::Linear);
+    EXPECT_TRUE(d.materials[1].solid->damageCap);
+    EXPECT_EQ(d.materials[1].solid->minFlaws, 1);
+    for (const std::string bad : {"damage_growth = \"square\"", "min_flaws = 0"}) {
+        std::string t = text;
+        const std::string key = bad.substr(0, bad.find(' '));
+        const std::size_t at = t.find(key);
+        t.replace(at, t.find('\n', at) - at, bad);
+        const fs::path g = write("bad_growth.toml", t);
+        expectNames(expectInputError([&] { readCase(g); }), g, lineOf(t, bad), "material[1]." + key);
+    }
     EXPECT_EQ(c.dim, 2);
     EXPECT_FALSE(c.output.profiles);  // not 1D
 }

@@ -224,3 +224,46 @@ TEST(GradyKipp, DamageNeverDecreasesThroughRounding) {
         ASSERT_GE(advanceDamage(D, 4, 4, cl, Rs, 1e-300), D) << D;
     }
 }
+
+TEST(GradyKipp, MinFlawsPerParticle) {
+    // Assignment continues until every particle holds minFlaws; it stops at the flaw that brings
+    // the last particle to minFlaws, and minFlaws = 1 is the Benz-Asphaug assignment exactly.
+    const Weibull w = Weibull::fromStrength(kM, kSigmaT, kE, kVref);
+    const std::size_t N = 300;
+    const FlawTable t = FlawTable::assign(N, 0.01, w, 5, 40);
+    int exactlyMin = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+        ASSERT_GE(t.flawCount(i), 40) << i;
+        if (t.flawCount(i) == 40) ++exactlyMin;
+    }
+    EXPECT_GE(exactlyMin, 1);
+    const double last = w.activationStrain(t.totalFlaws(), 0.01);
+    int owners = 0;
+    for (std::size_t i = 0; i < N; ++i)
+        if (t.activationStrains(i).back() == last) {
+            ++owners;
+            EXPECT_EQ(t.flawCount(i), 40);
+        }
+    EXPECT_EQ(owners, 1);
+    const FlawTable one = FlawTable::assign(N, 0.01, w, 5, 1), plain = FlawTable::assign(N, 0.01, w, 5);
+    EXPECT_EQ(one.offsets(), plain.offsets());
+    EXPECT_EQ(one.strains(), plain.strains());
+    EXPECT_THROW(FlawTable::assign(N, 0.01, w, 5, 0), std::invalid_argument);
+}
+
+TEST(GradyKipp, CubeRootGrowthIsTheCrackVolumeSum) {
+    // damage_growth = "cube_root": d(D^(1/3))/dt = n^(1/3) c_g/R_s, so with n flaws active from
+    // t = 0, D = n (c_g t/R_s)^3: n cracks of volume (c_g t)^3 in a particle of size R_s^3.
+    const double cl = 3143.0, Rs = 0.48e-3, cg = 0.4 * cl;
+    const int n = 8;
+    EXPECT_NEAR(damageRate(n, cl, Rs, CrackGrowth::CubeRoot), 2.0 * cg / Rs, 1e-9 * cg / Rs);
+    EXPECT_NEAR(damageRate(n, cl, Rs, CrackGrowth::Linear), 8.0 * cg / Rs, 1e-9 * cg / Rs);
+    EXPECT_EQ(damageRate(0, cl, Rs, CrackGrowth::CubeRoot), 0.0);
+    double D = 0.0, t = 0.0;
+    const double dt = 1e-3 * Rs / cg;
+    for (int i = 0; i < 100; ++i) {
+        D = advanceDamage(D, n, n, cl, Rs, dt, CrackGrowth::CubeRoot);
+        t += dt;
+        ASSERT_NEAR(D, n * std::pow(cg * t / Rs, 3), 1e-12) << t;
+    }
+}

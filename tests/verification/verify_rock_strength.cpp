@@ -471,25 +471,27 @@ PullResult pull(Homogeneous<1>& H, double epsdot) {
     return R;
 }
 
-}  // namespace
 
-// Disabled: the fitted exponent misses 3/(m+3) (docs/validation.md, "Grady-Kipp rate
-// dependence"); the issue stays open. Run with --gtest_also_run_disabled_tests to see it.
-TEST(RockStrength, DISABLED_GradyKippRateExponent) {
+/// Peaks of the mean stress of pulled bars at the given strain rates (1/s) with the given crack
+/// growth law; prints them and the exponent per decade; returns the least-squares log-log slope.
+template <class Configure>
+double rateExponent(std::size_t nParticles, double dx, Configure&& configure, const std::vector<double>& rates,
+                    const char* label) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<double> rates = {1e2, 1e3, 1e4, 1e5};
     std::vector<double> lx, ly;
     for (double r : rates) {
-        Homogeneous<1> H(2000, 1e-3, true, damageOnly);
+        Homogeneous<1> H(nParticles, dx, true, [&](SolidModel& s) {
+            s.plasticity = false;
+            configure(s);
+        });
         const PullResult R = pull(H, r);
-        std::printf("RockStrength Grady-Kipp: rate %.0e /s: peak mean stress %.3f MPa at strain %.3e (mean D %.3f), "
+        std::printf("RockStrength Grady-Kipp (%s): rate %.0e /s: peak mean stress %.3f MPa at strain %.3e (mean D %.3f), "
                     "%ld steps, D monotone %s\n",
-                    r, R.peak / 1e6, R.strainAtPeak, R.meanDamageAtPeak, R.steps, R.monotone ? "yes" : "NO");
+                    label, r, R.peak / 1e6, R.strainAtPeak, R.meanDamageAtPeak, R.steps, R.monotone ? "yes" : "NO");
         EXPECT_TRUE(R.monotone) << "damage decreased at rate " << r;
         lx.push_back(std::log(r));
         ly.push_back(std::log(R.peak));
     }
-    // least-squares slope of log(peak) against log(rate), and per decade
     const double n = static_cast<double>(lx.size());
     double mx = 0, my = 0;
     for (std::size_t i = 0; i < lx.size(); ++i) mx += lx[i] / n, my += ly[i] / n;
@@ -497,11 +499,39 @@ TEST(RockStrength, DISABLED_GradyKippRateExponent) {
     for (std::size_t i = 0; i < lx.size(); ++i) sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
     const double slope = sxy / sxx;
     for (std::size_t i = 1; i < lx.size(); ++i)
-        std::printf("RockStrength Grady-Kipp: exponent %.0e -> %.0e /s: %.3f\n", rates[i - 1], rates[i],
+        std::printf("RockStrength Grady-Kipp (%s): exponent %.0e -> %.0e /s: %.3f\n", label, rates[i - 1], rates[i],
                     (ly[i] - ly[i - 1]) / (lx[i] - lx[i - 1]));
-    const double m = 9.0, expected = 3.0 / (m + 3.0);
-    std::printf("RockStrength Grady-Kipp: fitted exponent %.3f, expected 3/(m+3) = %.3f; %.1f s\n", slope, expected, seconds(t0));
-    EXPECT_NEAR(slope / expected, 1.0, 0.10) << "rate exponent of the tensile strength";
+    std::printf("RockStrength Grady-Kipp (%s): fitted exponent %.3f, expected 3/(m+3) = %.3f; %.1f s\n", label, slope,
+                3.0 / 12.0, seconds(t0));
+    return slope;
+}
+
+}  // namespace
+
+// Disabled: with physics.md's growth law (d(D^(1/3))/dt = n_act c_g/R_s) the fitted exponent
+// misses 3/(m+3) (docs/validation.md, "Grady-Kipp rate dependence"); the issue stays open.
+// Run with --gtest_also_run_disabled_tests to see it.
+TEST(RockStrength, DISABLED_GradyKippRateExponent) {
+    const double slope = rateExponent(2000, 1e-3, [](SolidModel&) {}, {1e2, 1e3, 1e4, 1e5}, "linear");
+    EXPECT_NEAR(slope / (3.0 / 12.0), 1.0, 0.10) << "rate exponent of the tensile strength";
+}
+
+// The Grady-Kipp continuum limit of the particle model: crack volumes summed (damage_growth =
+// "cube_root"), no per-particle cap (damage_cap = false) and enough flaws per particle that the
+// active ones never run out over the three decades (min_flaws = 400,000: the flaws active at the
+// peak span a factor 5.6 in strain, (J/N)^(1/m) with J/N ~ 0.08 x 5.6^9). Particles of 1 cm, so
+// that a crack needs h/c_g ~ 10 us to cross one and the per-particle (fibre-bundle) quasi-static
+// limit lies below 10 /s. 50 particles, 2e7 flaws, ~240 MB.
+TEST(RockStrength, GradyKippRateExponentContinuumLimit) {
+    const double slope = rateExponent(
+        50, 1e-2,
+        [](SolidModel& s) {
+            s.crackGrowth = CrackGrowth::CubeRoot;
+            s.damageCap = false;
+            s.minFlaws = 400000;
+        },
+        {1e1, 1e2, 1e3, 1e4}, "cube_root, no cap, 4e5 flaws per particle");
+    EXPECT_NEAR(slope / (3.0 / 12.0), 1.0, 0.10) << "rate exponent of the tensile strength";
 }
 
 TEST(RockStrength, CompressionIsCarriedByDamagedRock) {
