@@ -43,6 +43,8 @@ paper: build
 	$(PY) tools/plot.py slab_2d out/tnt_slab_2d cases/tnt_slab_2d.toml --exe $(BIN)
 	$(BIN) run cases/rock_blast_2d.toml -o out/rock_blast_2d
 	$(PY) tools/plot.py rock_2d out/rock_blast_2d cases/rock_blast_2d.toml --exe $(BIN)
+	$(BIN) run cases/rock_blast_2d_cube_root.toml -o out/rock_blast_2d_cube_root
+	$(PY) tools/plot.py rock_2d out/rock_blast_2d_cube_root cases/rock_blast_2d_cube_root.toml --exe $(BIN)
 
 bench: build
 	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_slab_2d.toml --out out/bench_slab.json
