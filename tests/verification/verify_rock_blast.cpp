@@ -1,11 +1,13 @@
 // Blast design features: charges lit only by their own detonators (delays), joints weakening
-// the flaws in their band, and the measurable effect of a joint on the damage.
+// the flaws in their band, the measurable effect of a joint on the damage, and the radial cracks
+// of the cube-root crack growth law.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
 #include "VerifyUtil.hpp"
+#include "analysis/Fragments.hpp"
 #include "sph/NeighborGrid.hpp"
 
 using namespace blastsph;
@@ -163,4 +165,39 @@ TEST(BlastDesign, OpenJointShieldsTheRockBeyondIt) {
                 mirror);
     EXPECT_GT(mirror, 0.3) << "the wave damages the rock on the side without the joint";
     EXPECT_LT(beyond, 0.25 * mirror) << "the open joint shields the rock beyond it";
+}
+
+TEST(BlastDesign, CubeRootCrackGrowthGivesRadialCracks) {
+    // The reduced blast refined to dx = 0.5 mm (40,000 particles) at 17.7 and 26.9 us, with
+    // physics.md's growth law and with damage_growth = "cube_root" (docs/design.md "Crack growth
+    // law"): the slower growth stops the damage at a smaller crushed zone, beyond which it runs out
+    // in radial cracks (the paper's "intersecting radial crack zones"). Counted by the fragment
+    // analysis (crushed zone D > 0.99; cracks = damaged arcs linked from circle to circle,
+    // src/analysis/Fragments.hpp). At the time of writing: cube root 9 / 5 cracks, crushed radius
+    // 22.9 / 24.4 mm; linear 2 / 1, 30.3 / 31.6 mm (paper resolution, 0.4 mm: 11 / 12 against 3 / 1;
+    // at 0.7 mm and coarser the counts of the two laws are not told apart: 4 against 5 at 0.7 mm).
+    auto analyse = [](CrackGrowth law) {
+        CaseSpec spec = verify::loadCase("rock_blast_2d_small.toml");
+        spec.materials[0].solid->crackGrowth = law;
+        for (RegionSpec& r : spec.regions) r.spacing = 5e-4;
+        std::vector<HoleReport> holes;
+        verify::runTo<2>(spec, {17.7e-6, 26.9e-6}, [&](const Simulation<2>& sim) {
+            FragmentOptions opt;
+            opt.holeCentres.push_back(spec.detonators[0].position);
+            holes.push_back(findFragments<2>(sim.particles(), {0}, opt).holes[0]);
+        });
+        return holes;
+    };
+    const std::vector<HoleReport> linear = analyse(CrackGrowth::Linear), cube = analyse(CrackGrowth::CubeRoot);
+    ASSERT_EQ(linear.size(), 2u);
+    ASSERT_EQ(cube.size(), 2u);
+    for (int k = 0; k < 2; ++k) {
+        std::printf("blast at dx = 0.5 mm, %s us: linear growth: crushed radius %.1f mm, %d radial cracks; cube-root "
+                    "growth: crushed radius %.1f mm, %d radial cracks (longest %.1f mm)\n",
+                    k == 0 ? "17.7" : "26.9", 1e3 * linear[k].crushedRadius, linear[k].crackCount,
+                    1e3 * cube[k].crushedRadius, cube[k].crackCount, 1e3 * cube[k].maxCrackLength);
+        EXPECT_LT(cube[k].crushedRadius, 0.9 * linear[k].crushedRadius);
+        EXPECT_GE(cube[k].crackCount, 4) << "at least four radial cracks from the crushed zone";
+        EXPECT_GT(cube[k].crackCount, linear[k].crackCount);
+    }
 }
