@@ -19,9 +19,9 @@
 // CrackGrowth::CubeRoot: d(D^(1/3))/dt = n_act^(1/3) c_g/R_s, so that D = n_act (c_g t/R_s)^3 for
 // flaws of one age, the sum of crack volumes of Grady & Kipp (1980); with it D grows as
 // rate^m t^(m+3) and the dynamic strength as rate^(3/(m+3)) (docs/design.md "Crack growth law").
-// D in [0, 1], never decreasing, and
-// D <= n_act/n_tot (n_tot the particle's flaw count), so that a particle fails fully only
-// when all its flaws are active.
+// D in [0, 1], never decreasing, and D <= n_act/n_tot (n_tot the particle's flaw count), so
+// that a particle fails fully only when all its flaws are active (SolidModel::damageCap, on by
+// default; off, D <= 1 only: the Grady-Kipp continuum limit).
 // Units: k in m^-3, m dimensionless, volumes m^3, E and stresses Pa, speeds m/s, R_s m, t s.
 #pragma once
 #include <algorithm>
@@ -116,7 +116,9 @@ inline double damageRate(int nAct, double cl, double Rs, CrackGrowth law = Crack
 }
 
 /// Advance the damage D over dt (s): D^(1/3) grows by damageRate dt, the result is capped at
-/// min(1, n_act/n_tot) and never below the old D (monotone). Returns the new D.
+/// min(1, n_act/n_tot) and never below the old D (monotone). Returns the new D. (The particle
+/// code, src/physics/SolidStress.cpp, integrates D^(1/3) in the leapfrog and applies the same
+/// cap, or 1 with SolidModel::damageCap off.)
 inline double advanceDamage(double D, int nAct, int nTot, double cl, double Rs, double dt,
                             CrackGrowth law = CrackGrowth::Linear,
                             double crackSpeedFraction = kCrackSpeedFraction) {
