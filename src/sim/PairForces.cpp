@@ -158,10 +158,15 @@ void Simulation<D>::pairPassGas() {
                 hab[j] = 0.5 * (ha + P_.h[b]);
             }
             for (std::size_t j = 0; j < m; ++j) {
+                // Straight-line code (selects, no branch), so that the square roots and divisions
+                // of neighbours run two at a time in SSE2 registers. Coincident particles
+                // (r < 1e-9 h_ab): no direction, zero kernel terms (evaluated at r = h_ab, unused).
                 r[j] = std::sqrt(r2[j]);
-                // coincident particles (r < 1e-9 h_ab): no direction, zero kernel terms
-                if (r[j] >= 1e-9 * hab[j]) kernelTerms<D>(r[j], hab[j], W[j], dWr[j]);
-                else W[j] = dWr[j] = 0.0;
+                const bool apart = r[j] >= 1e-9 * hab[j];
+                double Wj, dWrj;
+                kernelTerms<D>(apart ? r[j] : hab[j], hab[j], Wj, dWrj);
+                W[j] = apart ? Wj : 0.0;
+                dWr[j] = apart ? dWrj : 0.0;
             }
             for (std::size_t j = 0; j < m; ++j) {
                 const std::size_t b = list[j0 + j];
