@@ -512,8 +512,9 @@ double rateExponent(std::size_t nParticles, double dx, Configure&& configure, co
 }  // namespace
 
 // Disabled: with physics.md's growth law (d(D^(1/3))/dt = n_act c_g/R_s) the fitted exponent
-// misses 3/(m+3) (docs/validation.md, "Grady-Kipp rate dependence"); the issue stays open.
-// Run with --gtest_also_run_disabled_tests to see it.
+// misses 3/(m+3), a property of that model (docs/validation.md, "Elastic waves, strength, damage,
+// interface"); the continuum-limit test below meets it. Run with --gtest_also_run_disabled_tests
+// to see the number.
 TEST(RockStrength, DISABLED_GradyKippRateExponent) {
     const double slope = rateExponent(2000, 1e-3, [](SolidModel&) {}, {1e2, 1e3, 1e4, 1e5}, "linear");
     EXPECT_NEAR(slope / (3.0 / 12.0), 1.0, 0.10) << "rate exponent of the tensile strength";

@@ -215,14 +215,18 @@ TEST(RockWaves, PWaveSpeed1DCompression) {
 
 // The same pulse with the opposite sign (tension, 0.35 MPa: below sigma_t, and damage is off),
 // default numerics: here the artificial stress (eps = 0.3) acts.
-// Disabled: misses its target (docs/validation.md, "Rock: elastic waves"); the issue stays open.
+// Disabled: misses its target, a property of the artificial stress (eps = 0.3) or of the kernel
+// gradient at h = 1.2 dx (see the findings above; docs/validation.md, "Elastic waves, strength,
+// damage, interface").
 // Run with --gtest_also_run_disabled_tests to see the number.
 TEST(RockWaves, DISABLED_PWaveSpeed1DTension) {
     const double c = pWaveSpeed(-0.05, true, "tension");
     EXPECT_NEAR(c / refCp(), 1.0, 0.02) << "tensile P-wave speed " << c << " m/s vs " << refCp();
 }
 
-// Disabled: misses its target (docs/validation.md, "Rock: elastic waves"); the issue stays open.
+// Disabled: misses its target, a property of the artificial stress (eps = 0.3) or of the kernel
+// gradient at h = 1.2 dx (see the findings above; docs/validation.md, "Elastic waves, strength,
+// damage, interface").
 // Run with --gtest_also_run_disabled_tests to see the number.
 TEST(RockWaves, DISABLED_PWaveSpeed1DTensionWithoutArtificialStress) {
     const double c = pWaveSpeed(-0.05, false, "tension");
@@ -230,7 +234,9 @@ TEST(RockWaves, DISABLED_PWaveSpeed1DTensionWithoutArtificialStress) {
 }
 
 // Default numerics: one principal stress of a shear state is tensile, so the artificial stress acts.
-// Disabled: misses its target (docs/validation.md, "Rock: elastic waves"); the issue stays open.
+// Disabled: misses its target, a property of the artificial stress (eps = 0.3) or of the kernel
+// gradient at h = 1.2 dx (see the findings above; docs/validation.md, "Elastic waves, strength,
+// damage, interface").
 // Run with --gtest_also_run_disabled_tests to see the number.
 TEST(RockWaves, DISABLED_ShearWaveSpeed2D) {
     const double c = shearWaveSpeed(true);
