@@ -33,6 +33,7 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_threads
   verify_slab_2d
   verify_rock_waves
+  verify_artificial_stress
   verify_rock_strength
   verify_interface
   verify_rock_blast
