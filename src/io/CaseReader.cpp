@@ -1,9 +1,11 @@
 // Case-file reader: TOML -> CaseSpec (see CaseSpec.hpp and README.md "Writing a case").
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <fmt/format.h>
 
 #include "io/CaseSpec.hpp"
+#include "material/DruckerPrager.hpp"
 
 namespace blastsph {
 
@@ -34,6 +36,30 @@ static void readDamageSwitches(const TomlTable& t, SolidModel& s) {
     s.seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<long>(s.seed)));
 }
 
+// Drucker-Prager calibration (physics.md section 4): from the uniaxial strengths sigma_c, sigma_t
+// (Pa), or from the cohesion (Pa) and friction angle (degrees) of the plane-strain Mohr-Coulomb
+// match, stored as the uniaxial strengths of that surface (so that the Zhao rate dependence and
+// the Weibull calibration, which use sigma_c and sigma_t, apply to either route).
+static void readStrengths(const TomlTable& t, SolidModel& s) {
+    const bool strengths = t.has("sigma_c") || t.has("sigma_t");
+    const bool cohesion = t.has("cohesion") || t.has("friction_angle");
+    if (strengths && cohesion)
+        t.fail(t.has("cohesion") ? "cohesion" : "friction_angle",
+               "give the strength either as sigma_c and sigma_t or as cohesion and friction_angle, not both");
+    if (!cohesion) {
+        s.sigmaC = t.positive("sigma_c");
+        s.sigmaT = t.positive("sigma_t");
+        if (s.sigmaT >= s.sigmaC) t.fail("sigma_t", "tensile strength must be below the compressive strength");
+        return;
+    }
+    const double c = t.positive("cohesion");
+    const double phiDeg = t.number("friction_angle");
+    if (!(phiDeg >= 0.0 && phiDeg < 90.0)) t.fail("friction_angle", "must lie in [0, 90) degrees");
+    const DruckerPrager dp = DruckerPrager::fromCohesionFriction(c, phiDeg * std::numbers::pi / 180.0);
+    s.sigmaC = dp.uniaxialCompressiveStrength();
+    s.sigmaT = dp.uniaxialTensileStrength();
+}
+
 static SolidModel readSolid(const TomlTable& t) {
     SolidModel s;
     s.E = t.positive("E");
@@ -42,9 +68,7 @@ static SolidModel readSolid(const TomlTable& t) {
     s.K = s.E / (3.0 * (1.0 - 2.0 * s.nu));
     s.G = s.E / (2.0 * (1.0 + s.nu));
     s.plasticity = t.boolean("plasticity", true);
-    s.sigmaC = t.positive("sigma_c");
-    s.sigmaT = t.positive("sigma_t");
-    if (s.sigmaT >= s.sigmaC) t.fail("sigma_t", "tensile strength must be below the compressive strength");
+    readStrengths(t, s);
     s.rateDependent = t.boolean("rate_dependent", true);
     s.zhaoA = t.nonNegative("zhao_A", 12.9e6);
     s.zhaoRate0 = t.positive("zhao_rate0", 0.05e6);

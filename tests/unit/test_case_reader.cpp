@@ -3,9 +3,12 @@
 // class of input error, each of which must throw InputError naming the file, the line and the key.
 #include "core/Error.hpp"
 #include "io/CaseSpec.hpp"
+#include "material/DruckerPrager.hpp"
 #include "sim/Setup.hpp"
 
 #include <gtest/gtest.h>
+
+#include <numbers>
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -294,6 +297,51 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
     EXPECT_DOUBLE_EQ(P.rho[0], 2.0);
     EXPECT_DOUBLE_EQ(P.e[0], 3.0);
     EXPECT_NEAR(P.mass[0], 2.0 * 0.01, 1e-15);
+}
+
+TEST_F(CaseReaderTest, RockStrengthFromCohesionAndFrictionAngle) {
+    // The second Drucker-Prager calibration route (physics.md section 4): cohesion (Pa) and
+    // friction angle (degrees) give the surface of fromCohesionFriction, stored as its uniaxial
+    // strengths; the sigma_c/sigma_t route then rebuilds the same surface.
+    const std::string head = R"([case]
+dimension = 2
+end_time = 1e-3
+
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+)";
+    const std::string tail = R"(
+[[region]]
+material = "rock"
+spacing = 0.1
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
+)";
+    const CaseSpec c = readCase(write("cphi.toml", head + "cohesion = 20e6\nfriction_angle = 35.0\n" + tail));
+    const SolidModel& s = *c.materials[0].solid;
+    const DruckerPrager want = DruckerPrager::fromCohesionFriction(20e6, 35.0 * std::numbers::pi / 180.0);
+    const DruckerPrager got = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);
+    EXPECT_NEAR(got.alphaPhi / want.alphaPhi, 1.0, 1e-12);
+    EXPECT_NEAR(got.kc / want.kc, 1.0, 1e-12);
+    EXPECT_GT(s.sigmaC, s.sigmaT);
+    // phi = 0: von Mises, sigma_c = sigma_t = sqrt(3) c
+    const CaseSpec vm = readCase(write("cphi0.toml", head + "cohesion = 20e6\nfriction_angle = 0.0\n" + tail));
+    EXPECT_NEAR(vm.materials[0].solid->sigmaC / (std::sqrt(3.0) * 20e6), 1.0, 1e-12);
+    EXPECT_NEAR(vm.materials[0].solid->sigmaT / (std::sqrt(3.0) * 20e6), 1.0, 1e-12);
+    // errors name the key: both routes at once, an angle out of range, a missing half
+    const std::string both = head + "sigma_c = 106e6\nsigma_t = 5e6\ncohesion = 20e6\nfriction_angle = 35.0\n" + tail;
+    const fs::path f1 = write("cphi_both.toml", both);
+    expectNames(expectInputError([&] { readCase(f1); }), f1, lineOf(both, "cohesion = 20e6"), "material[0].cohesion");
+    const std::string steep = head + "cohesion = 20e6\nfriction_angle = 95.0\n" + tail;
+    const fs::path f2 = write("cphi_steep.toml", steep);
+    expectNames(expectInputError([&] { readCase(f2); }), f2, lineOf(steep, "friction_angle = 95.0"),
+                "material[0].friction_angle");
+    const std::string half = head + "cohesion = 20e6\n" + tail;
+    const fs::path f3 = write("cphi_half.toml", half);
+    EXPECT_NE(std::string(expectInputError([&] { readCase(f3); }).what()).find("friction_angle"), std::string::npos);
 }
 
 TEST(CaseReaderExamples, ShippedCasesParse) {
