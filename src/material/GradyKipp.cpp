@@ -4,6 +4,7 @@
 #include "material/GradyKipp.hpp"
 
 #include <limits>
+#include <string>
 #include <random>
 #include <stdexcept>
 
@@ -12,6 +13,8 @@
 namespace blastsph {
 
 namespace {
+
+constexpr double kMaxFlaws = 5e8;  ///< flaws one table may hold (8 bytes each, plus 4 while assigning)
 
 // High 64 bits of the 128-bit product a*b, portable (no __int128).
 std::uint64_t mulHigh(std::uint64_t a, std::uint64_t b, std::uint64_t& low) {
@@ -61,6 +64,9 @@ FlawTable FlawTable::assign(std::size_t nParticles, double Vtotal, const Weibull
     if (!(Vtotal > 0.0) || !(w.k > 0.0) || !(w.m > 0.0))
         throw std::invalid_argument("FlawTable::assign: Vtotal, k and m must be > 0");
     if (minFlaws < 1) throw std::invalid_argument("FlawTable::assign: minFlaws must be >= 1");
+    if (static_cast<double>(nParticles) * minFlaws > kMaxFlaws)
+        throw std::invalid_argument("min_flaws = " + std::to_string(minFlaws) + " for " + std::to_string(nParticles) +
+                                    " rock particles would assign more than 5e8 flaws (4 GB): lower min_flaws");
     if (nParticles > std::numeric_limits<std::uint32_t>::max())
         throw std::invalid_argument("FlawTable::assign: too many particles");
     FlawTable t;

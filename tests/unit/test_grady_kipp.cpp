@@ -249,6 +249,8 @@ TEST(GradyKipp, MinFlawsPerParticle) {
     EXPECT_EQ(one.offsets(), plain.offsets());
     EXPECT_EQ(one.strains(), plain.strains());
     EXPECT_THROW(FlawTable::assign(N, 0.01, w, 5, 0), std::invalid_argument);
+    // more than 5e8 flaws in all is refused before anything is allocated
+    EXPECT_THROW(FlawTable::assign(1000, 0.01, w, 5, 1000000), std::invalid_argument);
 }
 
 TEST(GradyKipp, CubeRootGrowthIsTheCrackVolumeSum) {
