@@ -49,25 +49,56 @@ inline void kernelTerms(double r, double hab, double& W, double& dWoverR) {
     dWoverR = dW * (hab * inv);                                // 1/r = h_ab inv
 }
 
-/// Geometry of a pair (a, b): x_ab, r, h_ab = (h_a + h_b)/2, W(r, h_ab) and grad_a W_ab.
+/// Geometry of a block of up to kSize neighbours b of a particle a: x_ab, r, h_ab = (h_a + h_b)/2,
+/// W(r, h_ab) and (dW/dr)/r, so that grad_a W_ab = x_ab (dW/dr)/r. Computed for the whole block
+/// before the sums: the loop over the block has no loads through the neighbour list and no
+/// branch, so GCC runs its square roots and divisions two neighbours at a time in SSE2 registers
+/// (PairForces.cpp is compiled with -fno-math-errno -fno-trapping-math for that; benchmarks.md).
+/// Coincident particles (r < 1e-9 h_ab) have no direction: apart() false, W = (dW/dr)/r = 0.
 template <int D>
-struct PairKernel {
-    typename Dim<D>::Vec xab, gradW;
-    double r = 0, hab = 0, W = 0;
+struct NeighbourBlock {
+    using Vec = typename Dim<D>::Vec;
+    static constexpr std::size_t kSize = 32;
+    std::array<Vec, kSize> xab;
+    std::array<double, kSize> r, hab, W, dWr;
 
-    /// False for coincident particles (no direction, no pair force).
+    /// The block list[0 .. m) (m <= kSize) of neighbours of a particle at xa with h = ha.
     template <class Parts>
-    bool set(const Parts& P, const typename Dim<D>::Vec& xa, double ha, std::size_t b) {
-        xab = xa - P.x[b];
-        r = xab.norm();
-        hab = 0.5 * (ha + P.h[b]);
-        if (r < 1e-9 * hab) return false;
-        double dWoverR;
-        kernelTerms<D>(r, hab, W, dWoverR);
-        gradW = xab * dWoverR;
-        return true;
+    void set(const Parts& P, const Vec& xa, double ha, const std::uint32_t* list, std::size_t m) {
+        std::array<double, kSize> r2;
+        for (std::size_t j = 0; j < m; ++j) {
+            const std::size_t b = list[j];
+            xab[j] = xa - P.x[b];
+            r2[j] = xab[j].squaredNorm();
+            hab[j] = 0.5 * (ha + P.h[b]);
+        }
+        for (std::size_t j = 0; j < m; ++j) {
+            r[j] = std::sqrt(r2[j]);
+            const bool apartj = apart(j);
+            double Wj, dWrj;
+            kernelTerms<D>(apartj ? r[j] : hab[j], hab[j], Wj, dWrj);  // any r > 0 when coincident
+            W[j] = apartj ? Wj : 0.0;
+            dWr[j] = apartj ? dWrj : 0.0;
+        }
     }
+    Vec gradW(std::size_t j) const { return xab[j] * dWr[j]; }
+    bool apart(std::size_t j) const { return r[j] >= 1e-9 * hab[j]; }
 };
+
+/// Calls f(block, j, b) for every neighbour b of particle a, j its place in the current block.
+template <int D, class Parts, class Grid, class F>
+inline void forNeighbourBlocks(const Parts& P, const Grid& grid, std::size_t a, F&& f) {
+    NeighbourBlock<D> blk;
+    const std::uint32_t* list = grid.begin(a);
+    const std::size_t count = grid.count(a);
+    const typename Dim<D>::Vec xa = P.x[a];
+    const double ha = P.h[a];
+    for (std::size_t j0 = 0; j0 < count; j0 += NeighbourBlock<D>::kSize) {
+        const std::size_t m = std::min(NeighbourBlock<D>::kSize, count - j0);
+        blk.set(P, xa, ha, list + j0, m);
+        for (std::size_t j = 0; j < m; ++j) f(static_cast<const NeighbourBlock<D>&>(blk), j, static_cast<std::size_t>(list[j0 + j]));
+    }
+}
 
 /// The pass-1 sums of a particle a: density rate (Eq. 19), velocity gradient and XSPH velocity.
 template <int D>
@@ -136,55 +167,27 @@ void Simulation<D>::pairPassGas() {
     const double betaOverAlpha = spec_.numerics.betaOverAlpha;
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
-        const Vec xa = P_.x[a], va = P_.v[a];
-        const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
+        const Vec va = P_.v[a];
+        const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
         const double sa = P_.sigmaOverRho2[a](0, 0);  // -p_a/rho_a^2
         double dedt = 0, drho = 0, divv = 0;
         Vec acc = Vec::Zero(), xsph = Vec::Zero();
-        // Blocks of neighbours: first the geometry of the whole block (r, W, dW/dr / r: a loop
-        // without loads through the neighbour list, so the square roots and divisions of
-        // different neighbours overlap), then the sums. 9% faster than one pass (benchmarks.md).
-        const std::uint32_t* list = grid_.begin(a);
-        const std::size_t count = grid_.count(a);
-        constexpr std::size_t kBlock = 32;
-        std::array<Vec, kBlock> xab;
-        std::array<double, kBlock> r2, hab, W, dWr, r;
-        for (std::size_t j0 = 0; j0 < count; j0 += kBlock) {
-            const std::size_t m = std::min(kBlock, count - j0);
-            for (std::size_t j = 0; j < m; ++j) {
-                const std::size_t b = list[j0 + j];
-                xab[j] = xa - P_.x[b];
-                r2[j] = xab[j].squaredNorm();
-                hab[j] = 0.5 * (ha + P_.h[b]);
-            }
-            for (std::size_t j = 0; j < m; ++j) {
-                // Straight-line code (selects, no branch), so that the square roots and divisions
-                // of neighbours run two at a time in SSE2 registers. Coincident particles
-                // (r < 1e-9 h_ab): no direction, zero kernel terms (evaluated at r = h_ab, unused).
-                r[j] = std::sqrt(r2[j]);
-                const bool apart = r[j] >= 1e-9 * hab[j];
-                double Wj, dWrj;
-                kernelTerms<D>(apart ? r[j] : hab[j], hab[j], Wj, dWrj);
-                W[j] = apart ? Wj : 0.0;
-                dWr[j] = apart ? dWrj : 0.0;
-            }
-            for (std::size_t j = 0; j < m; ++j) {
-                const std::size_t b = list[j0 + j];
-                const Vec gradW = xab[j] * dWr[j];
-                const Vec vba = P_.v[b] - va;
-                const double mb = P_.mass[b];
-                const PairDensity rb(rhoa, P_.rho[b]);
-                xsph += (mb * rb.invRhoBar * W[j]) * vba;
-                const double g = vba.dot(gradW);
-                drho -= mb * g;
-                divv += mb * rb.invRhoB * g;
-                const double Pi = monaghanPi(-vba.dot(xab[j]), r[j], hab[j], 0.5 * (alphaa + P_.alpha[b]),
-                                             0.5 * (ca + P_.c[b]), rb.invRhoBar, betaOverAlpha);
-                const double sab = sa + P_.sigmaOverRho2[b](0, 0) - Pi;
-                acc += (mb * sab) * gradW;
-                dedt += 0.5 * mb * sab * g;
-            }
-        }
+        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+            // coincident pairs (apart() false) add exact zeros: their W and grad W are zero
+            const Vec gradW = k.gradW(j);
+            const Vec vba = P_.v[b] - va;
+            const double mb = P_.mass[b];
+            const PairDensity rb(rhoa, P_.rho[b]);
+            xsph += (mb * rb.invRhoBar * k.W[j]) * vba;
+            const double g = vba.dot(gradW);
+            drho -= mb * g;
+            divv += mb * rb.invRhoB * g;
+            const double Pi = monaghanPi(-vba.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),
+                                         0.5 * (ca + P_.c[b]), rb.invRhoBar, betaOverAlpha);
+            const double sab = sa + P_.sigmaOverRho2[b](0, 0) - Pi;
+            acc += (mb * sab) * gradW;
+            dedt += 0.5 * mb * sab * g;
+        });
         P_.drhodt[a] = volumeForm ? -rhoa * divv : drho;
         P_.divv[a] = divv;
         P_.xsph[a] = xsph;
@@ -201,30 +204,28 @@ void Simulation<D>::pairPass1() {
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
-        const Vec xa = P_.x[a], va = P_.v[a];
-        const double ha = P_.h[a], rhoa = P_.rho[a];
+        const Vec va = P_.v[a];
+        const double rhoa = P_.rho[a];
         const bool gasA = !isSolid[P_.material[a]];
         KinematicSums<D> sums;
         Mat3 rockSum = Mat3::Zero();
         double rockWeight = 0;
-        PairKernel<D> k;
-        for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
-            const std::size_t b = *it;
-            if (!k.set(P_, xa, ha, b)) continue;
+        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+            if (!k.apart(j)) return;  // coincident: no direction, no contribution
             const Vec vba = P_.v[b] - va;
             const double mb = P_.mass[b];
             const PairDensity rb(rhoa, P_.rho[b]);
-            sums.addXsph(mb * rb.invRhoBar, k.W, vba);
+            sums.addXsph(mb * rb.invRhoBar, k.W[j], vba);
             // a solid's density rate and velocity gradient come from its solid neighbours only
             // (numerics.solid_rates, see the header comment)
-            if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) continue;
-            sums.addRates(mb, mb * rb.invRhoB, k.gradW, vba);
+            if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
+            sums.addRates(mb, mb * rb.invRhoB, k.gradW(j), vba);
             if (gasA && isSolid[P_.material[b]]) {
-                const double w = (mb * rb.invRhoB) * k.W;
+                const double w = (mb * rb.invRhoB) * k.W[j];
                 rockSum += w * P_.stress[b];
                 rockWeight += w;
             }
-        }
+        });
         sums.store(P_, a, rhoa, volumeForm);
         if (gasA) {
             P_.touchesRock[a] = rockWeight > 0;
@@ -252,21 +253,20 @@ void Simulation<D>::pairPass2() {
     const double betaOverAlpha = nu.betaOverAlpha;
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
-        const Vec xa = P_.x[a], va = P_.v[a];
-        const double ha = P_.h[a], rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
+        const Vec va = P_.v[a];
+        const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
         const bool solidA = isSolid[P_.material[a]];
         const bool ifaceA = !solidA && P_.touchesRock[a];
         Vec acc = Vec::Zero();
         double dedt = 0;
-        for (auto it = grid_.begin(a); it != grid_.end(a); ++it) {
-            const std::size_t b = *it;
+        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+            if (!k.apart(j)) return;  // coincident: no direction, no pair force
             const bool solidB = isSolid[P_.material[b]];
-            PairKernel<D> k;
-            if (!k.set(P_, xa, ha, b)) continue;
+            const Vec gradW = k.gradW(j);
             const Vec vab = va - P_.v[b];
             const double rhob = P_.rho[b];
-            const double Pi = monaghanPi(vab.dot(k.xab), k.r, k.hab, 0.5 * (alphaa + P_.alpha[b]), 0.5 * (ca + P_.c[b]),
-                                         2.0 / (rhoa + rhob), betaOverAlpha);
+            const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),
+                                         0.5 * (ca + P_.c[b]), 2.0 / (rhoa + rhob), betaOverAlpha);
             // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
             const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
             const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
@@ -283,9 +283,10 @@ void Simulation<D>::pairPass2() {
             if (useR && (solidA || solidB)) {
                 // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
                 const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
-                T += (P_.artificialStress[a] + P_.artificialStress[b]) * artificialStressFactor(k.W, K::value(dd, k.hab), nR);
+                T += (P_.artificialStress[a] + P_.artificialStress[b]) *
+                     artificialStressFactor(k.W[j], K::value(dd, k.hab[j]), nR);
             }
-            const Vec TgradW = T * k.gradW - Pi * k.gradW;  // the viscous term -Pi I applied directly
+            const Vec TgradW = T * gradW - Pi * gradW;  // the viscous term -Pi I applied directly
             const double mb = P_.mass[b];
             acc += mb * TgradW;
             if (gasRock && ownPressureWork) {
@@ -293,12 +294,12 @@ void Simulation<D>::pairPass2() {
                 const double pGas = solidA ? P_.p[b] : P_.p[a];
                 const double rhoGas = solidA ? rhob : rhoa;
                 const double pOverRho2 = pGas / (productForm ? rhoa * rhob : rhoGas * rhoGas);
-                const double gasShare = -vab.dot(k.gradW) * pOverRho2;
+                const double gasShare = -vab.dot(gradW) * pOverRho2;
                 dedt -= mb * (solidA ? vab.dot(TgradW) - gasShare : gasShare);
             } else {
                 dedt -= 0.5 * mb * vab.dot(TgradW);
             }
-        }
+        });
         P_.dvdt[a] = acc;
         P_.dedt[a] = dedt;
     }
