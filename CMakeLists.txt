@@ -57,7 +57,7 @@ set(BLASTSPH_CORE_SOURCES
   src/sim/Outputs.cpp
 )
 add_library(blastsph_core STATIC ${BLASTSPH_CORE_SOURCES})
-# The gas pair loop's geometry block (square roots, divisions, kernel polynomials) vectorises only
+# The pair loops' neighbour-block geometry (square roots, divisions, kernel polynomials) vectorises only
 # when sqrt need not set errno and the selects may be computed unconditionally; neither changes a
 # result (IEEE square root and division are correctly rounded either way; docs/benchmarks.md).
 set_source_files_properties(src/sim/PairForces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

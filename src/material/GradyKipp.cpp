@@ -4,9 +4,9 @@
 #include "material/GradyKipp.hpp"
 
 #include <limits>
-#include <string>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "physics/StressSplit.hpp"
 

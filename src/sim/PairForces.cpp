@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "sim/Simulation.hpp"
 #include "physics/ArtificialStress.hpp"
@@ -96,7 +97,7 @@ inline void forNeighbourBlocks(const Parts& P, const Grid& grid, std::size_t a, 
     for (std::size_t j0 = 0; j0 < count; j0 += NeighbourBlock<D>::kSize) {
         const std::size_t m = std::min(NeighbourBlock<D>::kSize, count - j0);
         blk.set(P, xa, ha, list + j0, m);
-        for (std::size_t j = 0; j < m; ++j) f(static_cast<const NeighbourBlock<D>&>(blk), j, static_cast<std::size_t>(list[j0 + j]));
+        for (std::size_t j = 0; j < m; ++j) f(std::as_const(blk), j, static_cast<std::size_t>(list[j0 + j]));
     }
 }
 
