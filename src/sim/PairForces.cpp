@@ -86,9 +86,10 @@ struct NeighbourBlock {
     bool apart(std::size_t j) const { return r[j] >= 1e-9 * hab[j]; }
 };
 
-/// Calls f(block, j, b) for every neighbour b of particle a, j its place in the current block.
+/// Calls f(block, list, m) for each block of up to kSize neighbours of particle a, list[0 .. m)
+/// their indices, in list order.
 template <int D, class Parts, class Grid, class F>
-inline void forNeighbourBlocks(const Parts& P, const Grid& grid, std::size_t a, F&& f) {
+inline void forEachNeighbourBlock(const Parts& P, const Grid& grid, std::size_t a, F&& f) {
     NeighbourBlock<D> blk;
     const std::uint32_t* list = grid.begin(a);
     const std::size_t count = grid.count(a);
@@ -97,8 +98,16 @@ inline void forNeighbourBlocks(const Parts& P, const Grid& grid, std::size_t a, 
     for (std::size_t j0 = 0; j0 < count; j0 += NeighbourBlock<D>::kSize) {
         const std::size_t m = std::min(NeighbourBlock<D>::kSize, count - j0);
         blk.set(P, xa, ha, list + j0, m);
-        for (std::size_t j = 0; j < m; ++j) f(std::as_const(blk), j, static_cast<std::size_t>(list[j0 + j]));
+        f(std::as_const(blk), list + j0, m);
     }
+}
+
+/// Calls f(block, j, b) for every neighbour b of particle a, j its place in the current block.
+template <int D, class Parts, class Grid, class F>
+inline void forNeighbourBlocks(const Parts& P, const Grid& grid, std::size_t a, F&& f) {
+    forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& blk, const std::uint32_t* list, std::size_t m) {
+        for (std::size_t j = 0; j < m; ++j) f(blk, j, static_cast<std::size_t>(list[j]));
+    });
 }
 
 /// The pass-1 sums of a particle a: density rate (Eq. 19), velocity gradient and XSPH velocity.
@@ -144,6 +153,55 @@ inline double monaghanPi(double vx, double r, double hab, double alpha, double c
     return (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) * invRhoBar;
 }
 
+/// The per-pair terms of the gas pair loop for one block of neighbours (pairPassGas), in three
+/// stages: gather the neighbours' fields through the list, compute every term with no loads
+/// through the list and no branch (GCC runs it two pairs at a time, its divisions included),
+/// then the caller adds them up in neighbour order. The terms are the same expressions, in the
+/// same order of operations, as a per-pair loop would use, so the sums are the same to the bit.
+template <int D>
+struct GasPairTerms {
+    static constexpr std::size_t kSize = NeighbourBlock<D>::kSize;
+    using Column = std::array<double, kSize>;
+    std::array<Column, D> vba, gradW;                    // v_b - v_a, grad_a W_ab
+    Column mb, rhob, alphab, cb, pb;                     // the neighbours' fields
+    Column xsphCoef, drho, divv, accCoef, dedt;          // the terms
+
+    template <class Parts>
+    void gather(const Parts& P, const typename Dim<D>::Vec& va, const std::uint32_t* list, std::size_t m) {
+        for (std::size_t j = 0; j < m; ++j) {
+            const std::size_t b = list[j];
+            for (int d = 0; d < D; ++d) vba[d][j] = P.v[b][d] - va[d];
+            mb[j] = P.mass[b];
+            rhob[j] = P.rho[b];
+            alphab[j] = P.alpha[b];
+            cb[j] = P.c[b];
+            pb[j] = P.p[b];
+        }
+    }
+    void compute(const NeighbourBlock<D>& k, std::size_t m, double rhoa, double ca, double alphaa, double sa,
+                 double betaOverAlpha) {
+        for (std::size_t j = 0; j < m; ++j) {
+            // v_ba . grad W and v_ba . x_ab, summed in component order (as Eigen's dot does)
+            for (int d = 0; d < D; ++d) gradW[d][j] = k.xab[j][d] * k.dWr[j];
+            double g = vba[0][j] * gradW[0][j], vx = vba[0][j] * k.xab[j][0];
+            for (int d = 1; d < D; ++d) {
+                g += vba[d][j] * gradW[d][j];
+                vx += vba[d][j] * k.xab[j][d];
+            }
+            const PairDensity rb(rhoa, rhob[j]);
+            xsphCoef[j] = mb[j] * rb.invRhoBar * k.W[j];
+            drho[j] = mb[j] * g;
+            divv[j] = mb[j] * rb.invRhoB * g;
+            const double Pi = monaghanPi(-vx, k.r[j], k.hab[j], 0.5 * (alphaa + alphab[j]), 0.5 * (ca + cb[j]),
+                                         rb.invRhoBar, betaOverAlpha);
+            const double sb = -pb[j] / (rhob[j] * rhob[j]);  // gas: sigma_b/rho_b^2 = -p_b/rho_b^2
+            const double sab = sa + sb - Pi;
+            accCoef[j] = mb[j] * sab;
+            dedt[j] = 0.5 * mb[j] * sab * g;
+        }
+    }
+};
+
 }  // namespace
 
 template <int D>
@@ -170,24 +228,21 @@ void Simulation<D>::pairPassGas() {
     for (std::size_t a = 0; a < n; ++a) {
         const Vec va = P_.v[a];
         const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        const double sa = P_.sigmaOverRho2[a](0, 0);  // -p_a/rho_a^2
+        const double sa = -P_.p[a] / (rhoa * rhoa);  // = sigmaOverRho2(0, 0), read as p: one array less
         double dedt = 0, drho = 0, divv = 0;
         Vec acc = Vec::Zero(), xsph = Vec::Zero();
-        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
-            // coincident pairs (apart() false) add exact zeros: their W and grad W are zero
-            const Vec gradW = k.gradW(j);
-            const Vec vba = P_.v[b] - va;
-            const double mb = P_.mass[b];
-            const PairDensity rb(rhoa, P_.rho[b]);
-            xsph += (mb * rb.invRhoBar * k.W[j]) * vba;
-            const double g = vba.dot(gradW);
-            drho -= mb * g;
-            divv += mb * rb.invRhoB * g;
-            const double Pi = monaghanPi(-vba.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),
-                                         0.5 * (ca + P_.c[b]), rb.invRhoBar, betaOverAlpha);
-            const double sab = sa + P_.sigmaOverRho2[b](0, 0) - Pi;
-            acc += (mb * sab) * gradW;
-            dedt += 0.5 * mb * sab * g;
+        GasPairTerms<D> t;
+        forEachNeighbourBlock<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
+            t.gather(P_, va, list, m);
+            t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha);
+            // the sums, in neighbour order; coincident pairs add exact zeros (W = grad W = 0)
+            for (std::size_t j = 0; j < m; ++j) {
+                for (int d = 0; d < D; ++d) xsph[d] += t.xsphCoef[j] * t.vba[d][j];
+                drho -= t.drho[j];
+                divv += t.divv[j];
+                for (int d = 0; d < D; ++d) acc[d] += t.accCoef[j] * t.gradW[d][j];
+                dedt += t.dedt[j];
+            }
         });
         P_.drhodt[a] = volumeForm ? -rhoa * divv : drho;
         P_.divv[a] = divv;

@@ -66,12 +66,16 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
     g.start.assign(ncell + 1, 0);
     g.members.clear();
     g.hmax = 0;
+    g.memberLo = Vec::Constant(1e300);
+    g.memberHi = Vec::Constant(-1e300);
     const std::size_t n = x.size();
     for (std::size_t a = 0; a < n; ++a) {
         if (static_cast<bool>(inCoarse[a]) != coarse) continue;
         const std::int64_t c = coarse ? g.cellIndex(x[a]) : cellOf_[a];
         ++g.start[c + 1];
         g.hmax = std::max(g.hmax, h[a]);
+        g.memberLo = g.memberLo.cwiseMin(x[a]);
+        g.memberHi = g.memberHi.cwiseMax(x[a]);
     }
     for (std::int64_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
     g.members.resize(static_cast<std::size_t>(g.start[ncell]));
@@ -181,7 +185,8 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
                 used += m;
             };
             fine_.forCandidateRuns(xa, reach(fine_, ha), [&](auto s0, auto s1) { takeRun(fine_, s0, s1); });
-            coarse_.forCandidateRuns(xa, reach(coarse_, ha), [&](auto s0, auto s1) { takeRun(coarse_, s0, s1); });
+            if (coarse_.mayReach(xa, ha + coarse_.hmax))  // |x_ab| < h_a + h_b for a neighbour
+                coarse_.forCandidateRuns(xa, reach(coarse_, ha), [&](auto s0, auto s1) { takeRun(coarse_, s0, s1); });
             offset_[a + 1] = used - before;
         }
         chunkUsed_[ch] = used;

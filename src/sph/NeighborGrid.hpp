@@ -62,7 +62,14 @@ private:
         std::vector<std::uint32_t> members;  ///< particle indices sorted by cell (stable)
         std::vector<Vec> xs;                 ///< positions of the members, in member order
         std::vector<double> hs;              ///< smoothing lengths of the members
+        Vec memberLo, memberHi;              ///< bounding box of the members
         std::int64_t cellIndex(const Vec& x) const;
+        /// False when no member lies within `radius` of x in every coordinate (the search can
+        /// be skipped: in the two-level grid most particles are far from the few coarse ones).
+        bool mayReach(const Vec& x, double radius) const {
+            return !members.empty() && (x.array() >= memberLo.array() - radius).all() &&
+                   (x.array() <= memberHi.array() + radius).all();
+        }
         /// Calls f(s0, s1) for each run [s0, s1) of member slots in the cells within `reach`
         /// cells of x (a row of cells is one run), in a fixed order.
         template <class F>
