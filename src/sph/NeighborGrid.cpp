@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace blastsph {
 
 template <int D>
@@ -60,35 +62,77 @@ void NeighborGrid<D>::setUpCells(Cells& g, double side, const Vec& lo, const Vec
 template <int D>
 void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
                                 const std::vector<std::uint8_t>& inCoarse, bool coarse) {
-    // Stable counting sort of the grid's particles (in index order) into its cells.
+    // Stable counting sort of the grid's particles (in index order) into its cells, in parallel:
+    // each thread counts its own contiguous range of particles per cell; a particle's slot is the
+    // start of its cell, plus the counts of the earlier ranges in that cell, plus its place in its
+    // own range. That is the serial sort's order whatever the number of threads.
     std::int64_t ncell = 1;
     for (int k = 0; k < D; ++k) ncell *= g.dims[k];
+    const std::size_t n = x.size();
     g.start.assign(ncell + 1, 0);
-    g.members.clear();
+    std::vector<std::int64_t>& cellOf = coarse ? coarseCellOf_ : cellOf_;
+    if (coarse) {
+        coarseCellOf_.resize(n);
+#pragma omp parallel for schedule(static)
+        for (std::size_t a = 0; a < n; ++a) coarseCellOf_[a] = inCoarse[a] ? g.cellIndex(x[a]) : -1;
+    }
+    auto member = [&](std::size_t a) { return static_cast<bool>(inCoarse[a]) == coarse; };
+#pragma omp parallel
+    {
+        const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+        {
+            rangeCounts_.resize(static_cast<std::size_t>(nt) * static_cast<std::size_t>(ncell));
+            rangeHmax_.resize(nt);
+            rangeLo_.resize(nt);
+            rangeHi_.resize(nt);
+        }  // implied barrier
+        const std::size_t a0 = n * t / nt, a1 = n * (t + 1) / nt;
+        std::int64_t* count = rangeCounts_.data() + static_cast<std::size_t>(t) * ncell;
+        std::fill(count, count + ncell, 0);
+        double hmax = 0;
+        Vec lo = Vec::Constant(1e300), hi = Vec::Constant(-1e300);
+        for (std::size_t a = a0; a < a1; ++a) {
+            if (!member(a)) continue;
+            ++count[cellOf[a]];
+            hmax = std::max(hmax, h[a]);
+            lo = lo.cwiseMin(x[a]);
+            hi = hi.cwiseMax(x[a]);
+        }
+        rangeHmax_[t] = hmax, rangeLo_[t] = lo, rangeHi_[t] = hi;
+#pragma omp barrier
+#pragma omp single
+        {
+            // cell starts, then each range's first slot per cell (count[] becomes that offset)
+            for (std::int64_t c = 0; c < ncell; ++c) {
+                std::int64_t run = g.start[c];
+                for (int r = 0; r < nt; ++r) {
+                    std::int64_t& k = rangeCounts_[static_cast<std::size_t>(r) * ncell + c];
+                    const std::int64_t here = k;
+                    k = run;
+                    run += here;
+                }
+                g.start[c + 1] = run;
+            }
+            g.members.resize(static_cast<std::size_t>(g.start[ncell]));
+            g.xs.resize(g.members.size());
+            g.hs.resize(g.members.size());
+        }  // implied barrier
+        for (std::size_t a = a0; a < a1; ++a) {
+            if (!member(a)) continue;
+            const std::int64_t slot = count[cellOf[a]]++;
+            g.members[slot] = static_cast<std::uint32_t>(a);
+            g.xs[slot] = x[a];
+            g.hs[slot] = h[a];
+        }
+    }
     g.hmax = 0;
     g.memberLo = Vec::Constant(1e300);
     g.memberHi = Vec::Constant(-1e300);
-    const std::size_t n = x.size();
-    for (std::size_t a = 0; a < n; ++a) {
-        if (static_cast<bool>(inCoarse[a]) != coarse) continue;
-        const std::int64_t c = coarse ? g.cellIndex(x[a]) : cellOf_[a];
-        ++g.start[c + 1];
-        g.hmax = std::max(g.hmax, h[a]);
-        g.memberLo = g.memberLo.cwiseMin(x[a]);
-        g.memberHi = g.memberHi.cwiseMax(x[a]);
-    }
-    for (std::int64_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
-    g.members.resize(static_cast<std::size_t>(g.start[ncell]));
-    g.xs.resize(g.members.size());
-    g.hs.resize(g.members.size());
-    std::vector<std::int64_t> fill(g.start.begin(), g.start.end() - 1);
-    for (std::size_t a = 0; a < n; ++a) {
-        if (static_cast<bool>(inCoarse[a]) != coarse) continue;
-        const std::int64_t c = coarse ? g.cellIndex(x[a]) : cellOf_[a];
-        const std::int64_t slot = fill[c]++;
-        g.members[slot] = static_cast<std::uint32_t>(a);
-        g.xs[slot] = x[a];
-        g.hs[slot] = h[a];
+    for (std::size_t r = 0; r < rangeHmax_.size(); ++r) {  // max and min: exact in any order
+        g.hmax = std::max(g.hmax, rangeHmax_[r]);
+        g.memberLo = g.memberLo.cwiseMin(rangeLo_[r]);
+        g.memberHi = g.memberHi.cwiseMax(rangeHi_[r]);
     }
 }
 

@@ -85,6 +85,10 @@ private:
     std::vector<std::int64_t> cellOf_;
     std::vector<std::uint8_t> inCoarse_;
     std::vector<double> hScratch_;
+    std::vector<std::int64_t> coarseCellOf_;   ///< coarse cell of each particle (-1: not coarse)
+    std::vector<std::int64_t> rangeCounts_;    ///< fillCells: per thread range and cell
+    std::vector<double> rangeHmax_;
+    std::vector<Vec> rangeLo_, rangeHi_;
     static constexpr std::size_t kChunk = 512;  ///< particles per neighbour-list chunk
     std::vector<std::size_t> offset_;           ///< global prefix of neighbour counts
 };

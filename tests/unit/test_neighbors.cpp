@@ -285,6 +285,17 @@ void bigHTest(std::uint64_t seed, double hmin) {
     EXPECT_GT(g.coarseCount(), 0u) << "D = " << D << ": the two-level grid was not used";
     EXPECT_LT(g.coarseCount(), c.x.size() / 5);
     expectEqualsBruteForce(c, g);
+    // Both levels are filled by a parallel counting sort: the lists, in order, must not depend
+    // on the number of threads.
+    const auto first = lists(g, c.x.size());
+    const int saved = omp_get_max_threads();
+    for (int t : {2, 3, 7}) {
+        omp_set_num_threads(t);
+        NeighborGrid<D> gt;
+        gt.build(c.x, c.h);
+        EXPECT_EQ(lists(gt, c.x.size()), first) << "D = " << D << ", " << t << " threads";
+    }
+    omp_set_num_threads(saved);
 }
 
 TEST(NeighborGrid, LargeSmoothingLengthsInsideTheCloud) {
