@@ -77,7 +77,11 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
         for (std::size_t a = 0; a < n; ++a) coarseCellOf_[a] = inCoarse[a] ? g.cellIndex(x[a]) : -1;
     }
     auto member = [&](std::size_t a) { return static_cast<bool>(inCoarse[a]) == coarse; };
-#pragma omp parallel
+    // At most as many ranges as keep the counts (4 bytes per range and cell) within 32 bytes per
+    // particle, about the size of the members' own arrays: a sparse grid of many cells gets fewer.
+    const double cellsPerParticle = static_cast<double>(ncell) / static_cast<double>(std::max<std::size_t>(n, 1));
+    const int ranges = std::clamp(static_cast<int>(std::min(8.0 / cellsPerParticle, 4096.0)), 1, omp_get_max_threads());
+#pragma omp parallel num_threads(ranges)
     {
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
 #pragma omp single
@@ -88,7 +92,7 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
             rangeHi_.resize(nt);
         }  // implied barrier
         const std::size_t a0 = n * t / nt, a1 = n * (t + 1) / nt;
-        std::int64_t* count = rangeCounts_.data() + static_cast<std::size_t>(t) * ncell;
+        std::uint32_t* count = rangeCounts_.data() + static_cast<std::size_t>(t) * ncell;
         std::fill(count, count + ncell, 0);
         double hmax = 0;
         Vec lo = Vec::Constant(1e300), hi = Vec::Constant(-1e300);
@@ -107,9 +111,9 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
             for (std::int64_t c = 0; c < ncell; ++c) {
                 std::int64_t run = g.start[c];
                 for (int r = 0; r < nt; ++r) {
-                    std::int64_t& k = rangeCounts_[static_cast<std::size_t>(r) * ncell + c];
+                    std::uint32_t& k = rangeCounts_[static_cast<std::size_t>(r) * ncell + c];
                     const std::int64_t here = k;
-                    k = run;
+                    k = static_cast<std::uint32_t>(run);  // slots fit: member indices are 32-bit
                     run += here;
                 }
                 g.start[c + 1] = run;
@@ -120,7 +124,7 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
         }  // implied barrier
         for (std::size_t a = a0; a < a1; ++a) {
             if (!member(a)) continue;
-            const std::int64_t slot = count[cellOf[a]]++;
+            const std::uint32_t slot = count[cellOf[a]]++;
             g.members[slot] = static_cast<std::uint32_t>(a);
             g.xs[slot] = x[a];
             g.hs[slot] = h[a];

@@ -86,7 +86,7 @@ private:
     std::vector<std::uint8_t> inCoarse_;
     std::vector<double> hScratch_;
     std::vector<std::int64_t> coarseCellOf_;   ///< coarse cell of each particle (-1: not coarse)
-    std::vector<std::int64_t> rangeCounts_;    ///< fillCells: per thread range and cell
+    std::vector<std::uint32_t> rangeCounts_;   ///< fillCells: per particle range and cell
     std::vector<double> rangeHmax_;
     std::vector<Vec> rangeLo_, rangeHi_;
     static constexpr std::size_t kChunk = 512;  ///< particles per neighbour-list chunk
