@@ -214,26 +214,25 @@ void Simulation<D>::pairForces() {
     }
 }
 
-template <int D>
-void Simulation<D>::pairPassGas() {
-    // Without solids pass 2 needs nothing from pass 1: both in one neighbour loop. Gas stress is
-    // isotropic, sigma/rho^2 = -(p/rho^2) I, so T_ab = -(p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab) I is a
-    // scalar s_ab: dv_a/dt = sum_b m_b s_ab grad_a W_ab and, with g_ab = v_ba . grad_a W_ab,
-    // de_a/dt = 1/2 sum_b m_b s_ab g_ab (Eq. 21), drho_a/dt = -sum_b m_b g_ab (Eq. 19) and
-    // div v_a = sum_b (m_b/rho_b) g_ab. Gas needs no velocity-gradient tensor (only solids use it).
-    const std::size_t n = P_.size();
-    const bool volumeForm = spec_.numerics.volumeContinuity;
-    const double betaOverAlpha = spec_.numerics.betaOverAlpha;
+/// The gas pair loop of pairPassGas. Compiled twice, for AVX2 and for the
+/// baseline x86-64 (SSE2), and picked at run time by the CPU: the AVX2 version runs the block
+/// loops four pairs at a time. Neither uses fused multiply-adds (AVX2 does not imply FMA), so
+/// both give the same results to the bit (docs/benchmarks.md).
+template <int D, class Parts, class Grid>
+static __attribute__((flatten, target_clones("avx2", "default")))
+void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha) {
+    using Vec = typename Dim<D>::Vec;
+    const std::size_t n = P.size();
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
-        const Vec va = P_.v[a];
-        const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        const double sa = -P_.p[a] / (rhoa * rhoa);  // = sigmaOverRho2(0, 0), read as p: one array less
+        const Vec va = P.v[a];
+        const double rhoa = P.rho[a], ca = P.c[a], alphaa = P.alpha[a];
+        const double sa = -P.p[a] / (rhoa * rhoa);  // = sigmaOverRho2(0, 0), read as p: one array less
         double dedt = 0, drho = 0, divv = 0;
         Vec acc = Vec::Zero(), xsph = Vec::Zero();
         GasPairTerms<D> t;
-        forEachNeighbourBlock<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
-            t.gather(P_, va, list, m);
+        forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
+            t.gather(P, va, list, m);
             t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha);
             // the sums, in neighbour order; coincident pairs add exact zeros (W = grad W = 0)
             for (std::size_t j = 0; j < m; ++j) {
@@ -244,12 +243,24 @@ void Simulation<D>::pairPassGas() {
                 dedt += t.dedt[j];
             }
         });
-        P_.drhodt[a] = volumeForm ? -rhoa * divv : drho;
-        P_.divv[a] = divv;
-        P_.xsph[a] = xsph;
-        P_.dvdt[a] = acc;
-        P_.dedt[a] = dedt;
+        P.drhodt[a] = volumeForm ? -rhoa * divv : drho;
+        P.divv[a] = divv;
+        P.xsph[a] = xsph;
+        P.dvdt[a] = acc;
+        P.dedt[a] = dedt;
     }
+}
+
+template <int D>
+void Simulation<D>::pairPassGas() {
+    // Without solids pass 2 needs nothing from pass 1: both in one neighbour loop. Gas stress is
+    // isotropic, sigma/rho^2 = -(p/rho^2) I, so T_ab = -(p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab) I is a
+    // scalar s_ab: dv_a/dt = sum_b m_b s_ab grad_a W_ab and, with g_ab = v_ba . grad_a W_ab,
+    // de_a/dt = 1/2 sum_b m_b s_ab g_ab (Eq. 21), drho_a/dt = -sum_b m_b g_ab (Eq. 19) and
+    // div v_a = sum_b (m_b/rho_b) g_ab. Gas needs no velocity-gradient tensor (only solids use it).
+    const bool volumeForm = spec_.numerics.volumeContinuity;
+    const double betaOverAlpha = spec_.numerics.betaOverAlpha;
+    gasPairLoop<D>(P_, grid_, volumeForm, betaOverAlpha);
 }
 
 template <int D>

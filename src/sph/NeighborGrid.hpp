@@ -64,8 +64,9 @@ private:
         std::vector<double> hs;              ///< smoothing lengths of the members
         Vec memberLo, memberHi;              ///< bounding box of the members
         std::int64_t cellIndex(const Vec& x) const;
-        /// False when no member lies within `radius` of x in every coordinate (the search can
-        /// be skipped: in the two-level grid most particles are far from the few coarse ones).
+        /// False when x lies farther than `radius` from the members' bounding box in some
+        /// coordinate, so that no member is within `radius` of x and the search can be skipped
+        /// (in the two-level grid most particles are far from the few coarse ones).
         bool mayReach(const Vec& x, double radius) const {
             return !members.empty() && (x.array() >= memberLo.array() - radius).all() &&
                    (x.array() <= memberHi.array() + radius).all();
