@@ -217,10 +217,15 @@ void Simulation<D>::pairForces() {
 /// The gas pair loop of pairPassGas. Compiled twice, for AVX2 and for the
 /// baseline x86-64 (SSE2), and picked at run time by the CPU: the AVX2 version runs the block
 /// loops four pairs at a time. Neither uses fused multiply-adds (AVX2 does not imply FMA), so
-/// both give the same results to the bit (docs/benchmarks.md).
+/// both give the same results to the bit (docs/benchmarks.md). GCC on x86-64 only.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// flatten: everything the loop calls is compiled into each version (clang cannot combine the two)
+#define BLASTSPH_X86_CLONES __attribute__((flatten, target_clones("avx2", "default")))
+#else
+#define BLASTSPH_X86_CLONES
+#endif
 template <int D, class Parts, class Grid>
-static __attribute__((flatten, target_clones("avx2", "default")))
-void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha) {
+static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha) {
     using Vec = typename Dim<D>::Vec;
     const std::size_t n = P.size();
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
