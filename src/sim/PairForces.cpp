@@ -155,7 +155,8 @@ inline double monaghanPi(double vx, double r, double hab, double alpha, double c
 
 /// The per-pair terms of the gas pair loop for one block of neighbours (pairPassGas), in three
 /// stages: gather the neighbours' fields through the list, compute every term with no loads
-/// through the list and no branch (GCC runs it two pairs at a time, its divisions included),
+/// through the list and no branch (vectorised, divisions included: two pairs at a time with SSE2,
+/// four with AVX2),
 /// then the caller adds them up in neighbour order. The terms are the same expressions, in the
 /// same order of operations, as a per-pair loop would use, so the sums are the same to the bit.
 template <int D>
@@ -214,16 +215,17 @@ void Simulation<D>::pairForces() {
     }
 }
 
-/// The gas pair loop of pairPassGas. Compiled twice, for AVX2 and for the
-/// baseline x86-64 (SSE2), and picked at run time by the CPU: the AVX2 version runs the block
-/// loops four pairs at a time. Neither uses fused multiply-adds (AVX2 does not imply FMA), so
-/// both give the same results to the bit (docs/benchmarks.md). GCC on x86-64 only.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 // flatten: everything the loop calls is compiled into each version (clang cannot combine the two)
 #define BLASTSPH_X86_CLONES __attribute__((flatten, target_clones("avx2", "default")))
 #else
 #define BLASTSPH_X86_CLONES
 #endif
+
+/// The gas pair loop of pairPassGas. With GCC on x86-64 it is compiled twice, for AVX2 and for
+/// the baseline x86-64 (SSE2), and the CPU picks one at load time: the AVX2 version runs the
+/// block loops four pairs at a time. Neither uses fused multiply-adds (AVX2 does not imply FMA),
+/// so both give the same results to the bit (docs/benchmarks.md).
 template <int D, class Parts, class Grid>
 static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha) {
     using Vec = typename Dim<D>::Vec;
