@@ -61,7 +61,8 @@ void NeighborGrid<D>::setUpCells(Cells& g, double side, const Vec& lo, const Vec
 
 template <int D>
 void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
-                                const std::vector<std::uint8_t>& inCoarse, bool coarse) {
+                                const std::vector<std::int64_t>& cellOf, const std::vector<std::uint8_t>& inCoarse,
+                                bool coarse) {
     // Stable counting sort of the grid's particles (in index order) into its cells, in parallel:
     // each thread counts its own contiguous range of particles per cell; a particle's slot is the
     // start of its cell, plus the counts of the earlier ranges in that cell, plus its place in its
@@ -70,12 +71,6 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
     for (int k = 0; k < D; ++k) ncell *= g.dims[k];
     const std::size_t n = x.size();
     g.start.assign(ncell + 1, 0);
-    std::vector<std::int64_t>& cellOf = coarse ? coarseCellOf_ : cellOf_;
-    if (coarse) {
-        coarseCellOf_.resize(n);
-#pragma omp parallel for schedule(static)
-        for (std::size_t a = 0; a < n; ++a) coarseCellOf_[a] = inCoarse[a] ? g.cellIndex(x[a]) : -1;
-    }
     auto member = [&](std::size_t a) { return static_cast<bool>(inCoarse[a]) == coarse; };
     // At most as many ranges as keep the counts (4 bytes per range and cell) within 32 bytes per
     // particle, about the size of the members' own arrays: a sparse grid of many cells gets fewer.
@@ -186,10 +181,13 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
     cellOf_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) cellOf_[a] = fine_.cellIndex(x[a]);
-    fillCells(fine_, x, h, inCoarse_, false);
+    fillCells(fine_, x, h, cellOf_, inCoarse_, false);
     if (twoLevel) {
         setUpCells(coarse_, std::max(hmax, fine_.cell), lo, hi, maxCells);
-        fillCells(coarse_, x, h, inCoarse_, true);
+        coarseCellOf_.resize(n);
+#pragma omp parallel for schedule(static)
+        for (std::size_t a = 0; a < n; ++a) coarseCellOf_[a] = inCoarse_[a] ? coarse_.cellIndex(x[a]) : -1;
+        fillCells(coarse_, x, h, coarseCellOf_, inCoarse_, true);
     } else {
         coarse_.members.clear();
     }

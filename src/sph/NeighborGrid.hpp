@@ -77,8 +77,9 @@ private:
         void forCandidateRuns(const Vec& x, int reach, F&& f) const;
     };
     void setUpCells(Cells& g, double side, const Vec& lo, const Vec& hi, double maxCells) const;
+    /// Counting sort of the particles with inCoarse == coarse into g's cells (cellOf: their cells).
     void fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
-                   const std::vector<std::uint8_t>& inCoarse, bool coarse);
+                   const std::vector<std::int64_t>& cellOf, const std::vector<std::uint8_t>& inCoarse, bool coarse);
 
     Cells fine_, coarse_;
     std::vector<std::vector<std::uint32_t>> chunkLists_;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <initializer_list>
 #include <omp.h>
 #include <random>
 #include <set>
@@ -83,6 +84,20 @@ std::vector<std::vector<std::uint32_t>> lists(const NeighborGrid<D>& g, std::siz
     std::vector<std::vector<std::uint32_t>> out(n);
     for (std::size_t a = 0; a < n; ++a) out[a].assign(g.begin(a), g.end(a));
     return out;
+}
+
+/// The lists built with each of the thread counts, in order, equal `expected`.
+template <int D>
+void expectSameListsWithThreads(const Cloud<D>& c, const std::vector<std::vector<std::uint32_t>>& expected,
+                                std::initializer_list<int> threadCounts) {
+    const int saved = omp_get_max_threads();
+    for (int t : threadCounts) {
+        omp_set_num_threads(t);
+        NeighborGrid<D> g;
+        g.build(c.x, c.h);
+        EXPECT_EQ(lists(g, c.x.size()), expected) << "D = " << D << ", " << t << " threads";
+    }
+    omp_set_num_threads(saved);
 }
 
 template <int D>
@@ -242,14 +257,7 @@ TEST(NeighborGrid, RepeatedBuildsAreIdentical) {
     NeighborGrid<3> g2;
     g2.build(c.x, c.h);
     EXPECT_EQ(lists(g2, c.x.size()), first);
-    const int saved = omp_get_max_threads();
-    for (int t : {1, 2, 3, 7}) {
-        omp_set_num_threads(t);
-        NeighborGrid<3> g3;
-        g3.build(c.x, c.h);
-        EXPECT_EQ(lists(g3, c.x.size()), first) << t << " threads";
-    }
-    omp_set_num_threads(saved);
+    expectSameListsWithThreads(c, first, {1, 2, 3, 7});
 }
 
 TEST(NeighborGrid, EmptyAndSingle) {
@@ -287,15 +295,7 @@ void bigHTest(std::uint64_t seed, double hmin) {
     expectEqualsBruteForce(c, g);
     // Both levels are filled by a parallel counting sort: the lists, in order, must not depend
     // on the number of threads.
-    const auto first = lists(g, c.x.size());
-    const int saved = omp_get_max_threads();
-    for (int t : {2, 3, 7}) {
-        omp_set_num_threads(t);
-        NeighborGrid<D> gt;
-        gt.build(c.x, c.h);
-        EXPECT_EQ(lists(gt, c.x.size()), first) << "D = " << D << ", " << t << " threads";
-    }
-    omp_set_num_threads(saved);
+    expectSameListsWithThreads(c, lists(g, c.x.size()), {2, 3, 7});
 }
 
 TEST(NeighborGrid, LargeSmoothingLengthsInsideTheCloud) {
