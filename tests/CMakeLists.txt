@@ -55,3 +55,13 @@ if(BLASTSPH_FUZZ_IN_TESTS)
   set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1200
     ENVIRONMENT "BLASTSPH_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
 endif()
+
+# The 1D Lagrangian reference hydrocode of the program burn (tools/lagrange_burn.py, not SPH)
+# against the exact weak point of the Rayleigh line; it is the converged reference for the 2D
+# slab's centre-line peaks in docs/validation.md. Needs Debian's python3 with numpy.
+find_program(BLASTSPH_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(BLASTSPH_DEBIAN_PYTHON)
+  add_test(NAME lagrange_burn_reference
+           COMMAND ${BLASTSPH_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_lagrange_burn.py)
+  set_tests_properties(lagrange_burn_reference PROPERTIES LABELS verification TIMEOUT 300)
+endif()

@@ -104,6 +104,34 @@ CjState chapmanJouguet(const Jwl& j) {
 
 // ---------------------------------------------------------------------------------------------
 
+OverdrivenStates overdrivenStates(const Jwl& j, double D) {
+    const CjState cj = chapmanJouguet(j);
+    if (D < cj.D) throw std::invalid_argument("overdrivenStates: D is below the CJ speed of the set");
+    // g(V) = p_H(V) - rho0 D^2 (1 - V) is <= 0 at V_CJ and positive on either side far enough
+    // out: bracket each root by stepping away from V_CJ, then bisect.
+    const auto g = [&](double V) { return productHugoniotPressure(j, V) - rayleighPressure(j, D, V); };
+    const auto root = [&](double direction) {
+        double inner = cj.V, outer = cj.V;
+        for (double step = 1e-6; g(outer) <= 0.0; step *= 2.0) {
+            inner = outer;
+            outer = cj.V + direction * step;
+            if (outer <= j.omega / (2.0 + j.omega) || outer >= 1.0)
+                throw std::runtime_error("overdrivenStates: no intersection with the Hugoniot");
+        }
+        for (int it = 0; it < 200 && std::abs(outer - inner) > 1e-15; ++it) {
+            const double mid = 0.5 * (inner + outer);
+            (g(mid) <= 0.0 ? inner : outer) = mid;
+        }
+        return 0.5 * (inner + outer);
+    };
+    OverdrivenStates s{};
+    s.Vweak = root(+1.0);
+    s.Vstrong = root(-1.0);
+    s.pWeak = rayleighPressure(j, D, s.Vweak);
+    s.pStrong = rayleighPressure(j, D, s.Vstrong);
+    return s;
+}
+
 TaylorWave::TaylorWave(const Jwl& jwl, DetonationEnd end) : jwl_(jwl), end_(end) {
     cj_ = chapmanJouguet(jwl_);
     C_ = isentropeConstant(jwl_, cj_.V, cj_.p);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <stdexcept>
 
 #include "analysis/ExactDetonation.hpp"
 
@@ -66,6 +67,32 @@ TEST(ChapmanJouguet, HugoniotStartsAtConstantVolumeBurn) {
     // At V = 1 the Hugoniot is the constant-volume burn state, 8.38 GPa for TNT (physics.md 2).
     EXPECT_REL(productHugoniotPressure(tnt(), 1.0), 8.38e9, 1e-3);
     EXPECT_REL(productHugoniotPressure(tnt(), 1.0), tnt().pressure(1630.0, tnt().e0()), 1e-12);
+}
+
+TEST(OverdrivenStates, TntProgramBurnSpeed) {
+    // The data file's D = 6930 m/s is 0.65 m/s above the set's own CJ speed (6929.35 m/s): the
+    // Rayleigh line cuts the Hugoniot twice. Reference values from an independent scan of
+    // p_H(V) - rho0 D^2 (1 - V) on 4e5 points (tools/lagrange_burn.py): 20.627 and 21.384 GPa.
+    const Jwl j = tnt();
+    const OverdrivenStates s = overdrivenStates(j, 6930.0);
+    EXPECT_REL(s.pWeak, 20.627e9, 1e-3);
+    EXPECT_REL(s.pStrong, 21.384e9, 1e-3);
+    for (double V : {s.Vweak, s.Vstrong})
+        EXPECT_REL(productHugoniotPressure(j, V), rayleighPressure(j, 6930.0, V), 1e-9);
+    const CjState cj = chapmanJouguet(j);
+    EXPECT_LT(s.pWeak, cj.p);
+    EXPECT_GT(s.pStrong, cj.p);
+    EXPECT_GT(s.Vweak, cj.V);
+    EXPECT_LT(s.Vstrong, cj.V);
+}
+
+TEST(OverdrivenStates, MergeAtTheCjSpeedAndRejectSlowerOnes) {
+    const Jwl j = tnt();
+    const CjState cj = chapmanJouguet(j);
+    const OverdrivenStates s = overdrivenStates(j, cj.D * (1 + 1e-9));
+    EXPECT_REL(s.pWeak, cj.p, 1e-3);
+    EXPECT_REL(s.pStrong, cj.p, 1e-3);
+    EXPECT_THROW(overdrivenStates(j, 0.99 * cj.D), std::invalid_argument);
 }
 
 TEST(TaylorWave, TntCheckValues) {

@@ -1,7 +1,9 @@
 // The paper's 1D TNT detonation (section 4.1) at paper resolution (4000 particles) against the
 // exact CJ detonation + Taylor wave with a free surface at x = 0 (physics.md section 3):
 //  - pressure front within 1% of D t at 6 and 12 us; reaches x = 0.1 m at 14.4 us +- 1%;
-//  - peak pressure within 5% of P_CJ once the front is past 0.05 m;
+//  - peak pressure within 5% of P_CJ once the front is past 0.05 m, and within 1% of the exact end
+//    state of the model's steady reaction zone: the weak point of the Rayleigh line at the burn's
+//    D = 6930 m/s, 0.65 m/s above the set's D_CJ (20.63 GPa), also for Fig. 7's widest zone;
 //  - L1 errors of p, rho, v on [0, D t] at 12 us under 5% of the CJ values;
 //  - conservation: mass exact, momentum to round-off, total energy drift under 0.5%;
 //  - Fig. 7: the peak pressure approaches P_CJ as the reaction zone grows past dx.
@@ -41,6 +43,7 @@ TEST(Tnt1d, AgainstExactSolution) {
     const Jwl& jwl = tntOf(spec);
     const TaylorWave wave(jwl, DetonationEnd::FreeSurface);
     const CjState cj = wave.cj();
+    const OverdrivenStates ends = overdrivenStates(jwl, jwl.Dcj);  // the burn lights at jwl.Dcj
     std::vector<double> times;
     for (double t = 0.5e-6; t < 14.41e-6; t += 0.5e-6) times.push_back(t);
     times.push_back(6e-6);
@@ -66,6 +69,7 @@ TEST(Tnt1d, AgainstExactSolution) {
             const double pk = peakPressure(sim);
             std::printf("TNT 1D: t = %.1f us  front %.4f m  peak p = %.3f GPa (P_CJ %.3f)\n", t * 1e6, xf, pk / 1e9, cj.p / 1e9);
             EXPECT_NEAR(pk, cj.p, 0.05 * cj.p) << "peak pressure at t = " << t;
+            EXPECT_NEAR(pk, ends.pWeak, 0.01 * ends.pWeak) << "peak pressure against the weak point at t = " << t;
         }
         if (std::abs(t - 12e-6) < 1e-12) {
             const auto& P = sim.particles();
@@ -137,4 +141,9 @@ TEST(Tnt1d, PeakPressureConvergesWithReactionZone) {
     // reaction zone is larger than ours; docs/validation.md gives both.)
     for (std::size_t i = 1; i < peaks.size(); ++i) EXPECT_LT(peaks[i], peaks[i - 1]) << "w = " << zones[i];
     for (std::size_t i = 1; i < dev.size(); ++i) EXPECT_LT(dev[i], 0.05) << "w = " << zones[i];
+    // The exact end state of the steady reaction zone of the program burn at D = 6930 m/s (slightly
+    // overdriven): the weak point of the Rayleigh line. (Without a zone there is no steady structure
+    // to compare with; the peak is still rising in this window.)
+    const OverdrivenStates ends = overdrivenStates(tntOf(base), tntOf(base).Dcj);
+    EXPECT_NEAR(peaks.back(), ends.pWeak, 0.01 * ends.pWeak) << "w = 1e-4 m against the weak point";
 }
