@@ -64,7 +64,10 @@ def rayleigh_hugoniot_points(par, D):
     return sorted(roots, key=lambda vp: vp[1])
 
 
-def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.4, cq=2.0, cl=0.3):
+def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.4, cq=2.0, cl=0.3, return_profile=False):
+    """Lights the explosive at r = 0, t = 0 and runs until the front is 4 w past the last gauge.
+    Returns the peak pressure and peak speed at each gauge and the step count; with
+    return_profile also the initial cell centres and every cell's peak pressure (until t_end)."""
     k = {"planar": 0, "cylindrical": 1, "spherical": 2}[geometry]
     D, rho0 = par["D_cj"], par["rho0"]
     n = int(round(length / dr))
@@ -85,6 +88,7 @@ def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.4, cq=2.0, cl=0.
     Y = np.zeros(n)
     cells = [int(np.argmin(abs(rc0 - g))) for g in gauges]
     nodes = [int(np.argmin(abs(r - g))) for g in gauges]
+    peak_all = np.zeros(n)                          # peak pressure of every cell
     peak_p = np.zeros(len(gauges))
     peak_u = np.zeros(len(gauges))
     if t_end is None:
@@ -121,9 +125,12 @@ def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.4, cq=2.0, cl=0.
         p_new = np.maximum(p_new, 0.0)
         rho, e, p = rho_new, e_new, p_new
         _, _, c2 = jwl(par, rho, e)
+        np.maximum(peak_all, p, out=peak_all)
         peak_p = np.maximum(peak_p, p[cells])
         peak_u = np.maximum(peak_u, u[nodes])
         steps += 1
+    if return_profile:
+        return peak_p, peak_u, steps, rc0, peak_all
     return peak_p, peak_u, steps
 
 

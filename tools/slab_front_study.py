@@ -5,15 +5,19 @@ against wide slab, at the paper's resolution (docs/validation.md, "2D TNT slab")
 Writes variants of cases/tnt_slab_2d.toml (same spacing, h0, reaction zone and explosive) into
 OUT, runs them with blastsph and prints the peak pressure and speed at the centre-line gauges:
   * w10_point_L100: the paper's case itself (10 mm wide, point detonator), gauges 20/50/90 mm;
-  * w10_plane_L100: the same slab lit along its whole short edge (one detonator per particle
-    column, so the front is plane), gauges 20/50/90 mm;
+  * w10_plane_L100: the same slab lit along its whole short edge by a plane detonator
+    (`normal = [0, 1]`), gauges 20/50/90 mm;
   * w30_point_L60 and w30_plane_L60: a 30 mm wide slab, 60 mm long, gauges 20/50 mm.
 The plane front reaches P_CJ at this resolution; the point-lit (diverging) front does not, and the
 slab width does not change it (the side release does not reach the peak). Compare with
 tools/lagrange_burn.py, the converged 1D planar and cylindrical solutions of the same model.
 
+With --plot PNG it also draws the centre-line peaks against distance with the converged model
+(tools/lagrange_burn.py, cylindrical, dr = 20 um, cfl 0.2: within 0.1 GPa of its finest run) and
+the exact planar end state (the weak point); --reuse skips variants whose run is already in OUT.
+
 Usage: /usr/bin/python3 tools/slab_front_study.py --exe build/blastsph [--out out/slab_front]
-       [--threads 2] [--only NAME,...]
+       [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse]
 """
 from __future__ import annotations
 
@@ -21,7 +25,11 @@ import argparse
 import csv
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import lagrange_burn  # noqa: E402
 
 SPACING = 1.25e-4
 VARIANTS = {  # name: (width m, length m, plane front, gauges m, end time s)
@@ -42,10 +50,8 @@ def case_text(name, width, length, plane, gauges, end, explosive):
         '[burn]\nreaction_zone = 6e-4\n',
         '[output]\ntimes = []\nvtu = false\n',
     ]
-    if plane:  # one detonator under each particle column: t_b = y / D for every particle
-        columns = round(width / SPACING)
-        for i in range(columns):
-            lines.append(f"[[detonator]]\nposition = [{-half + (i + 0.5) * SPACING:.7e}, 0.0]\n")
+    if plane:  # the whole edge y = 0 lit at t = 0: t_b = y / D for every particle
+        lines.append("[[detonator]]\nposition = [0.0, 0.0]\nnormal = [0.0, 1.0]\n")
     else:
         lines.append("[[detonator]]\nposition = [0.0, 0.0]\n")
     for k, y in enumerate(gauges, 1):
@@ -64,28 +70,70 @@ def peaks(run_dir, count):
     return out
 
 
+def plot(png, results, explosive):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    with open(explosive, "rb") as fh:
+        par = tomllib.load(fh)
+    _, _, _, r, peak = lagrange_burn.run(par, "cylindrical", 2e-5, 0.1, 6e-4, [0.09], cfl=0.2,
+                                         return_profile=True)
+    (_, p_weak), _ = lagrange_burn.rayleigh_hugoniot_points(par, par["D_cj"])
+    keep = (r > 2e-3) & (r <= 0.09)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.axhspan(0.95 * par["P_cj"] / 1e9, 1.05 * par["P_cj"] / 1e9, color="0.9", label="P_CJ +- 5%")
+    ax.axhline(p_weak / 1e9, color="tab:green", ls="--",
+               label=f"planar model, exact (weak point, {p_weak / 1e9:.2f} GPa)")
+    ax.plot(r[keep] * 1e3, peak[keep] / 1e9, color="k", label="point-lit model, converged (1D cylindrical hydrocode)")
+    styles = {"w10_point_L100": ("o", "tab:red", "SPH, paper's slab (point detonator)"),
+              "w30_point_L60": ("x", "tab:red", "SPH, 30 mm wide, point detonator"),
+              "w10_plane_L100": ("s", "tab:blue", "SPH, paper's slab lit by a plane front"),
+              "w30_plane_L60": ("+", "tab:blue", "SPH, 30 mm wide, plane front")}
+    for name, (gauges, values) in results.items():
+        m, c, label = styles[name]
+        ax.plot([g * 1e3 for g in gauges], [v[0] / 1e9 for v in values], m, color=c, ms=8, mfc="none", label=label)
+    ax.set_xlabel("distance from the detonator along the centre line (mm)")
+    ax.set_ylabel("peak pressure (GPa)")
+    ax.set_title("2D TNT slab, dx = 0.125 mm, w = 0.6 mm: centre-line peaks")
+    ax.set_ylim(14, 23)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--exe", default="build/blastsph")
     ap.add_argument("--out", default="out/slab_front")
     ap.add_argument("--threads", default="2")
     ap.add_argument("--only", default="", help="comma-separated variant names")
+    ap.add_argument("--plot", default="", help="PNG of the peaks against distance with the model")
+    ap.add_argument("--reuse", action="store_true", help="keep runs already in OUT")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     explosive = (Path(__file__).resolve().parent.parent / "data/explosives/tnt.toml").as_posix()
     names = [n for n in VARIANTS if not args.only or n in args.only.split(",")]
+    results = {}
     print("| variant | " + " | ".join(f"peak p / speed at {int(g * 1000)} mm" for g in (0.02, 0.05, 0.09)) + " |")
     print("|---|---|---|---|")
     for name in names:
         width, length, plane, gauges, end = VARIANTS[name]
         case = out / f"{name}.toml"
         case.write_text(case_text(name, width, length, plane, gauges, end, explosive))
-        subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads", args.threads],
-                       check=True)
-        cells = [f"{p / 1e9:.2f} GPa / {v:.0f} m/s" for p, v in peaks(out / name, len(gauges))]
+        if not (args.reuse and (out / name / "summary.json").exists()):
+            subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads", args.threads],
+                           check=True)
+        values = peaks(out / name, len(gauges))
+        results[name] = (gauges, values)
+        cells = [f"{p / 1e9:.2f} GPa / {v:.0f} m/s" for p, v in values]
         cells += [""] * (3 - len(cells))
         print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
+    if args.plot:
+        plot(args.plot, results, explosive)
+        print(f"wrote {args.plot}")
     return 0
 
 

@@ -237,6 +237,11 @@ CaseSpec readCase(const fs::path& file) {
         d.line = t.line();
         d.position = t.vector("position", c.dim);
         d.time = t.nonNegative("time", 0.0);
+        if (t.has("normal")) {
+            d.normal = t.vector("normal", c.dim);
+            if (!(d.normal.norm() > 0)) t.fail("normal", "must not be the zero vector");
+            d.normal.normalize();
+        }
         t.finish();
         c.detonators.push_back(d);
     }

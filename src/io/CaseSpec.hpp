@@ -30,6 +30,9 @@ struct RegionSpec {
 struct DetonatorSpec {
     Vec3 position = Vec3::Zero();
     double time = 0;          ///< initiation time t_k
+    /// Zero: a point detonator. Otherwise the unit normal of a plane detonator, which lights the
+    /// whole plane (2D: line) through `position` at t_k; the front runs away from it on both sides.
+    Vec3 normal = Vec3::Zero();
     long line = 0;
 };
 

@@ -115,8 +115,9 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     }
     if (P.size() == 0) throw InputError(file, 0, "region", "the case has zero particles");
     // Every detonator must sit in (within one spacing of) an explosive particle; it lights the
-    // charge (region) of the nearest one: t_b = min_k (t_k + |x - x_k| / D_CJ) over the
-    // detonators of that charge, so separate holes fire at their own times.
+    // charge (region) of the nearest one: t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators
+    // of that charge, so separate holes fire at their own times. d_k = |x - x_k| for a point
+    // detonator, |(x - x_k) . n_k| for a plane one.
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const auto& d = spec.detonators[k];
         std::size_t nearest = P.size();
@@ -131,9 +132,13 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                              "the detonator lies outside every explosive region");
         const int charge = regionOf[nearest];
         const double Dcj = std::get<Jwl>(spec.materials[P.material[nearest]].eos).Dcj;
+        const bool plane = d.normal.squaredNorm() > 0;
         for (std::size_t a = 0; a < P.size(); ++a)
-            if (regionOf[a] == charge)
-                P.burnTime[a] = std::min(P.burnTime[a], d.time + (embed<D>(P.x[a]) - d.position).norm() / Dcj);
+            if (regionOf[a] == charge) {
+                const Vec3 r = embed<D>(P.x[a]) - d.position;
+                const double dist = plane ? std::abs(r.dot(d.normal)) : r.norm();
+                P.burnTime[a] = std::min(P.burnTime[a], d.time + dist / Dcj);
+            }
     }
     return P;
 }

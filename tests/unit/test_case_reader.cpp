@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <variant>
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -487,6 +489,56 @@ TEST_F(CaseReaderTest, DetonatorOutsideExplosive) {
     std::string ok = kTnt;
     ok.replace(ok.find("position = 0.0"), 14, "position = 0.0105");
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("detonator_ok.toml", ok))));
+}
+
+namespace {
+// A 2D TNT strip [0, 0.01] x [0, 0.004] lit by a plane detonator on the line y = 0.002.
+const std::string kPlaneDetonator = R"([case]
+dimension = 2
+end_time = 1e-6
+
+[[material]]
+name = "tnt"
+file = "data/explosives/tnt.toml"
+
+[[region]]
+material = "tnt"
+spacing = 1e-3
+shape = { type = "box", min = [0.0, 0.0], max = [0.01, 0.004] }
+
+[[detonator]]
+position = [0.005, 0.002]
+normal = [0.0, 2.0]
+time = 1e-7
+)";
+}  // namespace
+
+TEST_F(CaseReaderTest, PlaneDetonatorLightsALine) {
+    // t_b = t_k + |(x - x_k) . n| / D on both sides of the line, whatever x is (the normal is
+    // normalised); a point detonator at the same place gives the distance to the point instead.
+    const CaseSpec c = readCase(write("plane_detonator.toml", kPlaneDetonator));
+    EXPECT_DOUBLE_EQ(c.detonators[0].normal.norm(), 1.0);
+    const Particles<2> P = setupParticles<2>(c);
+    const double D = std::get<Jwl>(c.materials[0].eos).Dcj;
+    ASSERT_EQ(P.size(), 40u);
+    for (std::size_t a = 0; a < P.size(); ++a)
+        EXPECT_NEAR(P.burnTime[a], 1e-7 + std::abs(P.x[a][1] - 0.002) / D, 1e-18) << "particle " << a;
+    std::string point = kPlaneDetonator;
+    point.replace(point.find("normal = [0.0, 2.0]\n"), 20, "");
+    const Particles<2> Q = setupParticles<2>(readCase(write("point_detonator.toml", point)));
+    for (std::size_t a = 0; a < Q.size(); ++a) {
+        const double r = std::hypot(Q.x[a][0] - 0.005, Q.x[a][1] - 0.002);
+        EXPECT_NEAR(Q.burnTime[a], 1e-7 + r / D, 1e-18) << "particle " << a;
+    }
+}
+
+TEST_F(CaseReaderTest, ZeroDetonatorNormal) {
+    std::string text = kPlaneDetonator;
+    text.replace(text.find("normal = [0.0, 2.0]"), 19, "normal = [0.0, 0.0]");
+    const fs::path f = write("zero_normal.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "normal = [0.0, 0.0]"), "detonator[0].normal");
+    EXPECT_NE(std::string(e.what()).find("zero vector"), std::string::npos) << e.what();
 }
 
 TEST_F(CaseReaderTest, DetonatorInGasNotExplosive) {
