@@ -8,8 +8,9 @@ OUT, runs them with blastsph and prints the peak pressure and speed at the centr
   * w10_plane_L100: the same slab lit along its whole short edge by a plane detonator
     (`normal = [0, 1]`), gauges 20/50/90 mm;
   * w30_point_L60 and w30_plane_L60: a 30 mm wide slab, 60 mm long, gauges 20/50 mm.
-The plane front reaches P_CJ at this resolution; the point-lit (diverging) front does not, and the
-slab width does not change it (the side release does not reach the peak). Compare with
+The plane front reaches P_CJ at this resolution (and overshoots it: a lattice-aligned plane front
+is unstable at h = 1.2 dx, see docs/validation.md); the point-lit (diverging) front does not, and
+the slab width does not change it (the side release does not reach the peak). Compare with
 tools/lagrange_burn.py, the converged 1D planar and cylindrical solutions of the same model.
 
 With --plot PNG it also draws the centre-line peaks against distance with the converged model
@@ -17,7 +18,7 @@ With --plot PNG it also draws the centre-line peaks against distance with the co
 the exact planar end state (the weak point); --reuse skips variants whose run is already in OUT.
 
 Usage: /usr/bin/python3 tools/slab_front_study.py --exe build/blastsph [--out out/slab_front]
-       [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse]
+       [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse] [--refine K]
 """
 from __future__ import annotations
 
@@ -40,12 +41,12 @@ VARIANTS = {  # name: (width m, length m, plane front, gauges m, end time s)
 }
 
 
-def case_text(name, width, length, plane, gauges, end, explosive):
+def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACING):
     half = width / 2
     lines = [
         f'[case]\nname = "{name}"\ndimension = 2\nend_time = {end}\n',
         f'[[material]]\nname = "tnt"\nfile = "{explosive}"\n',
-        f'[[region]]\nmaterial = "tnt"\nspacing = {SPACING}\nh_factor = 1.2\n'
+        f'[[region]]\nmaterial = "tnt"\nspacing = {spacing}\nh_factor = 1.2\n'
         f'shape = {{ type = "box", min = [{-half}, 0.0], max = [{half}, {length}] }}\n',
         '[burn]\nreaction_zone = 6e-4\n',
         '[output]\ntimes = []\nvtu = false\n',
@@ -89,7 +90,7 @@ def plot(png, results, explosive):
     ax.plot(r[keep] * 1e3, peak[keep] / 1e9, color="k", label="point-lit model, converged (1D cylindrical hydrocode)")
     styles = {"w10_point_L100": ("o", "tab:red", "SPH, paper's slab (point detonator)"),
               "w30_point_L60": ("x", "tab:red", "SPH, 30 mm wide, point detonator"),
-              "w10_plane_L100": ("s", "tab:blue", "SPH, paper's slab lit by a plane front"),
+              "w10_plane_L100": ("s", "tab:blue", "SPH, paper's slab lit by a plane front (unstable when refined)"),
               "w30_plane_L60": ("+", "tab:blue", "SPH, 30 mm wide, plane front")}
     for name, (gauges, values) in results.items():
         m, c, label = styles[name]
@@ -111,6 +112,8 @@ def main(argv=None):
     ap.add_argument("--only", default="", help="comma-separated variant names")
     ap.add_argument("--plot", default="", help="PNG of the peaks against distance with the model")
     ap.add_argument("--reuse", action="store_true", help="keep runs already in OUT")
+    ap.add_argument("--refine", type=int, default=1,
+                    help="divide the spacing (and so h0 = 1.2 dx) by this factor; names get _xK")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -119,15 +122,16 @@ def main(argv=None):
     results = {}
     print("| variant | " + " | ".join(f"peak p / speed at {int(g * 1000)} mm" for g in (0.02, 0.05, 0.09)) + " |")
     print("|---|---|---|---|")
-    for name in names:
-        width, length, plane, gauges, end = VARIANTS[name]
+    for variant in names:
+        width, length, plane, gauges, end = VARIANTS[variant]
+        name = variant if args.refine == 1 else f"{variant}_x{args.refine}"
         case = out / f"{name}.toml"
-        case.write_text(case_text(name, width, length, plane, gauges, end, explosive))
+        case.write_text(case_text(name, width, length, plane, gauges, end, explosive, SPACING / args.refine))
         if not (args.reuse and (out / name / "summary.json").exists()):
             subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads", args.threads],
                            check=True)
         values = peaks(out / name, len(gauges))
-        results[name] = (gauges, values)
+        results[variant] = (gauges, values)
         cells = [f"{p / 1e9:.2f} GPa / {v:.0f} m/s" for p, v in values]
         cells += [""] * (3 - len(cells))
         print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
