@@ -46,6 +46,7 @@ set(BLASTSPH_CORE_SOURCES
   src/io/VtuReader.cpp
   src/io/TomlTable.cpp
   src/io/CaseReader.cpp
+  src/io/CaseWarnings.cpp
   src/io/Shapes.cpp
   src/io/Json.cpp
   src/io/Checkpoint.cpp

@@ -13,6 +13,7 @@
 #include "analysis/FragmentRun.hpp"
 #include "core/Error.hpp"
 #include "io/CaseSpec.hpp"
+#include "io/CaseWarnings.hpp"
 #include "sim/Run.hpp"
 
 using namespace blastsph;
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         const CaseSpec spec = readCase(caseFile);
+        if (*run || *check)
+            for (const std::string& w : caseWarnings(spec)) fmt::print(stderr, "blastsph: warning: {}\n", w);
         if (*run) {
             RunOptions opt;
             opt.outDir = outDir.empty() ? std::filesystem::path("out") / spec.name : std::filesystem::path(outDir);

@@ -64,7 +64,7 @@ def rayleigh_hugoniot_points(par, D):
     return sorted(roots, key=lambda vp: vp[1])
 
 
-def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.4, cq=2.0, cl=0.3, return_profile=False):
+def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.1, cq=2.0, cl=0.3, return_profile=False):
     """Lights the explosive at r = 0, t = 0 and runs until the front is 4 w past the last gauge.
     Returns the peak pressure and peak speed at each gauge and the step count; with
     return_profile also the initial cell centres and every cell's peak pressure (until t_end)."""

@@ -3,6 +3,7 @@
 // class of input error, each of which must throw InputError naming the file, the line and the key.
 #include "core/Error.hpp"
 #include "io/CaseSpec.hpp"
+#include "io/CaseWarnings.hpp"
 #include "material/DruckerPrager.hpp"
 #include "sim/Setup.hpp"
 
@@ -530,6 +531,22 @@ TEST_F(CaseReaderTest, PlaneDetonatorLightsALine) {
         const double r = std::hypot(Q.x[a][0] - 0.005, Q.x[a][1] - 0.002);
         EXPECT_NEAR(Q.burnTime[a], 1e-7 + r / D, 1e-18) << "particle " << a;
     }
+}
+
+TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
+    // docs/validation.md: such a front is unstable at h = 1.2 dx, measured stable at 2 dx.
+    const fs::path f = write("plane_warn.toml", kPlaneDetonator);
+    const std::vector<std::string> w = caseWarnings(readCase(f));
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find(f.string() + ":" + std::to_string(lineOf(kPlaneDetonator, "[[detonator]]"))), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("detonator[0].normal"), std::string::npos) << w[0];
+    std::string wide = kPlaneDetonator;
+    wide.replace(wide.find("spacing = 1e-3"), 14, "spacing = 1e-3\nh_factor = 2.0");
+    EXPECT_TRUE(caseWarnings(readCase(write("plane_h2.toml", wide))).empty());
+    std::string tilted = kPlaneDetonator;
+    tilted.replace(tilted.find("normal = [0.0, 2.0]"), 19, "normal = [1.0, 2.0]");
+    EXPECT_TRUE(caseWarnings(readCase(write("plane_tilted.toml", tilted))).empty());
+    EXPECT_TRUE(caseWarnings(readCase(write("point.toml", kTnt))).empty());
 }
 
 TEST_F(CaseReaderTest, ZeroDetonatorNormal) {

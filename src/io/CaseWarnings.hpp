@@ -1,0 +1,16 @@
+// Advice on valid cases that are known to behave badly (printed by `blastsph run` and `check`,
+// never an error): measured limitations recorded in docs/validation.md.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/CaseSpec.hpp"
+
+namespace blastsph {
+
+/// One line per warning, naming the case file, line and key. Currently: a plane detonator whose
+/// front runs along a lattice axis while an explosive region has h_factor < 2 (that front is
+/// unstable at h = 1.2 dx; h = 2 dx is measured stable and accurate).
+std::vector<std::string> caseWarnings(const CaseSpec& spec);
+
+}  // namespace blastsph
