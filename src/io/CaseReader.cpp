@@ -141,6 +141,16 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
     return m;
 }
 
+/// A plane's unit normal from `key` (any nonzero length; scaled first so that huge components
+/// cannot overflow the norm).
+static Vec3 unitNormal(const TomlTable& t, std::string_view key, int dim) {
+    Vec3 n = t.vector(key, dim);
+    const double largest = n.cwiseAbs().maxCoeff();
+    if (!(largest > 0)) t.fail(key, "must not be the zero vector");
+    n /= largest;
+    return n.normalized();
+}
+
 static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
     RegionSpec r;
     r.line = t.line();
@@ -237,11 +247,7 @@ CaseSpec readCase(const fs::path& file) {
         d.line = t.line();
         d.position = t.vector("position", c.dim);
         d.time = t.nonNegative("time", 0.0);
-        if (t.has("normal")) {
-            d.normal = t.vector("normal", c.dim);
-            if (!(d.normal.norm() > 0)) t.fail("normal", "must not be the zero vector");
-            d.normal.normalize();
-        }
+        if (t.has("normal")) d.normal = unitNormal(t, "normal", c.dim);
         t.finish();
         c.detonators.push_back(d);
     }
@@ -264,9 +270,7 @@ CaseSpec readCase(const fs::path& file) {
     for (const auto& t : top.tables("joint")) {
         JointSpec j;
         j.point = t.vector("point", c.dim);
-        j.normal = t.vector("normal", c.dim);
-        if (!(j.normal.norm() > 0)) t.fail("normal", "must not be the zero vector");
-        j.normal.normalize();
+        j.normal = unitNormal(t, "normal", c.dim);
         j.width = t.nonNegative("width", 0.0);
         j.strengthFactor = t.positive("strength_factor", 0.1);
         if (j.strengthFactor > 1) t.fail("strength_factor", "must lie in (0, 1]");

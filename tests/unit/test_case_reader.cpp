@@ -549,6 +549,15 @@ TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
     EXPECT_TRUE(caseWarnings(readCase(write("point.toml", kTnt))).empty());
 }
 
+TEST_F(CaseReaderTest, HugeNormalIsNormalisedNotZeroed) {
+    // |n| overflows for such components; the reader scales before normalising.
+    std::string text = kPlaneDetonator;
+    text.replace(text.find("normal = [0.0, 2.0]"), 19, "normal = [1e308, 1e308]");
+    const CaseSpec c = readCase(write("huge_normal.toml", text));
+    EXPECT_NEAR(c.detonators[0].normal[0], std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(c.detonators[0].normal[1], std::sqrt(0.5), 1e-15);
+}
+
 TEST_F(CaseReaderTest, ZeroDetonatorNormal) {
     std::string text = kPlaneDetonator;
     text.replace(text.find("normal = [0.0, 2.0]"), 19, "normal = [0.0, 0.0]");
