@@ -7,6 +7,8 @@ OUT, runs them with blastsph and prints the peak pressure and speed at the centr
   * w10_point_L100: the paper's case itself (10 mm wide, point detonator), gauges 20/50/90 mm;
   * w10_plane_L100: the same slab lit along its whole short edge by a plane detonator
     (`normal = [0, 1]`), gauges 20/50/90 mm;
+  * w10_plane_L60: the plane-lit slab cut to 60 mm (gauges 20/50 mm), the test bed for the
+    plane front's instability (with --refine 2);
   * w30_point_L60 and w30_plane_L60: a 30 mm wide slab, 60 mm long, gauges 20/50 mm.
 The plane front reaches P_CJ at this resolution (and overshoots it: a lattice-aligned plane front
 is unstable at h = 1.2 dx, see docs/validation.md); the point-lit (diverging) front does not, and
@@ -36,6 +38,7 @@ SPACING = 1.25e-4
 VARIANTS = {  # name: (width m, length m, plane front, gauges m, end time s)
     "w10_point_L100": (0.01, 0.1, False, (0.02, 0.05, 0.09), 13.6e-6),
     "w10_plane_L100": (0.01, 0.1, True, (0.02, 0.05, 0.09), 13.6e-6),
+    "w10_plane_L60": (0.01, 0.06, True, (0.02, 0.05), 7.7e-6),
     "w30_point_L60": (0.03, 0.06, False, (0.02, 0.05), 7.7e-6),
     "w30_plane_L60": (0.03, 0.06, True, (0.02, 0.05), 7.7e-6),
 }
@@ -91,10 +94,12 @@ def plot(png, results, explosive):
     styles = {"w10_point_L100": ("o", "tab:red", "SPH, paper's slab (point detonator)"),
               "w30_point_L60": ("x", "tab:red", "SPH, 30 mm wide, point detonator"),
               "w10_plane_L100": ("s", "tab:blue", "SPH, paper's slab lit by a plane front (unstable when refined)"),
+              "w10_plane_L60": ("s", "tab:blue", None),
               "w30_plane_L60": ("+", "tab:blue", "SPH, 30 mm wide, plane front")}
     for name, (gauges, values) in results.items():
         m, c, label = styles[name]
-        ax.plot([g * 1e3 for g in gauges], [v[0] / 1e9 for v in values], m, color=c, ms=8, mfc="none", label=label)
+        ax.plot([g * 1e3 for g in gauges], [v[0] / 1e9 for v in values], m, color=c, ms=8, mfc="none",
+                label=label or "_nolegend_")
     ax.set_xlabel("distance from the detonator along the centre line (mm)")
     ax.set_ylabel("peak pressure (GPa)")
     ax.set_title("2D TNT slab, dx = 0.125 mm, w = 0.6 mm: centre-line peaks")
