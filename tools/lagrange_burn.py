@@ -113,11 +113,10 @@ def run(par, geometry, dr, length, w, gauges, t_end=None, cfl=0.1, cq=2.0, cl=0.
         t += dt
         rho_new = m / np.diff(vol(r))
         du = np.diff(u)
-        _, _, c2 = jwl(par, rho_new, e)
+        a_new, _, c2 = jwl(par, rho_new, e)         # a(rho) does not depend on e
         q = np.where(du < 0, rho_new * (cq * du * du + cl * np.sqrt(c2) * np.abs(du)), 0.0)
         Y = np.maximum(Y, np.clip((t - t_burn) / dtb, 0.0, 1.0))
         dv = 1.0 / rho_new - 1.0 / rho
-        a_new, _, _ = jwl(par, rho_new, np.zeros(n))
         e_new = (e - (0.5 * p + q + 0.5 * Y * a_new) * dv) / (1 + 0.5 * Y * par["omega"] * rho_new * dv)
         p_new = Y * (a_new + par["omega"] * rho_new * e_new)
         neg = p_new < 0                             # gas carries no tension: floor at 0

@@ -78,7 +78,6 @@ def plot(png, results, explosive):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     with open(explosive, "rb") as fh:
         par = tomllib.load(fh)

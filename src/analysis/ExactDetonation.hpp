@@ -31,8 +31,8 @@ CjState chapmanJouguet(const Jwl& jwl);
 /// The two points where the Rayleigh line of a speed D above the set's own D_CJ meets the product
 /// Hugoniot (Fickett & Davis ch. 2: the weak and strong points of an overdriven detonation).
 /// A program burn at a prescribed D > D_CJ is such a detonation: its steady reaction zone
-/// (Y rising from 0 to 1) follows the Rayleigh line from V = 1 down to the weak point, while a
-/// zero-width zone jumps to the strong point. At D = D_CJ both are the CJ point.
+/// (Y rising from 0 to 1) follows the Rayleigh line from V = 1 down to the weak point; a reactive
+/// shock (zero-width zone) would jump to the strong point. At D = D_CJ both are the CJ point.
 struct OverdrivenStates {
     double Vweak, pWeak;      ///< larger V, lower pressure
     double Vstrong, pStrong;  ///< smaller V, higher pressure

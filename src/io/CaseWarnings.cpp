@@ -1,7 +1,7 @@
 // Advice on valid cases that are known to behave badly (see CaseWarnings.hpp).
 #include "io/CaseWarnings.hpp"
 
-#include <cmath>
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace blastsph {
@@ -18,8 +18,8 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
         if (alongAxis && smallestExplosiveHFactor < 2.0)
             out.push_back(fmt::format(
                 "{}:{}: key 'detonator[{}].normal': a plane front along a lattice axis is unstable with "
-                "h_factor {:g} (its peak pressure overshoots and grows with distance); use h_factor = 2.0 "
-                "for this charge (docs/validation.md, 2D TNT slab)",
+                "h_factor {:g} (the smallest of the explosive regions; its peak pressure overshoots and grows "
+                "with distance); use h_factor = 2.0 for the charge it lights (docs/validation.md, 2D TNT slab)",
                 spec.file.string(), spec.detonators[k].line, k, smallestExplosiveHFactor));
     }
     return out;
