@@ -38,6 +38,7 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_interface
   verify_rock_blast
   verify_restart
+  verify_gradient_correction
 )
 foreach(t ${BLASTSPH_VERIFICATION_TESTS})
   add_executable(${t} verification/${t}.cpp)

@@ -21,6 +21,7 @@ the exact planar end state (the weak point); --reuse skips variants whose run is
 
 Usage: /usr/bin/python3 tools/slab_front_study.py --exe build/blastsph [--out out/slab_front]
        [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse] [--refine K]
+       [--gradient-correction]
 """
 from __future__ import annotations
 
@@ -44,7 +45,7 @@ VARIANTS = {  # name: (width m, length m, plane front, gauges m, end time s)
 }
 
 
-def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACING):
+def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACING, corrected=False):
     half = width / 2
     lines = [
         f'[case]\nname = "{name}"\ndimension = 2\nend_time = {end}\n',
@@ -54,6 +55,8 @@ def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACIN
         '[burn]\nreaction_zone = 6e-4\n',
         '[output]\ntimes = []\nvtu = false\n',
     ]
+    if corrected:  # the opt-in kernel-gradient correction (docs/design.md)
+        lines.append("[numerics]\ngradient_correction = true\n")
     if plane:  # the whole edge y = 0 lit at t = 0: t_b = y / D for every particle
         lines.append("[[detonator]]\nposition = [0.0, 0.0]\nnormal = [0.0, 1.0]\n")
     else:
@@ -118,6 +121,8 @@ def main(argv=None):
     ap.add_argument("--reuse", action="store_true", help="keep runs already in OUT")
     ap.add_argument("--refine", type=int, default=1,
                     help="divide the spacing (and so h0 = 1.2 dx) by this factor; names get _xK")
+    ap.add_argument("--gradient-correction", action="store_true",
+                    help="turn on numerics.gradient_correction; names get _gc")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -129,8 +134,10 @@ def main(argv=None):
     for variant in names:
         width, length, plane, gauges, end = VARIANTS[variant]
         name = variant if args.refine == 1 else f"{variant}_x{args.refine}"
+        name += "_gc" if args.gradient_correction else ""
         case = out / f"{name}.toml"
-        case.write_text(case_text(name, width, length, plane, gauges, end, explosive, SPACING / args.refine))
+        case.write_text(case_text(name, width, length, plane, gauges, end, explosive, SPACING / args.refine,
+                                  args.gradient_correction))
         if not (args.reuse and (out / name / "summary.json").exists()):
             subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads", args.threads],
                            check=True)

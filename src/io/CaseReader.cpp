@@ -210,6 +210,9 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.artificialStressEpsilon = t.nonNegative("artificial_stress_epsilon", n.artificialStressEpsilon);
     n.artificialStressN = t.integer("artificial_stress_n", n.artificialStressN);
     if (n.artificialStressN < 1 || n.artificialStressN > 16) t.fail("artificial_stress_n", "must be an integer from 1 to 16");
+    n.gradientCorrection = t.boolean("gradient_correction", n.gradientCorrection);
+    n.gradientCorrectionLimit = t.positive("gradient_correction_limit", n.gradientCorrectionLimit);
+    if (n.gradientCorrectionLimit < 1) t.fail("gradient_correction_limit", "must be at least 1");
     n.reorderEvery = t.integer("reorder_every", n.reorderEvery);
     if (n.reorderEvery < 0) t.fail("reorder_every", "must not be negative");
     n.maxSteps = t.integer("max_steps", n.maxSteps);

@@ -15,11 +15,12 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const Vec3& n = spec.detonators[k].normal;
         const bool alongAxis = n.cwiseAbs().maxCoeff() > 1.0 - 1e-9;  // unit normal on a lattice axis
-        if (alongAxis && smallestExplosiveHFactor < 2.0)
+        if (alongAxis && smallestExplosiveHFactor < 2.0 && !spec.numerics.gradientCorrection)
             out.push_back(fmt::format(
                 "{}:{}: key 'detonator[{}].normal': a plane front along a lattice axis is unstable with "
                 "h_factor {:g} (the smallest of the explosive regions; its peak pressure overshoots and grows "
-                "with distance); use h_factor = 2.0 for the charge it lights (docs/validation.md, 2D TNT slab)",
+                "with distance, from the kernel's lattice error); set gradient_correction = true in [numerics], "
+                "or h_factor = 2.0 for the charge it lights (docs/validation.md, 2D TNT slab)",
                 spec.file.string(), spec.detonators[k].line, k, smallestExplosiveHFactor));
     }
     return out;

@@ -28,6 +28,8 @@
 //          included; the sum is Eq. 21's, so energy is still conserved exactly. "even" keeps
 //          Eq. 21's half-and-half split, which hands an expanded product particle half the work of
 //          the rock's stress (docs/design.md).
+// With numerics.gradient_correction every grad_a W_ab above is (L_a + L_b)/2 grad_a W_ab, L from
+// GradientCorrection.cpp (antisymmetric in a, b: the sums still conserve momentum and energy).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,80 +37,12 @@
 
 #include "sim/Simulation.hpp"
 #include "physics/ArtificialStress.hpp"
+#include "sim/NeighbourBlock.hpp"
 #include "sph/Kernel.hpp"
 
 namespace blastsph {
 
 namespace {
-
-/// W(r, h_ab) and (dW/dr)/r of a pair with r > 0, from one division for both 1/h_ab and 1/r.
-template <int D>
-inline void kernelTerms(double r, double hab, double& W, double& dWoverR) {
-    const double inv = 1.0 / (r * hab);
-    double dW;
-    CubicSpline<D>::valueAndDerivativeInv(r, r * inv, W, dW);  // 1/h_ab = r inv
-    dWoverR = dW * (hab * inv);                                // 1/r = h_ab inv
-}
-
-/// Geometry of a block of up to kSize neighbours b of a particle a: x_ab, r, h_ab = (h_a + h_b)/2,
-/// W(r, h_ab) and (dW/dr)/r, so that grad_a W_ab = x_ab (dW/dr)/r. Computed for the whole block
-/// before the sums: the loop over the block has no loads through the neighbour list and no
-/// branch, so GCC runs its square roots and divisions two neighbours at a time in SSE2 registers
-/// (PairForces.cpp is compiled with -fno-math-errno -fno-trapping-math for that; benchmarks.md).
-/// Coincident particles (r < 1e-9 h_ab) have no direction: apart() false, W = (dW/dr)/r = 0.
-template <int D>
-struct NeighbourBlock {
-    using Vec = typename Dim<D>::Vec;
-    static constexpr std::size_t kSize = 32;
-    std::array<Vec, kSize> xab;
-    std::array<double, kSize> r, hab, W, dWr;
-
-    /// The block list[0 .. m) (m <= kSize) of neighbours of a particle at xa with h = ha.
-    template <class Parts>
-    void set(const Parts& P, const Vec& xa, double ha, const std::uint32_t* list, std::size_t m) {
-        std::array<double, kSize> r2;
-        for (std::size_t j = 0; j < m; ++j) {
-            const std::size_t b = list[j];
-            xab[j] = xa - P.x[b];
-            r2[j] = xab[j].squaredNorm();
-            hab[j] = 0.5 * (ha + P.h[b]);
-        }
-        for (std::size_t j = 0; j < m; ++j) {
-            r[j] = std::sqrt(r2[j]);
-            const bool apartj = apart(j);
-            double Wj, dWrj;
-            kernelTerms<D>(apartj ? r[j] : hab[j], hab[j], Wj, dWrj);  // any r > 0 when coincident
-            W[j] = apartj ? Wj : 0.0;
-            dWr[j] = apartj ? dWrj : 0.0;
-        }
-    }
-    Vec gradW(std::size_t j) const { return xab[j] * dWr[j]; }
-    bool apart(std::size_t j) const { return r[j] >= 1e-9 * hab[j]; }
-};
-
-/// Calls f(block, list, m) for each block of up to kSize neighbours of particle a, list[0 .. m)
-/// their indices, in list order.
-template <int D, class Parts, class Grid, class F>
-inline void forEachNeighbourBlock(const Parts& P, const Grid& grid, std::size_t a, F&& f) {
-    NeighbourBlock<D> blk;
-    const std::uint32_t* list = grid.begin(a);
-    const std::size_t count = grid.count(a);
-    const typename Dim<D>::Vec xa = P.x[a];
-    const double ha = P.h[a];
-    for (std::size_t j0 = 0; j0 < count; j0 += NeighbourBlock<D>::kSize) {
-        const std::size_t m = std::min(NeighbourBlock<D>::kSize, count - j0);
-        blk.set(P, xa, ha, list + j0, m);
-        f(std::as_const(blk), list + j0, m);
-    }
-}
-
-/// Calls f(block, j, b) for every neighbour b of particle a, j its place in the current block.
-template <int D, class Parts, class Grid, class F>
-inline void forNeighbourBlocks(const Parts& P, const Grid& grid, std::size_t a, F&& f) {
-    forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& blk, const std::uint32_t* list, std::size_t m) {
-        for (std::size_t j = 0; j < m; ++j) f(blk, j, static_cast<std::size_t>(list[j]));
-    });
-}
 
 /// The pass-1 sums of a particle a: density rate (Eq. 19), velocity gradient and XSPH velocity.
 template <int D>
@@ -159,16 +93,19 @@ inline double monaghanPi(double vx, double r, double hab, double alpha, double c
 /// four with AVX2),
 /// then the caller adds them up in neighbour order. The terms are the same expressions, in the
 /// same order of operations, as a per-pair loop would use, so the sums are the same to the bit.
-template <int D>
+template <int D, bool Corrected>
 struct GasPairTerms {
     static constexpr std::size_t kSize = NeighbourBlock<D>::kSize;
     using Column = std::array<double, kSize>;
-    std::array<Column, D> vba, gradW;                    // v_b - v_a, grad_a W_ab
+    using Tensor = typename Dim<D>::Tensor;
+    std::array<Column, D> vba, gradW;                    // v_b - v_a, grad_a W_ab (corrected)
+    std::array<Column, Corrected ? D * D : 0> Lb;        // the neighbours' L_b (gradient correction)
     Column mb, rhob, alphab, cb, pb;                     // the neighbours' fields
     Column xsphCoef, drho, divv, accCoef, dedt;          // the terms
 
     template <class Parts>
-    void gather(const Parts& P, const typename Dim<D>::Vec& va, const std::uint32_t* list, std::size_t m) {
+    void gather(const Parts& P, const typename Dim<D>::Vec& va, const std::uint32_t* list, std::size_t m,
+                const Tensor* L) {
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t b = list[j];
             for (int d = 0; d < D; ++d) vba[d][j] = P.v[b][d] - va[d];
@@ -177,13 +114,23 @@ struct GasPairTerms {
             alphab[j] = P.alpha[b];
             cb[j] = P.c[b];
             pb[j] = P.p[b];
+            if constexpr (Corrected)
+                for (int d = 0; d < D * D; ++d) Lb[d][j] = L[b](d);
         }
     }
     void compute(const NeighbourBlock<D>& k, std::size_t m, double rhoa, double ca, double alphaa, double sa,
-                 double betaOverAlpha) {
+                 double betaOverAlpha, const Tensor& La) {
         for (std::size_t j = 0; j < m; ++j) {
             // v_ba . grad W and v_ba . x_ab, summed in component order (as Eigen's dot does)
-            for (int d = 0; d < D; ++d) gradW[d][j] = k.xab[j][d] * k.dWr[j];
+            if constexpr (Corrected) {  // (L_a + L_b)/2 grad_a W_ab, L stored column-major
+                for (int d = 0; d < D; ++d) {
+                    double s = 0;
+                    for (int e = 0; e < D; ++e) s += (La(d, e) + Lb[e * D + d][j]) * k.xab[j][e];
+                    gradW[d][j] = 0.5 * s * k.dWr[j];
+                }
+            } else {
+                for (int d = 0; d < D; ++d) gradW[d][j] = k.xab[j][d] * k.dWr[j];
+            }
             double g = vba[0][j] * gradW[0][j], vx = vba[0][j] * k.xab[j][0];
             for (int d = 1; d < D; ++d) {
                 g += vba[d][j] * gradW[d][j];
@@ -207,6 +154,7 @@ struct GasPairTerms {
 
 template <int D>
 void Simulation<D>::pairForces() {
+    if (spec_.numerics.gradientCorrection) gradientCorrection();
     if (hasSolid_) {
         pairPass1();  // includes the interface stresses of gas next to rock (Eqs. 25-27)
         pairPass2();
@@ -226,9 +174,11 @@ void Simulation<D>::pairForces() {
 /// the baseline x86-64 (SSE2), and the CPU picks one at load time: the AVX2 version runs the
 /// block loops four pairs at a time. Neither uses fused multiply-adds (AVX2 does not imply FMA),
 /// so both give the same results to the bit (docs/benchmarks.md).
-template <int D, class Parts, class Grid>
-static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha) {
+template <int D, bool Corrected, class Parts, class Grid>
+static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha,
+                                            const typename Dim<D>::Tensor* L) {
     using Vec = typename Dim<D>::Vec;
+    using Tensor = typename Dim<D>::Tensor;
     const std::size_t n = P.size();
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
@@ -237,10 +187,11 @@ static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool vol
         const double sa = -P.p[a] / (rhoa * rhoa);  // = sigmaOverRho2(0, 0), read as p: one array less
         double dedt = 0, drho = 0, divv = 0;
         Vec acc = Vec::Zero(), xsph = Vec::Zero();
-        GasPairTerms<D> t;
+        const Tensor La = Corrected ? L[a] : Tensor::Identity();
+        GasPairTerms<D, Corrected> t;
         forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
-            t.gather(P, va, list, m);
-            t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha);
+            t.gather(P, va, list, m, L);
+            t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha, La);
             // the sums, in neighbour order; coincident pairs add exact zeros (W = grad W = 0)
             for (std::size_t j = 0; j < m; ++j) {
                 for (int d = 0; d < D; ++d) xsph[d] += t.xsphCoef[j] * t.vba[d][j];
@@ -267,7 +218,15 @@ void Simulation<D>::pairPassGas() {
     // div v_a = sum_b (m_b/rho_b) g_ab. Gas needs no velocity-gradient tensor (only solids use it).
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const double betaOverAlpha = spec_.numerics.betaOverAlpha;
-    gasPairLoop<D>(P_, grid_, volumeForm, betaOverAlpha);
+    if (correction_.empty()) gasPairLoop<D, false>(P_, grid_, volumeForm, betaOverAlpha, nullptr);
+    else gasPairLoop<D, true>(P_, grid_, volumeForm, betaOverAlpha, correction_.data());
+}
+
+template <int D>
+typename Dim<D>::Vec Simulation<D>::pairGradient(const NeighbourBlock<D>& k, std::size_t j, std::size_t a,
+                                                 std::size_t b) const {
+    if (correction_.empty()) return k.gradW(j);
+    return 0.5 * ((correction_[a] + correction_[b]) * k.gradW(j));  // GradientCorrection.cpp
 }
 
 template <int D>
@@ -293,7 +252,7 @@ void Simulation<D>::pairPass1() {
             // a solid's density rate and velocity gradient come from its solid neighbours only
             // (numerics.solid_rates, see the header comment)
             if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
-            sums.addRates(mb, mb * rb.invRhoB, k.gradW(j), vba);
+            sums.addRates(mb, mb * rb.invRhoB, pairGradient(k, j, a, b), vba);
             if (gasA && isSolid[P_.material[b]]) {
                 const double w = (mb * rb.invRhoB) * k.W[j];
                 rockSum += w * P_.stress[b];
@@ -336,7 +295,7 @@ void Simulation<D>::pairPass2() {
         forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
             if (!k.apart(j)) return;  // coincident: no direction, no pair force
             const bool solidB = isSolid[P_.material[b]];
-            const Vec gradW = k.gradW(j);
+            const Vec gradW = pairGradient(k, j, a, b);
             const Vec vab = va - P_.v[b];
             const double rhob = P_.rho[b];
             const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),

@@ -16,6 +16,9 @@
 
 namespace blastsph {
 
+template <int D>
+struct NeighbourBlock;
+
 struct Conserved {
     double mass = 0;
     Vec3 momentum = Vec3::Zero();
@@ -67,6 +70,10 @@ private:
     void pairPass1();    ///< with solids: continuity, grad v, XSPH, interface stresses
     void pairPass2();    ///< with solids: momentum and energy
     void pairPassGas();  ///< without solids: both passes in one neighbour loop
+    void gradientCorrection();
+    /// grad_a W_ab of neighbour j of a block, corrected, (L_a + L_b)/2 grad_a W_ab, when the
+    /// gradient correction is on
+    Vec pairGradient(const NeighbourBlock<D>& k, std::size_t j, std::size_t a, std::size_t b) const;  ///< the matrices L_a of numerics.gradient_correction (GradientCorrection.cpp)
     void localRates();
     double stableTimeStep() const;
     void kickDrift(double dt);
@@ -84,6 +91,7 @@ private:
     std::vector<std::uint8_t> isSolidMaterial_;  ///< per material: rock (for the pair loops)
     std::vector<FlawTable> flaws_;  ///< per material (empty unless a solid with damage)
     std::vector<std::size_t> indexOfId_;
+    std::vector<Tensor> correction_;  ///< L_a of the gradient correction (empty when it is off)
     bool hasSolid_ = false;
     double time_ = 0, dt_ = 0, dtInitial_ = 0;
     long steps_ = 0;

@@ -173,6 +173,7 @@ cfl = 0.25
 xsph_epsilon = 0.0
 alpha_min = 0.05
 h_max_factor = 3.0
+gradient_correction = true
 
 [burn]
 n_b = 6
@@ -183,6 +184,8 @@ n_b = 6
     EXPECT_DOUBLE_EQ(c.numerics.alphaMin, 0.05);
     EXPECT_DOUBLE_EQ(c.numerics.alphaMax, 2.0);
     EXPECT_DOUBLE_EQ(c.numerics.hMaxFactor, 3.0);
+    EXPECT_TRUE(c.numerics.gradientCorrection);
+    EXPECT_DOUBLE_EQ(c.numerics.gradientCorrectionLimit, 1.25);
     EXPECT_DOUBLE_EQ(c.burn.nb, 6.0);
     EXPECT_EQ(c.used["numerics"]["cfl"].value<double>(), 0.25);
     EXPECT_EQ(c.used["burn"]["n_b"].value<double>(), 6.0);
@@ -543,6 +546,8 @@ TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
     std::string wide = kPlaneDetonator;
     wide.replace(wide.find("spacing = 1e-3"), 14, "spacing = 1e-3\nh_factor = 2.0");
     EXPECT_TRUE(caseWarnings(readCase(write("plane_h2.toml", wide))).empty());
+    const std::string corrected = kPlaneDetonator + "\n[numerics]\ngradient_correction = true\n";
+    EXPECT_TRUE(caseWarnings(readCase(write("plane_corrected.toml", corrected))).empty());
     std::string tilted = kPlaneDetonator;
     tilted.replace(tilted.find("normal = [0.0, 2.0]"), 19, "normal = [1.0, 2.0]");
     EXPECT_TRUE(caseWarnings(readCase(write("plane_tilted.toml", tilted))).empty());

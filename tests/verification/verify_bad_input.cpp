@@ -104,6 +104,8 @@ void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 const BadCase kCases[] = {
     {"TomlSyntax", GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = = 0.01\n", "spacing = =", ""},
     {"UnknownKey", GAS_HEAD GAS_REGION "\n[numerics]\ncfll = 0.3\n", "cfll", "numerics.cfll"},
+    {"OutOfRange", GAS_HEAD GAS_REGION "\n[numerics]\ngradient_correction_limit = 0.5\n", "gradient_correction_limit",
+     "numerics.gradient_correction_limit"},
     {"MissingKey", GAS_HEAD "[[region]]\nmaterial = \"air\"\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
      "[[region]]", "region[0].spacing"},
     {"NegativeDensity",

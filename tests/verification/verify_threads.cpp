@@ -1,5 +1,6 @@
 // Gather-style pair loops make results independent of the thread count: the small 2D slab and
-// the small rock blast run with 1 and 2 OpenMP threads must give bitwise identical particle states.
+// the small rock blast run with 1 and 2 OpenMP threads must give bitwise identical particle states,
+// also with the gradient correction on.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -24,8 +25,9 @@ Particles<2> runWithThreads(const CaseSpec& spec, double t, int threads) {
     return sim.particles();
 }
 
-void expectIdentical(const std::string& caseName, double t) {
-    const CaseSpec spec = verify::loadCase(caseName);
+void expectIdentical(const std::string& caseName, double t, bool gradientCorrection = false) {
+    CaseSpec spec = verify::loadCase(caseName);
+    spec.numerics.gradientCorrection = gradientCorrection;
     const Particles<2> one = runWithThreads(spec, t, 1);
     const Particles<2> two = runWithThreads(spec, t, 2);
     EXPECT_TRUE(sameBits(one.id, two.id)) << caseName << ": storage order";
@@ -44,3 +46,8 @@ void expectIdentical(const std::string& caseName, double t) {
 TEST(Threads, SlabIsBitwiseIdenticalFor1And2Threads) { expectIdentical("tnt_slab_2d_small.toml", 4e-6); }
 
 TEST(Threads, RockBlastIsBitwiseIdenticalFor1And2Threads) { expectIdentical("rock_blast_2d_small.toml", 20e-6); }
+
+TEST(Threads, WithGradientCorrectionBitwiseIdenticalFor1And2Threads) {
+    expectIdentical("tnt_slab_2d_small.toml", 4e-6, true);
+    expectIdentical("rock_blast_2d_small.toml", 20e-6, true);
+}

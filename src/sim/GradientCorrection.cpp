@@ -1,0 +1,50 @@
+// Kernel-gradient correction (opt-in, numerics.gradient_correction; docs/design.md, "Gradient
+// correction"). The correction matrix of Randles & Libersky (1996) and Bonet & Lok (1999):
+//   M_a = sum_b (m_b/rho_b) grad_a W_ab (x) (x_b - x_a) = -sum_b (m_b/rho_b) ((dW/dr)/r) x_ab x_ab^T,
+// symmetric, the identity for an exact kernel gradient; L_a = M_a^-1 makes
+// sum_b (m_b/rho_b)(f_b - f_a) L_a grad_a W_ab exact for linear f. On a particle lattice M_a is
+// S I with S != 1 (1D, h = 1.2 dx: S = 1.022), and a program burn lit at D_CJ is so sensitive to
+// S that 1% decides between a detonation running away and one 12% under CJ (docs/validation.md).
+// The eigenvalues of M_a are limited to [1/limit, limit] before the inverse, so that where the
+// support is cut (a free surface: about 1/2 normal to it) the correction stays bounded and SPH's
+// free-surface behaviour is kept. The pair loops use grad~_ab = (L_a + L_b)/2 grad_a W_ab, which is
+// antisymmetric in a and b, so momentum and energy stay conserved to round-off.
+#include <Eigen/Eigenvalues>
+
+#include "sim/NeighbourBlock.hpp"
+#include "sim/Simulation.hpp"
+
+namespace blastsph {
+
+template <int D>
+void Simulation<D>::gradientCorrection() {
+    const std::size_t n = P_.size();
+    const double limit = spec_.numerics.gradientCorrectionLimit;
+    correction_.resize(n);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t a = 0; a < n; ++a) {
+        if (P_.rho[a] < 0.5 * P_.rho0[a]) {  // expanded products: plain SPH (see the header)
+            correction_[a] = Tensor::Identity();
+            continue;
+        }
+        Tensor M = Tensor::Zero();
+        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+            if (!k.apart(j)) return;
+            M -= (P_.mass[b] / P_.rho[b] * k.dWr[j]) * (k.xab[j] * k.xab[j].transpose());
+        });
+        Eigen::SelfAdjointEigenSolver<Tensor> eig;
+        eig.computeDirect(M);
+        const auto lam = eig.eigenvalues();  // ascending
+        if (lam[0] < 1.0 / limit || lam[D - 1] > limit) {
+            correction_[a] = Tensor::Identity();  // a cut or sparse support: plain SPH
+            continue;
+        }
+        correction_[a] = eig.eigenvectors() * lam.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+    }
+}
+
+template void Simulation<1>::gradientCorrection();
+template void Simulation<2>::gradientCorrection();
+template void Simulation<3>::gradientCorrection();
+
+}  // namespace blastsph
