@@ -1,7 +1,8 @@
 // The kernel-gradient correction (numerics.gradient_correction, src/sim/GradientCorrection.cpp):
 //  - on a uniformly deformed lattice it makes div v of a linear velocity field exact at interior
-//    particles (plain SPH misses it by the lattice's gradient-sum error, which the test also
-//    shows); on a jittered one it is not exact (the symmetric pair form) but closer than plain SPH;
+//    particles, in 2D and 3D (plain SPH misses it by the lattice's gradient-sum error, which the
+//    test also shows); on a jittered one it is not exact (the symmetric pair form) but closer than
+//    plain SPH;
 //  - the corrected pair loops still conserve momentum and energy exactly (semi-discrete: the
 //    rates of a random state sum to zero to round-off);
 //  - it removes the kernel-lattice dependence of the planar program-burn detonation
@@ -128,6 +129,42 @@ TEST(GradientCorrection, LinearVelocityFieldOnDeformedLattices) {
     const double plainJ = divergenceError(false, F, true), correctedJ = divergenceError(true, F, true);
     std::printf("the same, jittered: plain SPH %.3e, corrected %.3e\n", plainJ, correctedJ);
     EXPECT_LT(correctedJ, plainJ);
+}
+
+TEST(GradientCorrection, LinearVelocityFieldOnCompressedLattice3d) {
+    // The same in 3D (a 3x3 eigen-decomposition per particle): 12^3 particles of gas, compressed
+    // 1.37 times along z and sheared.
+    auto run = [](bool corrected) {
+        const CaseSpec spec = caseFromText(corrected ? "box3_gc" : "box3_plain",
+                                           "[case]\nname = \"box3\"\ndimension = 3\nend_time = 1e-3\n"
+                                           "[[material]]\nname = \"gas\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.0\n"
+                                           "[[region]]\nmaterial = \"gas\"\nspacing = 1e-3\nh_factor = 1.2\ndensity = 1.0\n"
+                                           "pressure = 1.0\nshape = { type = \"box\", min = [0.0, 0.0, 0.0], max = [0.012, 0.012, 0.012] }\n"
+                                           "[numerics]\ngradient_correction = " + std::string(corrected ? "true" : "false") + "\n");
+        Eigen::Matrix3d F, G;
+        F << 1.0, 0.0, 0.1, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 / 1.37;
+        G << 300.0, -120.0, 50.0, 80.0, 500.0, -30.0, 20.0, 40.0, 200.0;
+        Particles<3> P0 = setupParticles<3>(spec);
+        for (std::size_t a = 0; a < P0.size(); ++a) {
+            P0.x[a] = F * P0.x[a];
+            P0.rho[a] /= F.determinant();
+            P0.v[a] = G * P0.x[a];
+        }
+        Simulation<3> sim(spec, std::move(P0));
+        sim.initialise();
+        double worst = 0;
+        for (std::size_t a = 0; a < sim.particles().size(); ++a) {
+            const Eigen::Vector3d x0 = F.inverse() * sim.particles().x[a];
+            if (x0.minCoeff() > 0.0045 && x0.maxCoeff() < 0.012 - 0.0045)
+                worst = std::max(worst, std::abs(sim.particles().divv[a] - G.trace()) / G.trace());
+        }
+        return worst;
+    };
+    const double plain = run(false), corrected = run(true);
+    std::printf("3D: div v of a linear field, compressed and sheared lattice: plain SPH %.3e, corrected %.3e\n", plain,
+                corrected);
+    EXPECT_GT(plain, 2e-4);  // plain SPH: the 3D lattice's gradient-sum error
+    EXPECT_LT(corrected, 1e-10);
 }
 
 TEST(GradientCorrection, RatesConserveMomentumAndEnergy) {
