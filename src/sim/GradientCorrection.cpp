@@ -5,10 +5,12 @@
 // sum_b (m_b/rho_b)(f_b - f_a) L_a grad_a W_ab exact for linear f. On a particle lattice M_a is
 // S I with S != 1 (1D, h = 1.2 dx: S = 1.022), and a program burn lit at D_CJ is so sensitive to
 // S that 1% decides between a detonation running away and one 12% under CJ (docs/validation.md).
-// The eigenvalues of M_a are limited to [1/limit, limit] before the inverse, so that where the
-// support is cut (a free surface: about 1/2 normal to it) the correction stays bounded and SPH's
-// free-surface behaviour is kept. The pair loops use grad~_ab = (L_a + L_b)/2 grad_a W_ab, which is
-// antisymmetric in a and b, so momentum and energy stay conserved to round-off.
+// The correction is off (L_a = I, plain SPH) where the support is cut or sparse: an eigenvalue
+// of M_a outside [1/limit, limit] (numerics.gradient_correction_limit; a free surface has about
+// 1/2 normal to it), or rho_a < rho0_a/2 (expanded products). Correcting there made escaping
+// product particles heat up and run away (docs/design.md). The pair loops use
+// grad~_ab = (L_a + L_b)/2 grad_a W_ab, which is antisymmetric in a and b, so momentum and energy
+// stay conserved to round-off.
 #include <Eigen/Eigenvalues>
 
 #include "sim/NeighbourBlock.hpp"

@@ -27,7 +27,8 @@ inline void kernelTerms(double r, double hab, double& W, double& dWoverR) {
 /// W(r, h_ab) and (dW/dr)/r, so that grad_a W_ab = x_ab (dW/dr)/r. Computed for the whole block
 /// before the sums: the loop over the block has no loads through the neighbour list and no
 /// branch, so GCC runs its square roots and divisions two neighbours at a time in SSE2 registers
-/// (PairForces.cpp is compiled with -fno-math-errno -fno-trapping-math for that; benchmarks.md).
+/// (PairForces.cpp and GradientCorrection.cpp are compiled with -fno-math-errno
+/// -fno-trapping-math for that; benchmarks.md).
 /// Coincident particles (r < 1e-9 h_ab) have no direction: apart() false, W = (dW/dr)/r = 0.
 template <int D>
 struct NeighbourBlock {

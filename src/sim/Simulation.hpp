@@ -70,10 +70,10 @@ private:
     void pairPass1();    ///< with solids: continuity, grad v, XSPH, interface stresses
     void pairPass2();    ///< with solids: momentum and energy
     void pairPassGas();  ///< without solids: both passes in one neighbour loop
-    void gradientCorrection();
-    /// grad_a W_ab of neighbour j of a block, corrected, (L_a + L_b)/2 grad_a W_ab, when the
-    /// gradient correction is on
-    Vec pairGradient(const NeighbourBlock<D>& k, std::size_t j, std::size_t a, std::size_t b) const;  ///< the matrices L_a of numerics.gradient_correction (GradientCorrection.cpp)
+    void gradientCorrection();  ///< the matrices L_a of numerics.gradient_correction (GradientCorrection.cpp)
+    /// grad_a W_ab of neighbour j of a block; (L_a + L_b)/2 grad_a W_ab when the gradient
+    /// correction is on
+    Vec pairGradient(const NeighbourBlock<D>& k, std::size_t j, std::size_t a, std::size_t b) const;
     void localRates();
     double stableTimeStep() const;
     void kickDrift(double dt);
