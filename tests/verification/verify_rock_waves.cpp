@@ -19,7 +19,9 @@
 // against time by least squares; target: the fitted speed within 2 % of the reference.
 //
 // Variants (same target): the P pulse with the opposite sign (tension, 0.35 MPa, damage off) with
-// the default artificial stress and without it; the shear pulse with and without artificial stress.
+// the default artificial stress and without it; the shear pulse with and without artificial stress;
+// and, within 1%, the pulses without the artificial stress's effect with the kernel-gradient
+// correction on (numerics.gradient_correction), which removes the lattice bias below.
 // Findings at the time of writing (h = 1.2 dx, the project's default h_factor):
 //  - compression P: +1.96 % (passes by a hair). The cause is the lattice sum of the cubic-spline
 //    gradient at h = 1.2 dx, sum_b dx (x_a - x_b) dW/dx_a = 1.0224 in 1D (1.000 at h = 2 dx): SPH
@@ -116,10 +118,11 @@ TEST(RockWaves, ReferenceSpeedsOfThePapersRock) {
 
 /// Fitted speed (m/s) of a right-going Gaussian P pulse in the 1D bar; v0 > 0 compressive,
 /// v0 < 0 tensile.
-static double pWaveSpeed(double v0, bool artificialStress, const char* label) {
+static double pWaveSpeed(double v0, bool artificialStress, const char* label, bool gradientCorrection = false) {
     const auto t0 = std::chrono::steady_clock::now();
     CaseSpec spec = loadTestCase("rock_bar_1d.toml");
     spec.numerics.artificialStress = artificialStress;
+    spec.numerics.gradientCorrection = gradientCorrection;
     const Material& rock = spec.materials[0];
     const double G = rock.solid->G, cp = refCp();
     const double x0 = 0.1, w = 0.01;
@@ -159,10 +162,11 @@ static double pWaveSpeed(double v0, bool artificialStress, const char* label) {
 }
 
 /// Fitted speed (m/s) of a right-going Gaussian shear pulse on the centre line of the 2D block.
-static double shearWaveSpeed(bool artificialStress) {
+static double shearWaveSpeed(bool artificialStress, bool gradientCorrection = false) {
     const auto t0 = std::chrono::steady_clock::now();
     CaseSpec spec = loadTestCase("rock_block_2d.toml");
     spec.numerics.artificialStress = artificialStress;
+    spec.numerics.gradientCorrection = gradientCorrection;
     const Material& rock = spec.materials[0];
     const double cs = refCs(), dx = spec.regions[0].spacing;
     const double x0 = 0.08, w = 0.02, v0 = 0.05;
@@ -246,4 +250,20 @@ TEST(RockWaves, DISABLED_ShearWaveSpeed2D) {
 TEST(RockWaves, ShearWaveSpeed2DWithoutArtificialStress) {
     const double c = shearWaveSpeed(false);
     EXPECT_NEAR(c / refCs(), 1.0, 0.02) << "shear-wave speed " << c << " m/s vs " << refCs();
+}
+
+// With the kernel-gradient correction (numerics.gradient_correction, off by default) the lattice
+// bias of the findings above (+2.2% at h = 1.2 dx) is gone: the speeds must come within 1% (the
+// issue's target is 2%). With the artificial stress on, the tensile pulse stays slow with the
+// correction too (-13.7%; docs/validation.md): that is the artificial stress's, not tested here.
+TEST(RockWaves, PWaveSpeed1DWithGradientCorrection) {
+    const double cc = pWaveSpeed(0.05, true, "compression, corrected", true);
+    EXPECT_NEAR(cc / refCp(), 1.0, 0.01) << "compressive P-wave speed " << cc << " m/s vs " << refCp();
+    const double ct = pWaveSpeed(-0.05, false, "tension, corrected", true);
+    EXPECT_NEAR(ct / refCp(), 1.0, 0.01) << "tensile P-wave speed " << ct << " m/s vs " << refCp();
+}
+
+TEST(RockWaves, ShearWaveSpeed2DWithGradientCorrectionWithoutArtificialStress) {
+    const double c = shearWaveSpeed(false, true);
+    EXPECT_NEAR(c / refCs(), 1.0, 0.01) << "shear-wave speed " << c << " m/s vs " << refCs();
 }
