@@ -7,7 +7,8 @@
 // S that 1% decides between a detonation running away and one 12% under CJ (docs/validation.md).
 // The correction is off (L_a = I, plain SPH) where the support is cut or sparse: an eigenvalue
 // of M_a outside [1/limit, limit] (numerics.gradient_correction_limit; a free surface has about
-// 1/2 normal to it), or rho_a < rho0_a/2 (expanded products). Correcting there made escaping
+// 1/2 normal to it), or rho_a < rho0_a/2 (expanded products); and next to another material (the
+// gas-rock interface treatment, Eqs. 25-28, is plain SPH's). Correcting there made escaping
 // product particles heat up and run away (docs/design.md). The pair loops use
 // grad~_ab = (L_a + L_b)/2 grad_a W_ab, which is antisymmetric in a and b, so momentum and energy
 // stay conserved to round-off.
@@ -30,10 +31,16 @@ void Simulation<D>::gradientCorrection() {
             continue;
         }
         Tensor M = Tensor::Zero();
+        bool interface = false;
         forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+            interface = interface || P_.material[b] != P_.material[a];
             if (!k.apart(j)) return;
             M -= (P_.mass[b] / P_.rho[b] * k.dWr[j]) * (k.xab[j] * k.xab[j].transpose());
         });
+        if (interface) {  // next to another material (gas-rock: Eqs. 25-28 are plain SPH's)
+            correction_[a] = Tensor::Identity();
+            continue;
+        }
         Eigen::SelfAdjointEigenSolver<Tensor> eig;
         eig.computeDirect(M);
         const auto lam = eig.eigenvalues();  // ascending
