@@ -42,9 +42,9 @@ paper: build
 	$(BIN) run cases/tnt_slab_2d.toml -o out/tnt_slab_2d
 	$(PY) tools/plot.py slab_2d out/tnt_slab_2d cases/tnt_slab_2d.toml --exe $(BIN)
 	mkdir -p out/slab_front
+	$(PY) tools/slab_front_study.py --exe $(BIN) --out out/slab_front --only w10_point_L100,w10_plane_L100,w10_plane_L60 --gradient-correction > out/slab_front/table_gc.md && cat out/slab_front/table_gc.md
 	$(PY) tools/slab_front_study.py --exe $(BIN) --out out/slab_front --plot out/slab_front/slab_front.png > out/slab_front/table.md && cat out/slab_front/table.md
 	$(PY) tools/lagrange_burn.py --geometry cylindrical > out/slab_front/lagrange_cylindrical.txt && cat out/slab_front/lagrange_cylindrical.txt
-	$(PY) tools/slab_front_study.py --exe $(BIN) --out out/slab_front --only w10_point_L100,w10_plane_L100,w10_plane_L60 --gradient-correction > out/slab_front/table_gc.md && cat out/slab_front/table_gc.md
 	$(BIN) run cases/rock_blast_2d.toml -o out/rock_blast_2d
 	$(PY) tools/plot.py rock_2d out/rock_blast_2d cases/rock_blast_2d.toml --exe $(BIN)
 	$(BIN) run cases/rock_blast_2d_cube_root.toml -o out/rock_blast_2d_cube_root

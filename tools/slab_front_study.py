@@ -17,7 +17,9 @@ tools/lagrange_burn.py, the converged 1D planar and cylindrical solutions of the
 
 With --plot PNG it also draws the centre-line peaks against distance with the converged model
 (tools/lagrange_burn.py, cylindrical, dr = 20 um, cfl 0.2: within 0.1 GPa of its finest run) and
-the exact planar end state (the weak point); --reuse skips variants whose run is already in OUT.
+the exact planar end state (the weak point), and the runs with the gradient correction
+(--gradient-correction, names _gc) of the paper's slab and its plane-lit twin when OUT has them;
+--reuse skips variants whose run is already in OUT.
 
 Usage: /usr/bin/python3 tools/slab_front_study.py --exe build/blastsph [--out out/slab_front]
        [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse] [--refine K]
@@ -97,7 +99,9 @@ def plot(png, results, explosive):
               "w30_point_L60": ("x", "tab:red", "SPH, 30 mm wide, point detonator"),
               "w10_plane_L100": ("s", "tab:blue", "SPH, paper's slab lit by a plane front (unstable when refined)"),
               "w10_plane_L60": ("s", "tab:blue", None),
-              "w30_plane_L60": ("+", "tab:blue", "SPH, 30 mm wide, plane front")}
+              "w30_plane_L60": ("+", "tab:blue", "SPH, 30 mm wide, plane front"),
+              "w10_point_L100_gc": ("o", "tab:purple", "SPH with gradient correction, paper's slab"),
+              "w10_plane_L100_gc": ("s", "tab:cyan", "SPH with gradient correction, plane front")}
     for name, (gauges, values) in results.items():
         m, c, label = styles[name]
         ax.plot([g * 1e3 for g in gauges], [v[0] / 1e9 for v in values], m, color=c, ms=8, mfc="none",
@@ -147,6 +151,11 @@ def main(argv=None):
         cells += [""] * (3 - len(cells))
         print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
     if args.plot:
+        for variant in ("w10_point_L100", "w10_plane_L100"):  # corrected runs already in OUT, if any
+            name = f"{variant}_gc"
+            if not args.gradient_correction and args.refine == 1 and (out / name / "summary.json").exists():
+                gauges = VARIANTS[variant][3]
+                results[name] = (gauges, peaks(out / name, len(gauges)))
         plot(args.plot, results, explosive)
         print(f"wrote {args.plot}")
     return 0
