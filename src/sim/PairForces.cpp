@@ -150,6 +150,15 @@ struct GasPairTerms {
     }
 };
 
+/// grad_a W_ab of neighbour j of a block; (L_a + L_b)/2 grad_a W_ab when the gradient correction
+/// is on (L = its matrices, GradientCorrection.cpp), else L = nullptr.
+template <int D>
+inline typename Dim<D>::Vec pairGradient(const NeighbourBlock<D>& k, std::size_t j, const typename Dim<D>::Tensor* L,
+                                         std::size_t a, std::size_t b) {
+    if (!L) return k.gradW(j);
+    return 0.5 * ((L[a] + L[b]) * k.gradW(j));
+}
+
 }  // namespace
 
 template <int D>
@@ -223,18 +232,12 @@ void Simulation<D>::pairPassGas() {
 }
 
 template <int D>
-typename Dim<D>::Vec Simulation<D>::pairGradient(const NeighbourBlock<D>& k, std::size_t j, std::size_t a,
-                                                 std::size_t b) const {
-    if (correction_.empty()) return k.gradW(j);
-    return 0.5 * ((correction_[a] + correction_[b]) * k.gradW(j));  // GradientCorrection.cpp
-}
-
-template <int D>
 void Simulation<D>::pairPass1() {
     const std::size_t n = P_.size();
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
+    const Tensor* L = correction_.empty() ? nullptr : correction_.data();
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec va = P_.v[a];
@@ -252,7 +255,7 @@ void Simulation<D>::pairPass1() {
             // a solid's density rate and velocity gradient come from its solid neighbours only
             // (numerics.solid_rates, see the header comment)
             if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
-            sums.addRates(mb, mb * rb.invRhoB, pairGradient(k, j, a, b), vba);
+            sums.addRates(mb, mb * rb.invRhoB, pairGradient<D>(k, j, L, a, b), vba);
             if (gasA && isSolid[P_.material[b]]) {
                 const double w = (mb * rb.invRhoB) * k.W[j];
                 rockSum += w * P_.stress[b];
@@ -284,6 +287,7 @@ void Simulation<D>::pairPass2() {
     const bool ownPressureWork = nu.interfaceOwnPressureWork;
     const int nR = static_cast<int>(nu.artificialStressN);
     const double betaOverAlpha = nu.betaOverAlpha;
+    const Tensor* L = correction_.empty() ? nullptr : correction_.data();
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec va = P_.v[a];
@@ -295,7 +299,7 @@ void Simulation<D>::pairPass2() {
         forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
             if (!k.apart(j)) return;  // coincident: no direction, no pair force
             const bool solidB = isSolid[P_.material[b]];
-            const Vec gradW = pairGradient(k, j, a, b);
+            const Vec gradW = pairGradient<D>(k, j, L, a, b);
             const Vec vab = va - P_.v[b];
             const double rhob = P_.rho[b];
             const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),

@@ -16,9 +16,6 @@
 
 namespace blastsph {
 
-template <int D>
-struct NeighbourBlock;
-
 struct Conserved {
     double mass = 0;
     Vec3 momentum = Vec3::Zero();
@@ -71,9 +68,6 @@ private:
     void pairPass2();    ///< with solids: momentum and energy
     void pairPassGas();  ///< without solids: both passes in one neighbour loop
     void gradientCorrection();  ///< the matrices L_a of numerics.gradient_correction (GradientCorrection.cpp)
-    /// grad_a W_ab of neighbour j of a block; (L_a + L_b)/2 grad_a W_ab when the gradient
-    /// correction is on
-    Vec pairGradient(const NeighbourBlock<D>& k, std::size_t j, std::size_t a, std::size_t b) const;
     void localRates();
     double stableTimeStep() const;
     void kickDrift(double dt);
