@@ -52,7 +52,12 @@ int main(int argc, char** argv) {
     frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments)");
     frag->add_option("--threshold", threshold, "damage below which rock is intact (default 0.9)");
 
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // --help and --version exit 0; every usage error exits 2 (CLI11's own codes vary)
+        return app.exit(e) == 0 ? 0 : 2;
+    }
     try {
         const CaseSpec spec = readCase(caseFile);
         if (*run || *check)

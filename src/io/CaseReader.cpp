@@ -123,7 +123,8 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
     if (t.has("file")) {
         const fs::path path = resolveDataFile(t, t.string("file"), caseDir);
         const toml::table data = parseTomlFile(path.string());
-        TomlTable d(data, path.string(), "", nullptr);
+        toml::table dataUsed;  // what the data file gave, defaults included
+        TomlTable d(data, path.string(), "", &dataUsed);
         d.string("name", m.name);  // the data file's own name is informational
         m = readMaterialBody(d, m);
         d.finish();
@@ -134,6 +135,12 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
         }
         if (auto* j = std::get_if<Jwl>(&m.eos)) j->Ku = t.nonNegative("unreacted_bulk_modulus", j->Ku);
         m.source = path.string() + " (" + m.source + ")";
+        // used_parameters.toml records the material inline: every parameter it ran with, and a
+        // case that re-reads to the same material without the data file.
+        t.unecho("file");
+        t.echoAbsent(dataUsed);
+        t.unecho("source");
+        t.echoAbsent(toml::table{{"source", m.source}});
     } else {
         m = readMaterialBody(t, m);
     }

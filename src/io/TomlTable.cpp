@@ -40,6 +40,16 @@ void TomlTable::echo(std::string_view key, toml::node&& value) const {
     echo_->insert_or_assign(key, std::move(value));
 }
 
+void TomlTable::echoAbsent(const toml::table& values) const {
+    if (!echo_) return;
+    for (const auto& [k, v] : values)
+        if (!echo_->contains(k.str())) echo_->insert(k.str(), v);
+}
+
+void TomlTable::unecho(std::string_view key) const {
+    if (echo_) echo_->erase(key);
+}
+
 bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
 
 static double asNumber(const TomlTable& t, std::string_view key, const toml::node& n) {

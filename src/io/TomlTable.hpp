@@ -43,6 +43,11 @@ public:
     /// An inline table or array element given directly (for nested shapes).
     std::vector<TomlTable> tableArray(std::string_view key) const;
 
+    /// Echo each of `values` whose key has no echo yet (the parameters a data file gave a table).
+    void echoAbsent(const toml::table& values) const;
+    /// Take a key out of the echo (one whose meaning the echo now carries otherwise).
+    void unecho(std::string_view key) const;
+
     /// Throw for any key that no accessor has read.
     void finish() const;
     [[noreturn]] void fail(std::string_view key, const std::string& message) const;

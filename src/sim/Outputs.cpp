@@ -78,7 +78,8 @@ template <int D>
 void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
     const auto& P = sim.particles();
     const std::string base = tag.empty() ? fmt::format("snap_{:04d}", snapshotIndex_++) : tag;
-    if (sim.spec().output.vtu) {
+    // the state of a blow-up or a stop is written for inspection even when snapshots are off
+    if (sim.spec().output.vtu || !tag.empty()) {
         std::vector<std::array<double, 3>> pts(P.size());
         for (std::size_t a = 0; a < P.size(); ++a) {
             const Vec3 x = embed<D>(P.x[a]);

@@ -5,6 +5,7 @@
 #include "io/CaseSpec.hpp"
 #include "io/CaseWarnings.hpp"
 #include "material/DruckerPrager.hpp"
+#include "sim/Run.hpp"
 #include "sim/Setup.hpp"
 
 #include <gtest/gtest.h>
@@ -369,6 +370,87 @@ TEST(CaseReaderExamples, ShippedCasesParse) {
     EXPECT_EQ(sod.regions.size(), 2u);
     EXPECT_EQ(sod.regions[1].pressure, 0.1);
     EXPECT_EQ(sod.exact.type, "riemann");
+}
+
+// used_parameters.toml holds every parameter a run used, those of the material data files
+// included: written out and read back as a case, every shipped case gives the same parameters
+// again (the same used_parameters.toml, to the digit) without its data files.
+TEST(CaseReaderExamples, UsedParametersReReadToTheSameCase) {
+    const fs::path src(BLASTSPH_SOURCE_DIR);
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_test_used_{}", ::getpid());
+    fs::create_directories(dir);
+    int n = 0;
+    for (const auto& entry : fs::directory_iterator(src / "cases")) {
+        if (entry.path().extension() != ".toml") continue;
+        SCOPED_TRACE(entry.path().string());
+        const CaseSpec c = readCase(entry.path());
+        const std::string used = usedParametersToml(c);
+        for (const auto& m : *c.used["material"].as_array()) {
+            const toml::table& t = *m.as_table();
+            EXPECT_FALSE(t.contains("file"));
+            EXPECT_TRUE(t.contains("rho0") && t.contains("type"));
+        }
+        const fs::path copy = dir / entry.path().filename();
+        std::ofstream(copy) << used;
+        const CaseSpec again = readCase(copy);
+        const std::string usedAgain = usedParametersToml(again);
+        // the first line names the file read
+        EXPECT_EQ(used.substr(used.find('\n')), usedAgain.substr(usedAgain.find('\n')));
+        ASSERT_EQ(again.materials.size(), c.materials.size());
+        for (std::size_t i = 0; i < c.materials.size(); ++i) {
+            EXPECT_EQ(again.materials[i].rho0, c.materials[i].rho0);
+            EXPECT_EQ(again.materials[i].e0, c.materials[i].e0);
+            EXPECT_EQ(again.materials[i].source, c.materials[i].source);
+            if (const Jwl* j = std::get_if<Jwl>(&c.materials[i].eos)) {
+                const Jwl* k = std::get_if<Jwl>(&again.materials[i].eos);
+                ASSERT_NE(k, nullptr);
+                EXPECT_EQ(k->A, j->A);
+                EXPECT_EQ(k->B, j->B);
+                EXPECT_EQ(k->R1, j->R1);
+                EXPECT_EQ(k->omega, j->omega);
+                EXPECT_EQ(k->E0, j->E0);
+                EXPECT_EQ(k->Dcj, j->Dcj);
+                EXPECT_EQ(k->Pcj, j->Pcj);
+            }
+            ASSERT_EQ(again.materials[i].solid.has_value(), c.materials[i].solid.has_value());
+            if (c.materials[i].solid) {
+                const auto &s = *c.materials[i].solid, &r = *again.materials[i].solid;
+                EXPECT_EQ(r.E, s.E);
+                EXPECT_EQ(r.K, s.K);
+                EXPECT_EQ(r.sigmaT, s.sigmaT);
+                EXPECT_EQ(r.weibullK, s.weibullK);
+                EXPECT_EQ(r.weibullM, s.weibullM);
+                EXPECT_EQ(r.plasticity, s.plasticity);
+            }
+        }
+        ++n;
+    }
+    fs::remove_all(dir);
+    EXPECT_GE(n, 10);
+}
+
+// The example case of README.md ("Writing a case") is a valid case.
+TEST(CaseReaderExamples, ReadmeExampleParses) {
+    const fs::path src(BLASTSPH_SOURCE_DIR);
+    std::ifstream in(src / "README.md");
+    std::stringstream all;
+    all << in.rdbuf();
+    const std::string text = all.str();
+    const auto section = text.find("## Writing a case");
+    ASSERT_NE(section, std::string::npos);
+    const auto begin = text.find("```toml\n", section);
+    ASSERT_NE(begin, std::string::npos);
+    const auto end = text.find("```", begin + 8);
+    ASSERT_NE(end, std::string::npos);
+    const fs::path dir = fs::temp_directory_path() / fmt::format("blastsph_test_readme_{}", ::getpid());
+    fs::create_directories(dir);
+    std::ofstream(dir / "readme_example.toml") << text.substr(begin + 8, end - begin - 8);
+    CaseSpec c;
+    EXPECT_NO_THROW(c = readCase(dir / "readme_example.toml"));
+    EXPECT_EQ(c.dim, 1);
+    EXPECT_EQ(c.joints.size(), 1u);
+    EXPECT_EQ(c.gauges.size(), 1u);
+    fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <vector>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -252,5 +253,51 @@ TEST(BadOutputDirectory, FullDiskDuringTheRunIsAClearError) {
         EXPECT_NE(e.path().extension(), ".vtu") << "a snapshot was written past the limit: " << e.path();
     }
     EXPECT_TRUE(fs::exists(outDir / "used_parameters.toml"));
+    fs::remove_all(dir);
+}
+
+// A run that blows up (here: a pressure jump whose gas soon exceeds a runaway-velocity limit set
+// to 1 m/s) stops with exit 3 and one message that names the particle, its material, its position
+// and the time, and writes the last state for inspection, even with VTU snapshots off.
+TEST(BlowUp, StopsNamingTheParticleAndWritesTheLastState) {
+    const fs::path dir = freshDir("blow_up");
+    const fs::path file = dir / "jump.toml";
+    std::ofstream(file, std::ios::binary)
+        << GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n"
+                    "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n\n"
+                    "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e4\n"
+                    "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n\n"
+                    "[numerics]\nmax_velocity = 1.0\n\n[output]\nvtu = false\n";
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --threads 1", quote(file.string()), quote(outDir.string())));
+    std::cout << "[BlowUp] exit " << r.exitCode << ", stderr: " << r.err;
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    for (const char* part : {"blow-up at t = ", "particle ", "(material 'air')", "at x = (", "runaway velocity"})
+        EXPECT_NE(r.err.find(part), std::string::npos) << "'" << part << "' missing from: " << r.err;
+    EXPECT_TRUE(fs::exists(outDir / "snapshots" / "blowup_last_state.vtu"));
+    EXPECT_FALSE(fs::exists(outDir / "snapshots" / "snap_0000.vtu"));  // snapshots stay off
+    const std::string summary = readFile(outDir / "summary.json");
+    EXPECT_NE(summary.find("\"blow-up\""), std::string::npos) << summary;
+    fs::remove_all(dir);
+}
+
+// Usage errors (an unknown flag, a missing subcommand or argument, a malformed number) exit 2 with
+// a message; --help exits 0.
+TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
+    const fs::path dir = freshDir("usage");
+    const fs::path file = dir / "good.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
+    const std::string f = quote(file.string());
+    const std::vector<std::string> usages = {"", "run", "run " + f + " --no-such-flag", "run " + f + " --threads two",
+                                             "frobnicate " + f, "run " + f + " --checkpoint-every soon"};
+    for (const std::string& args : usages) {
+        const CliResult r = runCli(dir, args + " -o " + quote((dir / "out").string()));
+        std::cout << "[Usage '" << args << "'] exit " << r.exitCode << ", stderr: " << r.err;
+        EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
+        EXPECT_FALSE(r.err.empty() && r.out.empty()) << args;
+        EXPECT_FALSE(fs::exists(dir / "out")) << args;
+    }
+    EXPECT_EQ(runCli(dir, "--help").exitCode, 0);
+    EXPECT_EQ(runCli(dir, "run --help").exitCode, 0);
     fs::remove_all(dir);
 }
