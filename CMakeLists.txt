@@ -51,6 +51,7 @@ set(BLASTSPH_CORE_SOURCES
   src/io/Json.cpp
   src/io/Checkpoint.cpp
   src/sim/Setup.cpp
+  src/sim/Charges.cpp
   src/sim/Simulation.cpp
   src/sim/ParticleState.cpp
   src/sim/PairForces.cpp

@@ -1,5 +1,7 @@
 #include "sim/Setup.hpp"
 
+#include "sim/Charges.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -115,31 +117,50 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     }
     if (P.size() == 0) throw InputError(file, 0, "region", "the case has zero particles");
     // Every detonator must sit in (within one spacing of) an explosive particle; it lights the
-    // charge (region) of the nearest one: t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators
-    // of that charge, so separate holes fire at their own times. d_k = |x - x_k| for a point
-    // detonator, |(x - x_k) . n_k| for a plane one.
+    // charge (the connected explosive particles, sim/Charges.hpp) of the nearest one:
+    // t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators of that charge, so separate holes fire
+    // at their own times. d_k = |x - x_k| for a point detonator, |(x - x_k) . n_k| for a plane
+    // one; D_CJ is the particle's own explosive's (a decked charge of two explosives).
+    std::vector<Vec3> x(P.size());
+    std::vector<bool> explosive(P.size());
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        x[a] = embed<D>(P.x[a]);
+        explosive[a] = spec.materials[P.material[a]].kind() == MaterialKind::Explosive;
+    }
+    const std::vector<int> chargeOf = explosiveCharges(x, P.spacing, explosive);
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const auto& d = spec.detonators[k];
         std::size_t nearest = P.size();
         double best = 1e300;
         for (std::size_t a = 0; a < P.size(); ++a) {
-            if (spec.materials[P.material[a]].kind() != MaterialKind::Explosive) continue;
-            const double dist = (embed<D>(P.x[a]) - d.position).norm();
+            if (!explosive[a]) continue;
+            const double dist = (x[a] - d.position).norm();
             if (dist < best) { best = dist; nearest = a; }
         }
         if (nearest == P.size() || best > P.spacing[nearest] * (1.0 + 1e-9))
             throw InputError(file, d.line, fmt::format("detonator[{}].position", k),
                              "the detonator lies outside every explosive region");
-        const int charge = regionOf[nearest];
-        const double Dcj = std::get<Jwl>(spec.materials[P.material[nearest]].eos).Dcj;
+        const int charge = chargeOf[nearest];
         const bool plane = d.normal.squaredNorm() > 0;
         for (std::size_t a = 0; a < P.size(); ++a)
-            if (regionOf[a] == charge) {
-                const Vec3 r = embed<D>(P.x[a]) - d.position;
+            if (chargeOf[a] == charge) {
+                const Vec3 r = x[a] - d.position;
                 const double dist = plane ? std::abs(r.dot(d.normal)) : r.norm();
+                const double Dcj = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
                 P.burnTime[a] = std::min(P.burnTime[a], d.time + dist / Dcj);
             }
     }
+    // A charge without a detonator would never burn: unreacted explosive without pressure.
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (explosive[a] && !std::isfinite(P.burnTime[a])) {
+            const RegionSpec& r = spec.regions[regionOf[a]];
+            std::size_t count = 0;
+            for (int c : chargeOf) count += c == chargeOf[a];
+            throw InputError(file, r.line, fmt::format("region[{}]", regionOf[a]),
+                             fmt::format("an explosive charge of {} particles (one at ({:.6g}, {:.6g}, {:.6g}) m) has no "
+                                         "detonator: it would never burn; add a [[detonator]] within one spacing of it",
+                                         count, x[a][0], x[a][1], x[a][2]));
+        }
     return P;
 }
 

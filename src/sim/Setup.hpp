@@ -1,9 +1,9 @@
 // Initial particle set from the case's regions: one lattice per region (points at
 // origin + (i + 1/2) spacing inside the shape; a later region paints over earlier ones), initial
 // state from the region or material, program-burn lighting times (Eqs. 1-2; a detonator lights
-// the charge, i.e. the explosive region, that it sits in), smoothing lengths.
-// Also checks what can only be checked with particles: zero particles, detonators outside any
-// explosive. Errors are InputError naming the case file, line and key.
+// the charge, the connected explosive particles, that it sits in: sim/Charges.hpp), smoothing
+// lengths. Also checks what can only be checked with particles: zero particles, detonators
+// outside any explosive, charges without a detonator. Errors are InputError naming the case file, line and key.
 #pragma once
 #include "io/CaseSpec.hpp"
 #include "sph/Particles.hpp"

@@ -618,6 +618,58 @@ TEST_F(CaseReaderTest, PlaneDetonatorLightsALine) {
     }
 }
 
+// A charge painted from two regions (a decked charge: here the same TNT in two segments) is one
+// charge: one detonator lights both, t_b = |x - x_k| / D through the join.
+TEST_F(CaseReaderTest, ChargeOfTwoRegionsBurnsThrough) {
+    std::string text = kTnt;
+    text += "\n[[region]]\nmaterial = \"tnt\"\nspacing = 1e-3\nshape = { type = \"segment\", min = 0.02, max = 0.05 }\n";
+    const CaseSpec c = readCase(write("deck.toml", text));
+    const Particles<1> P = setupParticles<1>(c);
+    const double D = std::get<Jwl>(c.materials[0].eos).Dcj;
+    ASSERT_EQ(P.size(), 50u);
+    for (std::size_t a = 0; a < P.size(); ++a) EXPECT_NEAR(P.burnTime[a], std::abs(P.x[a][0]) / D, 1e-18) << a;
+}
+
+// Two charges of one region, apart (a gap of more than one particle): a detonator lights only its
+// own; a charge left without one is an error naming the region (it would never burn).
+TEST_F(CaseReaderTest, SeparateChargesOfOneRegionNeedADetonatorEach) {
+    const std::string text = R"([case]
+name = "two"
+dimension = 1
+end_time = 1e-6
+
+[[material]]
+name = "tnt"
+file = "data/explosives/tnt.toml"
+
+[[region]]
+material = "tnt"
+spacing = 1e-3
+shape = { type = "union", of = [{ type = "segment", min = 0.0, max = 0.01 }, { type = "segment", min = 0.013, max = 0.02 }] }
+
+[[detonator]]
+position = 0.0
+)";
+    const fs::path f = write("two.toml", text);
+    const CaseSpec c = readCase(f);
+    const InputError e = expectInputError([&] { setupParticles<1>(c); });
+    expectNames(e, f, lineOf(text, "[[region]]"), "region[0]");
+    EXPECT_NE(std::string(e.what()).find("no detonator"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7 particles"), std::string::npos) << e.what();
+    const std::string both = text + "\n[[detonator]]\nposition = 0.02\ntime = 1e-6\n";
+    const CaseSpec c2 = readCase(write("two_lit.toml", both));
+    const Particles<1> P = setupParticles<1>(c2);
+    const double D = std::get<Jwl>(c2.materials[0].eos).Dcj;
+    ASSERT_EQ(P.size(), 17u);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const double x = P.x[a][0];
+        // the first charge from x = 0 at t = 0; the second from x = 0.02 at 1 us, even though the
+        // first detonator's straight line would reach it earlier
+        const double expected = x < 0.011 ? x / D : 1e-6 + (0.02 - x) / D;
+        EXPECT_NEAR(P.burnTime[a], expected, 1e-18) << "x = " << x;
+    }
+}
+
 TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
     // docs/validation.md: such a front is unstable at h = 1.2 dx, measured stable at 2 dx.
     const fs::path f = write("plane_warn.toml", kPlaneDetonator);

@@ -1,0 +1,79 @@
+// Connected explosive charges by union-find over a uniform cell grid (see Charges.hpp).
+#include "sim/Charges.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+namespace blastsph {
+
+namespace {
+
+struct UnionFind {
+    std::vector<std::size_t> parent;
+    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    std::size_t find(std::size_t a) {
+        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        return a;
+    }
+    void unite(std::size_t a, std::size_t b) {
+        a = find(a), b = find(b);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+};
+
+struct CellHash {
+    std::size_t operator()(const Eigen::Vector3i& c) const {
+        return static_cast<std::size_t>(c[0]) * 73856093u ^ static_cast<std::size_t>(c[1]) * 19349663u ^
+               static_cast<std::size_t>(c[2]) * 83492791u;
+    }
+};
+
+}  // namespace
+
+std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<double>& spacing,
+                                  const std::vector<bool>& isExplosive, double linkFactor) {
+    const std::size_t n = x.size();
+    std::vector<int> charge(n, -1);
+    double maxSpacing = 0;
+    for (std::size_t a = 0; a < n; ++a)
+        if (isExplosive[a]) maxSpacing = std::max(maxSpacing, spacing[a]);
+    if (maxSpacing == 0) return charge;
+    // cells of side linkFactor * maxSpacing: every link lies within one cell of its ends
+    const double cell = linkFactor * maxSpacing;
+    auto cellOf = [&](const Vec3& p) {
+        return Eigen::Vector3i(static_cast<int>(std::floor(p[0] / cell)), static_cast<int>(std::floor(p[1] / cell)),
+                               static_cast<int>(std::floor(p[2] / cell)));
+    };
+    std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, CellHash> cells;
+    for (std::size_t a = 0; a < n; ++a)
+        if (isExplosive[a]) cells[cellOf(x[a])].push_back(a);
+    UnionFind uf(n);
+    for (std::size_t a = 0; a < n; ++a) {
+        if (!isExplosive[a]) continue;
+        const Eigen::Vector3i c = cellOf(x[a]);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const auto it = cells.find(c + Eigen::Vector3i(dx, dy, dz));
+                    if (it == cells.end()) continue;
+                    for (std::size_t b : it->second) {
+                        if (b <= a) continue;
+                        const double link = linkFactor * std::max(spacing[a], spacing[b]);
+                        if ((x[a] - x[b]).squaredNorm() <= link * link * (1 + 1e-12)) uf.unite(a, b);
+                    }
+                }
+    }
+    std::vector<int> number(n, -1);
+    int next = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        if (!isExplosive[a]) continue;
+        const std::size_t root = uf.find(a);  // the smallest index of the charge: seen first
+        if (number[root] < 0) number[root] = next++;
+        charge[a] = number[root];
+    }
+    return charge;
+}
+
+}  // namespace blastsph
