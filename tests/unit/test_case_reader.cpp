@@ -633,23 +633,11 @@ TEST_F(CaseReaderTest, ChargeOfTwoRegionsBurnsThrough) {
 // Two charges of one region, apart (a gap of more than one particle): a detonator lights only its
 // own; a charge left without one is an error naming the region (it would never burn).
 TEST_F(CaseReaderTest, SeparateChargesOfOneRegionNeedADetonatorEach) {
-    const std::string text = R"([case]
-name = "two"
-dimension = 1
-end_time = 1e-6
-
-[[material]]
-name = "tnt"
-file = "data/explosives/tnt.toml"
-
-[[region]]
-material = "tnt"
-spacing = 1e-3
-shape = { type = "union", of = [{ type = "segment", min = 0.0, max = 0.01 }, { type = "segment", min = 0.013, max = 0.02 }] }
-
-[[detonator]]
-position = 0.0
-)";
+    std::string text = kTnt;
+    const std::string segment = R"(shape = { type = "segment", min = 0.0, max = 0.02 })";
+    text.replace(text.find(segment), segment.size(),
+                 R"(shape = { type = "union", of = [{ type = "segment", min = 0.0, max = 0.01 }, )"
+                 R"({ type = "segment", min = 0.013, max = 0.02 }] })");
     const fs::path f = write("two.toml", text);
     const CaseSpec c = readCase(f);
     const InputError e = expectInputError([&] { setupParticles<1>(c); });
