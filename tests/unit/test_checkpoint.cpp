@@ -243,8 +243,13 @@ TEST(Checkpoint, HashIsXXH64) {
     EXPECT_EQ(checkpointHash64("", 0), 0xEF46DB3751D8E999ULL);
     EXPECT_EQ(checkpointHash64("abc", 3), 0x44BC2CF5AD770999ULL);
     const std::string s = "The quick brown fox jumps over the lazy dog, 0123456789";  // > 32 bytes
-    EXPECT_EQ(checkpointHash64(s.data(), s.size()), checkpointHash64(s.data(), s.size()));
+    // `printf '%s' "$s" | xxhsum -H64` (xxhsum 0.8.1, Debian's xxhash package)
+    EXPECT_EQ(checkpointHash64(s.data(), s.size()), 0xBFF9F5E02DA6C67CULL);
     EXPECT_NE(checkpointHash64(s.data(), s.size()), checkpointHash64(s.data(), s.size() - 1));
+    // 1000 bytes (i * 31 + 7) mod 256: many 32-byte stripes and a tail; the same tool
+    std::string pattern(1000, '\0');
+    for (std::size_t i = 0; i < pattern.size(); ++i) pattern[i] = static_cast<char>((i * 31 + 7) % 256);
+    EXPECT_EQ(checkpointHash64(pattern.data(), pattern.size()), 0x99594F4828043D35ULL);
 }
 
 TEST(Checkpoint, RoundTripIsBitwise) {

@@ -52,6 +52,7 @@ TEST(ExactRiemann, ToroTable42StarValues) {
         EXPECT_NEAR(r.sample(u + eps).rho, c.rhoStarR, tolerance(c.rhoStarR, c.lastDigit[3]));
         // Pressure and velocity are continuous across the contact.
         EXPECT_DOUBLE_EQ(r.sample(u - eps).p, r.sample(u + eps).p);
+        EXPECT_DOUBLE_EQ(r.sample(u - eps).u, r.sample(u + eps).u);
     }
 }
 

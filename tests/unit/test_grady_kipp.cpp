@@ -92,7 +92,7 @@ TEST(GradyKipp, TotalFlawsIsAboutNLogN) {
 
 TEST(GradyKipp, FlawsPerParticleAreUniform) {
     // With uniform owners, particle i's count over the whole run has the same mean for every i:
-    // check the even and odd halves and the first and last tenth get their share.
+    // check that the first and the last tenth of the particles get their share.
     const Weibull w{1e30, 9.0};
     const std::size_t N = 5000;
     const FlawTable t = FlawTable::assign(N, 1.0, w, 99);

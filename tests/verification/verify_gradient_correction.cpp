@@ -10,6 +10,7 @@
 //    w = 0.6 mm, peak at 90 mm for h = 1.2, 1.5 and 2 dx under the exact weak point and within 5%
 //    of it, higher for the smaller h, and closer at dx = 0.0625 mm; plain SPH at h = 1.5 dx
 //    (gradient sum 0.988) is more than 10% under.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,7 +91,7 @@ double divergenceError(bool corrected, const Eigen::Matrix2d& F, bool jitter) {
 double planarPeakAt90mm(double spacing, double hFactor, bool corrected) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.2f", hFactor);
-    const std::string sp = std::to_string(spacing);
+    const std::string sp = fmt::format("{}", spacing);  // all digits (std::to_string keeps six decimals)
     const CaseSpec spec = caseFromText(std::string("tnt1d_") + buf + "_" + sp + (corrected ? "_gc" : ""),
                                        "[case]\nname = \"tnt1d\"\ndimension = 1\nend_time = 13.2e-6\n"
                                        "[[material]]\nname = \"tnt\"\nfile = \"" + tnt() + "\"\n"

@@ -10,9 +10,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "io/VtuReader.hpp"
 
@@ -114,6 +117,7 @@ TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
 }
 
 TEST(Restart, SigkillLeavesEveryFileIntact) {
+    int filesChecked = 0, checkpointsResumed = 0;
     for (int delayMs : {150, 400, 800, 1300, 2000}) {
         const fs::path d = fresh("kill" + std::to_string(delayMs));
         const pid_t pid = fork();
@@ -127,27 +131,37 @@ TEST(Restart, SigkillLeavesEveryFileIntact) {
         kill(pid, SIGKILL);
         waitpid(pid, nullptr, 0);
         if (!fs::exists(d)) continue;
-        for (const auto& e : fs::recursive_directory_iterator(d)) {
-            if (!e.is_regular_file()) continue;
-            const std::string name = e.path().filename().string();
+        std::vector<fs::path> files;  // listed first: the resumed run below writes under d
+        for (const auto& e : fs::recursive_directory_iterator(d))
+            if (e.is_regular_file()) files.push_back(e.path());
+        fs::path checkpoint;
+        for (const fs::path& f : files) {
+            const std::string name = f.filename().string();
             if (name.find(".tmp.") != std::string::npos) continue;  // an unfinished temporary, never a target name
-            const std::string text = slurp(e.path());
-            if (e.path().extension() == ".vtu") {
-                EXPECT_NO_THROW(blastsph::readVtu(e.path())) << e.path();
-            } else if (e.path().extension() == ".csv" || e.path().extension() == ".pvd" ||
-                       e.path().extension() == ".toml" || e.path().extension() == ".json") {
-                ASSERT_FALSE(text.empty()) << e.path();
-                EXPECT_EQ(text.back(), '\n') << "truncated: " << e.path();
-            } else if (e.path().extension() == ".bsph") {
-                EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + (d / "resumed").string() +
-                             " -q --threads 1 --restart " + e.path().string()),
-                          0)
-                    << "checkpoint not usable: " << e.path();
-                break;
+            const std::string text = slurp(f);
+            ++filesChecked;
+            if (f.extension() == ".vtu") {
+                EXPECT_NO_THROW(blastsph::readVtu(f)) << f;
+            } else if (f.extension() == ".csv" || f.extension() == ".pvd" || f.extension() == ".toml" ||
+                       f.extension() == ".json") {
+                ASSERT_FALSE(text.empty()) << f;
+                EXPECT_EQ(text.back(), '\n') << "truncated: " << f;
+            } else if (f.extension() == ".bsph") {
+                checkpoint = std::max(checkpoint, f);  // the newest (names carry the step)
             }
+        }
+        if (!checkpoint.empty()) {
+            EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + (d / "resumed").string() +
+                         " -q --threads 1 --restart " + checkpoint.string()),
+                      0)
+                << "checkpoint not usable: " << checkpoint;
+            ++checkpointsResumed;
         }
         fs::remove_all(d);
     }
+    std::printf("SIGKILL at 5 moments: %d files checked, %d checkpoints resumed\n", filesChecked, checkpointsResumed);
+    EXPECT_GT(filesChecked, 0);
+    EXPECT_GT(checkpointsResumed, 0);  // the later kills find checkpoints
 }
 
 TEST(Restart, CorruptCheckpointIsRefused) {

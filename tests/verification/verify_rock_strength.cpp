@@ -42,7 +42,9 @@
 //    pressure at the static apex (solidPressure/apexPressure in SolidStress.cpp): the static test
 //    passes (I1 = 10.495 MPa), but with rate dependence on the clamp still uses the static
 //    sigma_c, so the state sits outside the dynamic surface that the return mapping uses
-//    (I1 = 10.495 against 10.286 MPa, f = 0.020 kc): ApexHydrostaticTensionRateDependent fails.
+//    (I1 = 10.495 against 10.286 MPa, f = 0.020 kc): ApexHydrostaticTensionRateDependent failed.
+//    Since then the clamp uses the particle's own, rate-dependent surface (apexPressure in
+//    SolidStress.cpp), and the test passes.
 //  - Grady-Kipp exponent: fails. Peaks 15.0, 17.8, 27.2, 132 MPa at 1e2..1e5 /s: fitted slope
 //    0.30, and no power law (0.07, 0.19, 0.69 per decade). With N particles and the
 //    Benz-Asphaug set of ~N ln N flaws and the cap D <= n_act/n_tot, the mean damage cannot
@@ -379,7 +381,7 @@ TEST(RockStrength, GeneralPathStaysInsideTheSurface) {
 
 TEST(RockStrength, ApexHydrostaticTensionStaysOnTheSurface) {
     // physics.md section 4: past the apex (alpha I1 > kc) the normal stresses are shifted to the
-    // apex, so hydrostatic tension cannot exceed I1 = kc/alpha (= 3 sigma_c sigma_t/(sigma_c - sigma_t)).
+    // apex, so hydrostatic tension cannot exceed I1 = kc/alpha (= 2 sigma_c sigma_t/(sigma_c - sigma_t)).
     Homogeneous<3> H(1, 1e-3, false, staticDP);
     const SolidModel& s = H.solid();
     const DruckerPrager dp = DruckerPrager::fromStrengths(s.sigmaC, s.sigmaT);

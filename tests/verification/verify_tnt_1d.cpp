@@ -45,6 +45,7 @@ TEST(Tnt1d, AgainstExactSolution) {
     const CjState cj = wave.cj();
     const OverdrivenStates ends = overdrivenStates(jwl, jwl.Dcj);  // the burn lights at jwl.Dcj
     std::vector<double> times;
+    times.push_back(0.0);  // the initial state: conservation is measured from it
     for (double t = 0.5e-6; t < 14.41e-6; t += 0.5e-6) times.push_back(t);
     times.push_back(6e-6);
     times.push_back(12e-6);
