@@ -3,7 +3,8 @@
 // gauges 3 and 4, peak velocity) are produced by `make paper` and compared in docs/validation.md.
 //  - the detonation front runs along the centre line at D_CJ within 1% (gauge arrival times);
 //  - peak pressure grows from gauge 1 to gauge 3 (the diverging front becomes planar) and stays
-//    below the CJ pressure plus 5%; the free-surface gauge 4 peaks lower than gauge 2 beside it;
+//    below the CJ pressure plus 5% and above 0.75 P_CJ; the free-surface gauge 4 peaks lower than
+//    gauge 2 beside it;
 //  - conservation: mass exact, momentum to round-off, total energy drift under 0.5%.
 #include <gtest/gtest.h>
 
@@ -69,6 +70,11 @@ TEST(Slab2d, FrontSpeedGaugesAndConservation) {
     EXPECT_LT(peak[0], peak[1]);
     EXPECT_LT(peak[1], peak[2]);
     EXPECT_LT(peak[2], 1.05 * pcj);
+    // A floor against a fizzle: a detonation, not a constant-volume burn (8.4 GPa). At this
+    // spacing (h = 0.6 mm, as long as the reaction zone) SPH measured 16.9 GPa, 15% under the
+    // converged model's 19.98 GPa (docs/validation.md); 0.75 P_CJ = 15.75 GPa is a regression band
+    // around that, not a reference.
+    EXPECT_GT(peak[2], 0.75 * pcj);
     EXPECT_LT(peak[3], peak[1]) << "the free-surface gauge must peak below the centre-line gauge beside it";
     EXPECT_EQ(c1.mass, c0.mass);
     EXPECT_LT(c1.momentum.norm(), 1e-12 * c1.momentumScale);
