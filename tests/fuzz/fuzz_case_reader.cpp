@@ -1,6 +1,7 @@
 // libFuzzer target: readCase on arbitrary bytes written to a temporary .toml file (tools/fuzz.sh
-// builds and runs it). blastsph::InputError and other std::exceptions are expected outcomes;
-// anything else (a crash, a sanitizer report, a timeout, an out-of-memory) is a finding.
+// builds and runs it). blastsph::InputError (the message names file, line and key) is the expected
+// outcome of bad input; any other exception, a crash, a sanitizer report, a timeout or an
+// out-of-memory is a finding.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -37,7 +38,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         (void)blastsph::readCase(file);
     } catch (const blastsph::InputError&) {
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "readCase threw a non-InputError: %s\n", e.what());
+        std::abort();
     }
     return 0;
 }
