@@ -138,9 +138,8 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
         // used_parameters.toml records the material inline: every parameter it ran with, and a
         // case that re-reads to the same material without the data file.
         t.unecho("file");
+        dataUsed.insert_or_assign("source", m.source);  // with the data file's path
         t.echoAbsent(dataUsed);
-        t.unecho("source");
-        t.echoAbsent(toml::table{{"source", m.source}});
     } else {
         m = readMaterialBody(t, m);
     }
