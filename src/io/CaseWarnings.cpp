@@ -6,22 +6,40 @@
 
 namespace blastsph {
 
+namespace {
+
+/// The h_factor of the explosive the detonator lights: that of the region owning its position
+/// (the last region whose shape contains it, as later regions paint over earlier ones) when that
+/// region is explosive; otherwise (a detonator just outside its charge, within the one spacing
+/// setupParticles allows) the smallest h_factor of the explosive regions, the cautious choice.
+double litHFactor(const CaseSpec& spec, const Vec3& position) {
+    for (auto r = spec.regions.rbegin(); r != spec.regions.rend(); ++r)
+        if (r->shape.contains(position)) {
+            if (spec.materials[r->material].kind() == MaterialKind::Explosive) return r->hFactor;
+            break;
+        }
+    double smallest = 1e300;
+    for (const auto& r : spec.regions)
+        if (spec.materials[r.material].kind() == MaterialKind::Explosive) smallest = std::min(smallest, r.hFactor);
+    return smallest;
+}
+
+}  // namespace
+
 std::vector<std::string> caseWarnings(const CaseSpec& spec) {
     std::vector<std::string> out;
-    double smallestExplosiveHFactor = 1e300;
-    for (const auto& r : spec.regions)
-        if (spec.materials[r.material].kind() == MaterialKind::Explosive)
-            smallestExplosiveHFactor = std::min(smallestExplosiveHFactor, r.hFactor);
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const Vec3& n = spec.detonators[k].normal;
         const bool alongAxis = n.cwiseAbs().maxCoeff() > 1.0 - 1e-9;  // unit normal on a lattice axis
-        if (alongAxis && smallestExplosiveHFactor < 2.0 && !spec.numerics.gradientCorrection)
+        if (!alongAxis || spec.numerics.gradientCorrection) continue;
+        const double hFactor = litHFactor(spec, spec.detonators[k].position);
+        if (hFactor < 2.0)
             out.push_back(fmt::format(
                 "{}:{}: key 'detonator[{}].normal': a plane front along a lattice axis is unstable with "
-                "h_factor {:g} (the smallest of the explosive regions; its peak pressure overshoots and grows "
-                "with distance, from the kernel's lattice error); set gradient_correction = true in [numerics], "
-                "or h_factor = 2.0 for the charge it lights (docs/validation.md, 2D TNT slab)",
-                spec.file.string(), spec.detonators[k].line, k, smallestExplosiveHFactor));
+                "h_factor {:g} (the explosive region the detonator sits in; its peak pressure overshoots and "
+                "grows with distance, from the kernel's lattice error); set gradient_correction = true in "
+                "[numerics], or h_factor = 2.0 for the charge it lights (docs/validation.md, 2D TNT slab)",
+                spec.file.string(), spec.detonators[k].line, k, hFactor));
     }
     return out;
 }

@@ -676,6 +676,24 @@ TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
     EXPECT_TRUE(caseWarnings(readCase(write("point.toml", kTnt))).empty());
 }
 
+TEST_F(CaseReaderTest, PlaneFrontWarningReadsTheRegionTheDetonatorSitsIn) {
+    // A second, separate charge at h = 1.2 dx lit by a point detonator must not make the plane
+    // detonator of a charge at h = 2 dx warn, and the warning names the lit region's h_factor.
+    std::string wide = kPlaneDetonator;
+    wide.replace(wide.find("spacing = 1e-3"), 14, "spacing = 1e-3\nh_factor = 2.0");
+    const std::string second = "\n[[region]]\nmaterial = \"tnt\"\nspacing = 1e-3\nh_factor = 1.2\n"
+                               "shape = { type = \"box\", min = [0.0, 0.01], max = [0.01, 0.014] }\n"
+                               "\n[[detonator]]\nposition = [0.005, 0.012]\n";
+    EXPECT_TRUE(caseWarnings(readCase(write("two_charges.toml", wide + second))).empty());
+    // the other way round: the plane detonator in the narrow-kernel charge warns with its 1.2
+    std::string narrowPlane = wide + second;
+    narrowPlane.replace(narrowPlane.find("position = [0.005, 0.002]"), 25, "position = [0.005, 0.012]");
+    narrowPlane.replace(narrowPlane.rfind("position = [0.005, 0.012]"), 25, "position = [0.005, 0.002]");
+    const std::vector<std::string> w = caseWarnings(readCase(write("two_charges_narrow.toml", narrowPlane)));
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("h_factor 1.2"), std::string::npos) << w[0];
+}
+
 TEST_F(CaseReaderTest, HugeNormalIsNormalisedNotZeroed) {
     // |n| overflows for such components; the reader scales before normalising.
     std::string text = kPlaneDetonator;
