@@ -18,6 +18,7 @@ set(BLASTSPH_UNIT_TESTS
   test_size_distribution
   test_checkpoint
   test_unreacted
+  test_density_cutoff
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

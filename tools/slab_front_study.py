@@ -9,7 +9,11 @@ OUT, runs them with blastsph and prints the peak pressure and speed at the centr
     (`normal = [0, 1]`), gauges 20/50/90 mm;
   * w10_plane_L60: the plane-lit slab cut to 60 mm (gauges 20/50 mm), the test bed for the
     plane front's instability (with --refine 2);
-  * w30_point_L60 and w30_plane_L60: a 30 mm wide slab, 60 mm long, gauges 20/50 mm.
+  * w30_point_L60 and w30_plane_L60: a 30 mm wide slab, 60 mm long, gauges 20/50 mm;
+  * w10_point_L30: the paper's slab cut to 30 mm, to 5 us (gauge 20 mm): with --refine 3
+    --gradient-correction the reproducer of the corrected scheme's blow-up in the thinning
+    products (4.46 us, 3.5 min on 2 threads), which --continuity volume avoids; run only when
+    --only names it.
 The plane front reaches P_CJ at this resolution (and overshoots it: a lattice-aligned plane front
 is unstable at h = 1.2 dx, see docs/validation.md); the point-lit (diverging) front does not, and
 the slab width does not change it (the side release does not reach the peak). Compare with
@@ -23,12 +27,14 @@ the exact planar end state (the weak point), and the runs with the gradient corr
 
 Usage: /usr/bin/python3 tools/slab_front_study.py --exe build/blastsph [--out out/slab_front]
        [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse] [--refine K]
-       [--gradient-correction]
+       [--gradient-correction] [--continuity volume]
+A run that stops (blow-up: exit 3) is reported in its row, and the study goes on.
 """
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import subprocess
 import sys
 import tomllib
@@ -44,10 +50,13 @@ VARIANTS = {  # name: (width m, length m, plane front, gauges m, end time s)
     "w10_plane_L60": (0.01, 0.06, True, (0.02, 0.05), 7.7e-6),
     "w30_point_L60": (0.03, 0.06, False, (0.02, 0.05), 7.7e-6),
     "w30_plane_L60": (0.03, 0.06, True, (0.02, 0.05), 7.7e-6),
+    "w10_point_L30": (0.01, 0.03, False, (0.02,), 5e-6),
 }
+ON_REQUEST = {"w10_point_L30"}  # run only when --only names it
 
 
-def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACING, corrected=False):
+def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACING, corrected=False,
+              continuity="paper"):
     half = width / 2
     lines = [
         f'[case]\nname = "{name}"\ndimension = 2\nend_time = {end}\n',
@@ -57,8 +66,13 @@ def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACIN
         '[burn]\nreaction_zone = 6e-4\n',
         '[output]\ntimes = []\nvtu = false\n',
     ]
+    numerics = []
     if corrected:  # the opt-in kernel-gradient correction (docs/design.md)
-        lines.append("[numerics]\ngradient_correction = true\n")
+        numerics.append("gradient_correction = true")
+    if continuity != "paper":
+        numerics.append(f'continuity = "{continuity}"')
+    if numerics:
+        lines.append("[numerics]\n" + "\n".join(numerics) + "\n")
     if plane:  # the whole edge y = 0 lit at t = 0: t_b = y / D for every particle
         lines.append("[[detonator]]\nposition = [0.0, 0.0]\nnormal = [0.0, 1.0]\n")
     else:
@@ -127,28 +141,39 @@ def main(argv=None):
                     help="divide the spacing (and so h0 = 1.2 dx) by this factor; names get _xK")
     ap.add_argument("--gradient-correction", action="store_true",
                     help="turn on numerics.gradient_correction; names get _gc")
+    ap.add_argument("--continuity", default="paper", choices=("paper", "volume"),
+                    help="numerics.continuity; names get _vol for volume")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     explosive = (Path(__file__).resolve().parent.parent / "data/explosives/tnt.toml").as_posix()
-    names = [n for n in VARIANTS if not args.only or n in args.only.split(",")]
+    names = [n for n in VARIANTS if n in args.only.split(",")] if args.only else \
+        [n for n in VARIANTS if n not in ON_REQUEST]
     results = {}
-    print("| variant | " + " | ".join(f"peak p / speed at {int(g * 1000)} mm" for g in (0.02, 0.05, 0.09)) + " |")
-    print("|---|---|---|---|")
+    print("| variant | " + " | ".join(f"peak p / speed at {int(g * 1000)} mm" for g in (0.02, 0.05, 0.09))
+          + " | energy drift |")
+    print("|---|---|---|---|---|")
     for variant in names:
         width, length, plane, gauges, end = VARIANTS[variant]
         name = variant if args.refine == 1 else f"{variant}_x{args.refine}"
         name += "_gc" if args.gradient_correction else ""
+        name += "_vol" if args.continuity == "volume" else ""
         case = out / f"{name}.toml"
         case.write_text(case_text(name, width, length, plane, gauges, end, explosive, SPACING / args.refine,
-                                  args.gradient_correction))
+                                  args.gradient_correction, args.continuity))
         if not (args.reuse and (out / name / "summary.json").exists()):
-            subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads", args.threads],
-                           check=True)
+            run = subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads",
+                                  args.threads], stderr=subprocess.PIPE, text=True)
+            if run.returncode != 0:  # a blow-up (exit 3): report it and go on
+                reason = run.stderr.strip().splitlines()[0] if run.stderr.strip() else ""
+                print(f"| {name} | run stopped (exit {run.returncode}): {reason} | | | |", flush=True)
+                continue
         values = peaks(out / name, len(gauges))
         results[variant] = (gauges, values)
         cells = [f"{p / 1e9:.2f} GPa / {v:.0f} m/s" for p, v in values]
         cells += [""] * (3 - len(cells))
+        summary = json.loads((out / name / "summary.json").read_text())
+        cells.append(f"{summary['relative_energy_drift']:.1e}")
         print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
     if args.plot:
         for variant in ("w10_point_L100", "w10_plane_L100"):  # corrected runs already in OUT, if any

@@ -121,11 +121,13 @@ void Outputs<D>::sampleGauges(const Simulation<D>& sim) {
             rho = P.rho[a]; p = P.p[a]; Y = P.burnFraction[a]; dmg = P.damage[a];
             s = mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
         } else {
-            // Shepard-normalised SPH interpolation at the fixed point.
+            // Shepard-normalised SPH interpolation at the fixed point, over the particles still in the
+            // calculation (an escaped one's volume m/rho at the density cut-off would swamp it).
             x = g.spec.position;
             double w = 0;
             v.setZero(); rho = p = Y = dmg = 0; s.setZero();
             for (std::size_t a = 0; a < P.size(); ++a) {
+                if (sim.escaped(a)) continue;
                 const double r = (embed<D>(P.x[a]) - x).norm();
                 const double wa = P.mass[a] / P.rho[a] * CubicSpline<D>::value(r, P.h[a]);
                 if (wa == 0) continue;

@@ -234,6 +234,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     j.add("status", res.completed ? "completed" : res.stopped ? "stopped" : "blow-up");
     if (!res.completed) j.add("message", res.message);
     j.add("particles", static_cast<long>(sim.particles().size()));
+    j.add("escaped_particles", static_cast<long>(sim.escapedCount()));
     j.add("steps", res.steps);
     j.add("end_time", sim.time());
     j.add("threads", static_cast<long>(omp_get_max_threads()));

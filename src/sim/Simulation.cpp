@@ -69,8 +69,9 @@ template <int D>
 void Simulation<D>::computeRates() {
     updateState();
     auto buildGrid = [&] {
+        markEscaped();
         const typename NeighborGrid<D>::Bodies bodies{P_.body, P_.spacing};
-        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr);
+        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr, escaped_ > 0 ? &active_ : nullptr);
     };
     buildGrid();
     const long every = spec_.numerics.reorderEvery;
@@ -80,6 +81,30 @@ void Simulation<D>::computeRates() {
     }
     pairForces();
     localRates();
+}
+
+template <int D>
+void Simulation<D>::markEscaped() {
+    // Density cut-off (docs/design.md): a particle whose density has reached min_density_ratio
+    // rho0 has left the continuum. It takes no part in any pair sum from then on, so its rates
+    // are zero: it flies on ballistically with its mass, velocity, density and energy, and stays
+    // in the totals (which change only by the leapfrog's error of switching its pairs off within
+    // a step, docs/design.md). The state alone marks it: its half-step density
+    // is pinned at the cut-off too, so that the closing kick leaves rho there with a zero rate,
+    // and checkpoints need nothing new.
+    const double ratio = spec_.numerics.minDensityRatio;
+    const std::size_t n = P_.size();
+    active_.resize(n);
+    std::size_t escaped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : escaped)
+    for (std::size_t a = 0; a < n; ++a) {
+        active_[a] = P_.rho[a] > ratio * P_.rho0[a];
+        if (!active_[a]) {
+            P_.rhoHalf[a] = P_.rho[a];
+            ++escaped;
+        }
+    }
+    escaped_ = escaped;
 }
 
 template <int D>
@@ -97,6 +122,7 @@ double Simulation<D>::stableTimeStep() const {
     double dtCourant = 1e300, dtAccel = 1e300;
 #pragma omp parallel for schedule(static) reduction(min : dtCourant, dtAccel)
     for (std::size_t a = 0; a < n; ++a) {
+        if (escaped_ > 0 && !active_[a]) continue;  // ballistic: no rates, no limit
         const double h = P_.h[a], c = P_.c[a];
         double dta;
         if (spec_.materials[P_.material[a]].isSolid()) {

@@ -59,7 +59,11 @@ public:
     /// Check the state; returns an empty string if fine, else a description of the first bad particle.
     std::string findBlowUp() const;
 
+    /// Particles that reached the density cut-off and left the calculation (docs/design.md).
+    std::size_t escapedCount() const { return escaped_; }
+    bool escaped(std::size_t a) const { return escaped_ > 0 && !active_[a]; }
 private:
+    void markEscaped();
     void computeRates();
     void reorderByCell();
     void updateState();
@@ -86,6 +90,8 @@ private:
     std::vector<FlawTable> flaws_;  ///< per material (empty unless a solid with damage)
     std::vector<std::size_t> indexOfId_;
     std::vector<Tensor> correction_;  ///< L_a of the gradient correction (empty when it is off)
+    std::vector<std::uint8_t> active_;  ///< 0: escaped (at the density cut-off); see markEscaped
+    std::size_t escaped_ = 0;
     bool hasSolid_ = false;
     double time_ = 0, dt_ = 0, dtInitial_ = 0;
     long steps_ = 0;

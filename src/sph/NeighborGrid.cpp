@@ -136,7 +136,8 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
 }
 
 template <int D>
-void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies) {
+void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies,
+                            const std::vector<std::uint8_t>* active) {
     const std::size_t n = x.size();
     if (n == 0) {
         offset_.assign(1, 0);
@@ -207,6 +208,10 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         std::size_t used = 0;
         for (std::size_t a = a0; a < a1; ++a) {
             const std::size_t before = used;
+            if (active && !(*active)[a]) {
+                offset_[a + 1] = 0;
+                continue;
+            }
             const Vec xa = x[a];
             const double ha = h[a];
             // Branch-free take: every candidate is written, the count advances only for a
@@ -225,6 +230,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
                         const double touch = 0.5 * (bodies->spacing[a] + bodies->spacing[b]);
                         take &= (ia == ib) | (ia == 0) | (ib == 0) | (r2 < touch * touch);
                     }
+                    if (active) take &= (*active)[b] != 0;
                     out[m] = b;
                     m += static_cast<std::size_t>(take);
                 }

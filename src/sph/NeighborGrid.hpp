@@ -13,7 +13,8 @@
 // particles can be appended to those arrays later. Optionally it also takes bodies separated by
 // open joints: two particles of different non-zero bodies are neighbours only while they touch
 // (r_ab < (s_a + s_b)/2 with s the particle spacing), so the faces of an open gap do not
-// interact through the kernel before the gap has closed (docs/design.md, "Joints").
+// interact through the kernel before the gap has closed (docs/design.md, "Joints"). And it can
+// leave out inactive particles (escaped products, docs/design.md "Density cut-off").
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -35,7 +36,10 @@ public:
     };
 
     /// Build cells and neighbour lists for positions x with smoothing lengths h (and bodies).
-    void build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies = nullptr);
+    /// With `active`, a particle with active[a] == 0 has no neighbours and is nobody's neighbour
+    /// (products escaped to the density cut-off, docs/design.md).
+    void build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies = nullptr,
+               const std::vector<std::uint8_t>* active = nullptr);
 
     /// Neighbours of particle a: [begin(a), end(a)) into indices().
     const std::uint32_t* begin(std::size_t a) const {

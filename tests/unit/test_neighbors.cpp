@@ -303,3 +303,30 @@ TEST(NeighborGrid, LargeSmoothingLengthsInsideTheCloud) {
     bigHTest<2>(42, 0.015);
     bigHTest<3>(43, 0.05);
 }
+
+TEST(NeighborGrid, InactiveParticlesAreNobodysNeighbours) {
+    // Escaped products (docs/design.md, "Density cut-off"): an inactive particle has no
+    // neighbours and appears in no list; the lists of the others are the full build's minus it,
+    // in the same order.
+    const Cloud<2> c = randomCloud<2>(31, 1500, 1.0, 0.06, 10, 4.0);
+    NeighborGrid<2> g;
+    g.build(c.x, c.h);
+    const auto full = lists(g, c.x.size());
+    std::vector<std::uint8_t> active(c.x.size(), 1);
+    for (std::size_t a = 0; a < active.size(); a += 7) active[a] = 0;
+    g.build(c.x, c.h, nullptr, &active);
+    const auto masked = lists(g, c.x.size());
+    std::size_t removed = 0;
+    for (std::size_t a = 0; a < c.x.size(); ++a) {
+        if (!active[a]) {
+            EXPECT_TRUE(masked[a].empty()) << "inactive particle " << a << " has neighbours";
+            continue;
+        }
+        std::vector<std::uint32_t> expected;
+        for (std::uint32_t b : full[a])
+            if (active[b]) expected.push_back(b);
+        removed += full[a].size() - expected.size();
+        EXPECT_EQ(masked[a], expected) << "particle " << a;
+    }
+    EXPECT_GT(removed, 0u);  // the mask did remove pairs
+}

@@ -1,0 +1,145 @@
+// The density cut-off (docs/design.md, "Density cut-off"; sim/Simulation.cpp markEscaped): a
+// particle whose density reaches min_density_ratio rho0 leaves the calculation. It has no
+// neighbours from then on, so its rates are zero and it flies on ballistically with its mass,
+// velocity, density and internal energy; total mass, momentum and energy stay conserved.
+// A 1D gas column at rest (unit density and pressure) expands into vacuum from both free ends with
+// a cut-off of 0.3 rho0, so that its end particles reach it within a few hundred steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/CaseSpec.hpp"
+#include "sim/Outputs.hpp"
+#include "sim/Setup.hpp"
+#include "sim/Simulation.hpp"
+#include "sph/Kernel.hpp"
+
+using namespace blastsph;
+
+namespace {
+
+CaseSpec expandingColumn() {
+    const std::string file = ::testing::TempDir() + "/density_cutoff.toml";
+    FILE* f = std::fopen(file.c_str(), "w");
+    EXPECT_NE(f, nullptr);
+    std::fputs(R"([case]
+dimension = 1
+end_time = 1.0
+
+[[material]]
+name = "gas"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.0
+
+[[region]]
+material = "gas"
+spacing = 0.01
+h_factor = 1.5
+pressure = 1.0
+shape = { type = "segment", min = 0.0, max = 1.0 }
+
+[numerics]
+min_density_ratio = 0.3
+)",
+               f);
+    std::fclose(f);
+    return readCase(file);
+}
+
+}  // namespace
+
+TEST(DensityCutoff, EscapedParticlesFlyBallisticallyAndConserveEnergy) {
+    const CaseSpec spec = expandingColumn();
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.initialise();
+    const Conserved start = sim.conserved();
+    while (sim.escapedCount() < 4 && sim.steps() < 20000) sim.step(1.0);
+    ASSERT_GE(sim.escapedCount(), 4u) << "no particle reached the cut-off by step " << sim.steps();
+    const auto& P = sim.particles();
+    // the escaped ones, by id, with their state now
+    struct Escaped { std::int64_t id; double x, v, rho, e; };
+    std::vector<Escaped> escaped;
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (P.rho[a] <= spec.numerics.minDensityRatio * P.rho0[a]) {
+            escaped.push_back({P.id[a], P.x[a][0], P.v[a][0], P.rho[a], P.e[a]});
+            EXPECT_EQ(P.dvdt[a][0], 0.0) << "escaped particle " << P.id[a];
+            EXPECT_EQ(P.dedt[a], 0.0) << "escaped particle " << P.id[a];
+            EXPECT_EQ(P.drhodt[a], 0.0) << "escaped particle " << P.id[a];
+        }
+    ASSERT_EQ(escaped.size(), sim.escapedCount());
+    const double t0 = sim.time();
+    for (int k = 0; k < 200; ++k) sim.step(1.0);
+    const double elapsed = sim.time() - t0;
+    for (const Escaped& s : escaped) {
+        std::size_t a = 0;
+        while (P.id[a] != s.id) ++a;
+        EXPECT_EQ(P.v[a][0], s.v) << "particle " << s.id;
+        EXPECT_EQ(P.e[a], s.e) << "particle " << s.id;
+        EXPECT_EQ(P.rho[a], s.rho) << "particle " << s.id;
+        EXPECT_NEAR(P.x[a][0], s.x + s.v * elapsed, 1e-12) << "particle " << s.id;
+    }
+    // The rest of the column keeps expanding; the whole conserves momentum to round-off, and
+    // energy up to the leapfrog's error of switching each escaping particle's pairs off within a
+    // step: measured 5e-4 of an escaping particle's energy per escape (this column without a
+    // cut-off drifts 2.5e-5 over the same time). A cut-off that dropped the particles' energy
+    // would miss by their whole energy.
+    const Conserved end = sim.conserved();
+    double escapedEnergy = 0;
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (P.rho[a] <= spec.numerics.minDensityRatio * P.rho0[a])
+            escapedEnergy += P.mass[a] * (P.e[a] + 0.5 * P.v[a].squaredNorm());
+    EXPECT_GT(escapedEnergy, 0.05 * start.total());
+    EXPECT_LT(std::abs(end.total() - start.total()), 1e-4 * start.total() + 3e-3 * escapedEnergy)
+        << "energy change " << end.total() - start.total() << ", escaped particles hold " << escapedEnergy;
+    EXPECT_NEAR(end.momentum[0], 0.0, 1e-12 * end.momentumScale);
+    EXPECT_GT(end.kinetic, 0.05 * start.total());  // it did expand
+}
+
+TEST(DensityCutoff, FixedGaugesIgnoreEscapedParticles) {
+    // A fixed-point gauge interpolates (Shepard-normalised) over the particles still in the
+    // calculation: at an escaped particle's place it must give the active particles' value, not
+    // one swamped by the escaped particles' swollen volumes m/rho.
+    CaseSpec spec = expandingColumn();
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.initialise();
+    while (sim.escapedCount() < 4 && sim.steps() < 20000) sim.step(1.0);
+    for (int k = 0; k < 50; ++k) sim.step(1.0);
+    const auto& P = sim.particles();
+    std::size_t at = 0;
+    while (at < P.size() && !sim.escaped(at)) ++at;
+    ASSERT_LT(at, P.size());
+    const double x = P.x[at][0];
+    auto shepardDensity = [&](bool withEscaped) {
+        double w = 0, rho = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            if (!withEscaped && sim.escaped(a)) continue;
+            const double wa = P.mass[a] / P.rho[a] * CubicSpline<1>::value(std::abs(P.x[a][0] - x), P.h[a]);
+            w += wa;
+            rho += wa * P.rho[a];
+        }
+        return w > 0 ? rho / w : 0.0;
+    };
+    const double expected = shepardDensity(false);
+    ASSERT_GT(std::abs(shepardDensity(true) - expected), 1e-3 * expected);  // the choice matters here
+    GaugeSpec g;
+    g.name = "fixed";
+    g.position = Vec3(x, 0, 0);
+    g.follow = false;
+    spec.gauges.push_back(g);  // the simulation reads this spec by reference
+    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "density_cutoff_out";
+    std::filesystem::remove_all(dir);
+    Outputs<1> out(dir, sim);
+    out.sampleGauges(sim);
+    out.flushGauges();
+    std::ifstream in(dir / "gauges" / "fixed.csv");
+    std::string header, row;
+    ASSERT_TRUE(std::getline(in, header) && std::getline(in, row));
+    std::size_t pos = 0;  // columns: t, x, y, z, rho, ...
+    for (int c = 0; c < 4; ++c) pos = row.find(',', pos) + 1;
+    EXPECT_NEAR(std::stod(row.substr(pos)), expected, 1e-12 * expected) << header << "\n" << row;
+}
