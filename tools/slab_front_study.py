@@ -12,8 +12,10 @@ OUT, runs them with blastsph and prints the peak pressure and speed at the centr
   * w30_point_L60 and w30_plane_L60: a 30 mm wide slab, 60 mm long, gauges 20/50 mm;
   * w10_point_L30: the paper's slab cut to 30 mm, to 5 us (gauge 20 mm): with --refine 3
     --gradient-correction the reproducer of the corrected scheme's blow-up in the thinning
-    products (4.46 us, 3.5 min on 2 threads), which --continuity volume avoids; run only when
-    --only names it.
+    products (4.46 us, 3.5 min on 2 threads) before escaping particles left the calculation;
+  * w10_point_L10: a 10 mm x 10 mm slab to 10 us (gauge 5 mm), which with --refine 3 blew up
+    with plain SPH too before that change (docs/validation.md).
+  These two run only when --only names them.
 The plane front reaches P_CJ at this resolution (and overshoots it: a lattice-aligned plane front
 is unstable at h = 1.2 dx, see docs/validation.md); the point-lit (diverging) front does not, and
 the slab width does not change it (the side release does not reach the peak). Compare with
@@ -51,8 +53,9 @@ VARIANTS = {  # name: (width m, length m, plane front, gauges m, end time s)
     "w30_point_L60": (0.03, 0.06, False, (0.02, 0.05), 7.7e-6),
     "w30_plane_L60": (0.03, 0.06, True, (0.02, 0.05), 7.7e-6),
     "w10_point_L30": (0.01, 0.03, False, (0.02,), 5e-6),
+    "w10_point_L10": (0.01, 0.01, False, (0.005,), 1e-5),
 }
-ON_REQUEST = {"w10_point_L30"}  # run only when --only names it
+ON_REQUEST = {"w10_point_L30", "w10_point_L10"}  # run only when --only names it
 
 
 def case_text(name, width, length, plane, gauges, end, explosive, spacing=SPACING, corrected=False,
@@ -174,7 +177,9 @@ def main(argv=None):
         cells += [""] * (3 - len(cells))
         summary = json.loads((out / name / "summary.json").read_text())
         cells.append(f"{summary['relative_energy_drift']:.1e}")
-        print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
+        label = name if gauges == VARIANTS["w10_point_L100"][3][:len(gauges)] else \
+            f"{name} (gauges at {', '.join(f'{g * 1000:g}' for g in gauges)} mm)"
+        print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
     if args.plot:
         for variant in ("w10_point_L100", "w10_plane_L100"):  # corrected runs already in OUT, if any
             name = f"{variant}_gc"
