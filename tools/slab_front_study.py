@@ -30,7 +30,8 @@ the exact planar end state (the weak point), and the runs with the gradient corr
 Usage: /usr/bin/python3 tools/slab_front_study.py --exe build/blastsph [--out out/slab_front]
        [--threads 2] [--only NAME,...] [--plot docs/img/slab_front.png] [--reuse] [--refine K]
        [--gradient-correction] [--continuity volume]
-A run that stops (blow-up: exit 3) is reported in its row, and the study goes on.
+A run that stops (blow-up: exit 3) is reported in its row with its summary's message, and the
+study goes on.
 """
 from __future__ import annotations
 
@@ -165,10 +166,13 @@ def main(argv=None):
         case.write_text(case_text(name, width, length, plane, gauges, end, explosive, SPACING / args.refine,
                                   args.gradient_correction, args.continuity))
         if not (args.reuse and (out / name / "summary.json").exists()):
+            (out / name / "summary.json").unlink(missing_ok=True)  # no stale message below
             run = subprocess.run([args.exe, "run", str(case), "-o", str(out / name), "-q", "--threads",
                                   args.threads], stderr=subprocess.PIPE, text=True)
             if run.returncode != 0:  # a blow-up (exit 3): report it and go on
-                reason = run.stderr.strip().splitlines()[0] if run.stderr.strip() else ""
+                summary_file = out / name / "summary.json"
+                reason = json.loads(summary_file.read_text()).get("message", "") if summary_file.exists() \
+                    else run.stderr.strip()
                 print(f"| {name} | run stopped (exit {run.returncode}): {reason} | | | |", flush=True)
                 continue
         values = peaks(out / name, len(gauges))
