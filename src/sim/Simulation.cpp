@@ -122,7 +122,7 @@ double Simulation<D>::stableTimeStep() const {
     double dtCourant = 1e300, dtAccel = 1e300;
 #pragma omp parallel for schedule(static) reduction(min : dtCourant, dtAccel)
     for (std::size_t a = 0; a < n; ++a) {
-        if (escaped_ > 0 && !active_[a]) continue;  // ballistic: no rates, no limit
+        if (escaped(a)) continue;  // ballistic: no rates, no limit
         const double h = P_.h[a], c = P_.c[a];
         double dta;
         if (spec_.materials[P_.material[a]].isSolid()) {
