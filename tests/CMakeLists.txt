@@ -19,6 +19,7 @@ set(BLASTSPH_UNIT_TESTS
   test_checkpoint
   test_unreacted
   test_density_cutoff
+  test_viscosity_switch
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -192,6 +192,10 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.alphaMin = t.nonNegative("alpha_min", n.alphaMin);
     n.alphaMax = t.nonNegative("alpha_max", n.alphaMax);
     if (n.alphaMax < n.alphaMin) t.fail("alpha_max", "must not be below alpha_min");
+    if (n.alphaInitial < n.alphaMin || n.alphaInitial > n.alphaMax)
+        t.fail("alpha_initial", fmt::format("must lie in [alpha_min, alpha_max] = [{}, {}]: alpha is clamped there "
+                                            "(alpha_min = 0 allows no viscosity)",
+                                            n.alphaMin, n.alphaMax));
     n.switchEll = t.positive("switch_ell", n.switchEll);
     n.viscositySwitch = t.boolean("viscosity_switch", n.viscositySwitch);
     n.betaOverAlpha = t.nonNegative("beta_over_alpha", n.betaOverAlpha);

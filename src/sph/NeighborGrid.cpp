@@ -61,8 +61,8 @@ void NeighborGrid<D>::setUpCells(Cells& g, double side, const Vec& lo, const Vec
 
 template <int D>
 void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
-                                const std::vector<std::int64_t>& cellOf, const std::vector<std::uint8_t>& inCoarse,
-                                bool coarse) {
+                                const std::vector<std::int64_t>& cellOf, const std::vector<std::uint8_t>& level,
+                                std::uint8_t which) {
     // Stable counting sort of the grid's particles (in index order) into its cells, in parallel:
     // each thread counts its own contiguous range of particles per cell; a particle's slot is the
     // start of its cell, plus the counts of the earlier ranges in that cell, plus its place in its
@@ -71,7 +71,7 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
     for (int k = 0; k < D; ++k) ncell *= g.dims[k];
     const std::size_t n = x.size();
     g.start.assign(ncell + 1, 0);
-    auto member = [&](std::size_t a) { return static_cast<bool>(inCoarse[a]) == coarse; };
+    auto member = [&](std::size_t a) { return level[a] == which; };
     // At most as many ranges as keep the counts (4 bytes per range and cell) within 32 bytes per
     // particle, about the size of the members' own arrays: a sparse grid of many cells gets fewer.
     const double cellsPerParticle = static_cast<double>(ncell) / static_cast<double>(std::max<std::size_t>(n, 1));
@@ -146,6 +146,9 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         coarse_.members.clear();
         return;
     }
+    // Inactive particles take no part in the grid: not in its bounding box, its h statistics or
+    // its cells (an escaped particle far away must not widen everyone's cells).
+    auto isActive = [&](std::size_t a) { return !active || (*active)[a] != 0; };
     // Bounding box and largest h, over fixed chunks in parallel (min/max are exact in any order).
     const std::size_t nChunks = (n + kChunk - 1) / kChunk;
     std::vector<Vec> loC(nChunks), hiC(nChunks);
@@ -155,6 +158,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         Vec l = Vec::Constant(1e300), u = Vec::Constant(-1e300);
         double m = 0;
         for (std::size_t a = ch * kChunk; a < std::min(n, (ch + 1) * kChunk); ++a) {
+            if (!isActive(a)) continue;
             l = l.cwiseMin(x[a]);
             u = u.cwiseMax(x[a]);
             m = std::max(m, h[a]);
@@ -169,26 +173,38 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         hmax = std::max(hmax, hmaxC[ch]);
     }
     // Two levels only when the largest h exceeds twice the 90th percentile.
-    hScratch_.assign(h.begin(), h.end());
-    const std::size_t k90 = std::min(n - 1, static_cast<std::size_t>(0.9 * static_cast<double>(n)));
+    hScratch_.clear();
+    for (std::size_t a = 0; a < n; ++a)
+        if (isActive(a)) hScratch_.push_back(h[a]);
+    const std::size_t nActive = hScratch_.size();
+    if (nActive == 0) {  // nobody active: no cells, no neighbours
+        offset_.assign(n + 1, 0);
+        chunkLists_.assign(nChunks, {});
+        cellOf_.assign(n, 0);
+        fine_.members.clear();
+        coarse_.members.clear();
+        return;
+    }
+    const std::size_t k90 = std::min(nActive - 1, static_cast<std::size_t>(0.9 * static_cast<double>(nActive)));
     std::nth_element(hScratch_.begin(), hScratch_.begin() + static_cast<std::ptrdiff_t>(k90), hScratch_.end());
     const double h90 = hScratch_[k90];
     const bool twoLevel = hmax > 2.0 * h90;
-    const double maxCells = 4.0 * static_cast<double>(n) + 64.0;
+    const double maxCells = 4.0 * static_cast<double>(nActive) + 64.0;
     setUpCells(fine_, twoLevel ? h90 : hmax, lo, hi, maxCells);
-    inCoarse_.assign(n, 0);
-    if (twoLevel)
-        for (std::size_t a = 0; a < n; ++a) inCoarse_[a] = h[a] > h90;
+    level_.resize(n);
+    for (std::size_t a = 0; a < n; ++a) level_[a] = !isActive(a) ? kNone : (twoLevel && h[a] > h90) ? kCoarse : kFine;
+    std::int64_t nFine = 1;
+    for (int k = 0; k < D; ++k) nFine *= fine_.dims[k];
     cellOf_.resize(n);
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) cellOf_[a] = fine_.cellIndex(x[a]);
-    fillCells(fine_, x, h, cellOf_, inCoarse_, false);
+    for (std::size_t a = 0; a < n; ++a) cellOf_[a] = level_[a] == kNone ? nFine : fine_.cellIndex(x[a]);
+    fillCells(fine_, x, h, cellOf_, level_, kFine);
     if (twoLevel) {
         setUpCells(coarse_, std::max(hmax, fine_.cell), lo, hi, maxCells);
         coarseCellOf_.resize(n);
 #pragma omp parallel for schedule(static)
-        for (std::size_t a = 0; a < n; ++a) coarseCellOf_[a] = inCoarse_[a] ? coarse_.cellIndex(x[a]) : -1;
-        fillCells(coarse_, x, h, coarseCellOf_, inCoarse_, true);
+        for (std::size_t a = 0; a < n; ++a) coarseCellOf_[a] = level_[a] == kCoarse ? coarse_.cellIndex(x[a]) : -1;
+        fillCells(coarse_, x, h, coarseCellOf_, level_, kCoarse);
     } else {
         coarse_.members.clear();
     }
@@ -208,7 +224,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         std::size_t used = 0;
         for (std::size_t a = a0; a < a1; ++a) {
             const std::size_t before = used;
-            if (active && !(*active)[a]) {
+            if (level_[a] == kNone) {
                 offset_[a + 1] = 0;
                 continue;
             }
@@ -230,7 +246,6 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
                         const double touch = 0.5 * (bodies->spacing[a] + bodies->spacing[b]);
                         take &= (ia == ib) | (ia == 0) | (ib == 0) | (r2 < touch * touch);
                     }
-                    if (active) take &= (*active)[b] != 0;
                     out[m] = b;
                     m += static_cast<std::size_t>(take);
                 }

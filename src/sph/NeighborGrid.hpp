@@ -37,7 +37,8 @@ public:
 
     /// Build cells and neighbour lists for positions x with smoothing lengths h (and bodies).
     /// With `active`, a particle with active[a] == 0 has no neighbours and is nobody's neighbour
-    /// (products escaped to the density cut-off, docs/design.md).
+    /// (products escaped to the density cut-off, docs/design.md); it is in no cell and does not
+    /// count in the grid's bounding box or smoothing-length statistics.
     void build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies = nullptr,
                const std::vector<std::uint8_t>* active = nullptr);
 
@@ -50,7 +51,8 @@ public:
     std::size_t count(std::size_t a) const { return offset_[a + 1] - offset_[a]; }
     std::size_t totalPairs() const { return offset_.empty() ? 0 : offset_.back(); }
 
-    /// Linear (fine-grid) cell index of every particle after the last build (storage reordering).
+    /// Linear (fine-grid) cell index of every particle after the last build (storage reordering);
+    /// inactive particles get one past the last cell.
     const std::vector<std::int64_t>& cellOf() const { return cellOf_; }
     /// Number of particles in the coarse grid after the last build (0: one level).
     std::size_t coarseCount() const { return coarse_.members.size(); }
@@ -81,15 +83,16 @@ private:
         void forCandidateRuns(const Vec& x, int reach, F&& f) const;
     };
     void setUpCells(Cells& g, double side, const Vec& lo, const Vec& hi, double maxCells) const;
-    /// Counting sort of the particles with inCoarse == coarse into g's cells (cellOf: their cells).
+    /// Counting sort of the particles with level == which into g's cells (cellOf: their cells).
     void fillCells(Cells& g, const std::vector<Vec>& x, const std::vector<double>& h,
-                   const std::vector<std::int64_t>& cellOf, const std::vector<std::uint8_t>& inCoarse, bool coarse);
+                   const std::vector<std::int64_t>& cellOf, const std::vector<std::uint8_t>& level, std::uint8_t which);
 
     Cells fine_, coarse_;
     std::vector<std::vector<std::uint32_t>> chunkLists_;
     std::vector<std::size_t> chunkUsed_;  ///< entries in use at the front of each chunk's list
     std::vector<std::int64_t> cellOf_;
-    std::vector<std::uint8_t> inCoarse_;
+    static constexpr std::uint8_t kFine = 0, kCoarse = 1, kNone = 2;  ///< grid level of a particle
+    std::vector<std::uint8_t> level_;  ///< kNone: inactive, in no grid
     std::vector<double> hScratch_;
     std::vector<std::int64_t> coarseCellOf_;   ///< coarse cell of each particle (-1: not coarse)
     std::vector<std::uint32_t> rangeCounts_;   ///< fillCells: per particle range and cell

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "GasColumn.hpp"
 #include "io/CaseSpec.hpp"
 #include "sim/Outputs.hpp"
 #include "sim/Setup.hpp"
@@ -22,34 +23,7 @@ using namespace blastsph;
 
 namespace {
 
-CaseSpec expandingColumn() {
-    const std::string file = ::testing::TempDir() + "/density_cutoff.toml";
-    FILE* f = std::fopen(file.c_str(), "w");
-    EXPECT_NE(f, nullptr);
-    std::fputs(R"([case]
-dimension = 1
-end_time = 1.0
-
-[[material]]
-name = "gas"
-type = "ideal_gas"
-gamma = 1.4
-rho0 = 1.0
-
-[[region]]
-material = "gas"
-spacing = 0.01
-h_factor = 1.5
-pressure = 1.0
-shape = { type = "segment", min = 0.0, max = 1.0 }
-
-[numerics]
-min_density_ratio = 0.3
-)",
-               f);
-    std::fclose(f);
-    return readCase(file);
-}
+CaseSpec expandingColumn() { return test::gasColumn("density_cutoff", "min_density_ratio = 0.3\n"); }
 
 }  // namespace
 

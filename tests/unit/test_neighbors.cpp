@@ -306,8 +306,8 @@ TEST(NeighborGrid, LargeSmoothingLengthsInsideTheCloud) {
 
 TEST(NeighborGrid, InactiveParticlesAreNobodysNeighbours) {
     // Escaped products (docs/design.md, "Density cut-off"): an inactive particle has no
-    // neighbours and appears in no list; the lists of the others are the full build's minus it,
-    // in the same order.
+    // neighbours and appears in no list; the lists of the others are the full build's minus it
+    // (as sets: leaving particles out of the grid may change its cells and so the order).
     const Cloud<2> c = randomCloud<2>(31, 1500, 1.0, 0.06, 10, 4.0);
     NeighborGrid<2> g;
     g.build(c.x, c.h);
@@ -326,7 +326,39 @@ TEST(NeighborGrid, InactiveParticlesAreNobodysNeighbours) {
         for (std::uint32_t b : full[a])
             if (active[b]) expected.push_back(b);
         removed += full[a].size() - expected.size();
-        EXPECT_EQ(masked[a], expected) << "particle " << a;
+        std::vector<std::uint32_t> got = masked[a];
+        std::sort(got.begin(), got.end());
+        std::sort(expected.begin(), expected.end());
+        EXPECT_EQ(got, expected) << "particle " << a;
     }
     EXPECT_GT(removed, 0u);  // the mask did remove pairs
+}
+
+TEST(NeighborGrid, InactiveParticlesLeaveTheGridAsItIs) {
+    // Escaped products far away with a large h (they fly on ballistically with h at its cap) must
+    // not coarsen the cells or open a second grid level for the active particles: with them
+    // inactive, the lists of the others are the lists of a build without them, in the same order.
+    const Cloud<2> compact = randomCloud<2>(37, 1500, 1.0, 0.06, 0);
+    NeighborGrid<2> g;
+    g.build(compact.x, compact.h);
+    const auto ref = lists(g, compact.x.size());
+    ASSERT_EQ(g.coarseCount(), 0u);
+    Cloud<2> c = compact;
+    std::vector<std::uint8_t> active(c.x.size(), 1);
+    for (int o = 0; o < 12; ++o) {  // 12 escaped particles 1000 cloud sizes away, h = 20 h of the cloud
+        c.x.push_back(Vec<2>(1e3 * (o % 2 ? 1 : -1), 1e3 * (o % 3 - 1)));
+        c.h.push_back(2.4);
+        active.push_back(0);
+    }
+    g.build(c.x, c.h, nullptr, &active);
+    EXPECT_EQ(g.coarseCount(), 0u) << "an inactive particle opened the coarse grid";
+    auto got = lists(g, c.x.size());
+    for (std::size_t a = compact.x.size(); a < c.x.size(); ++a) EXPECT_TRUE(got[a].empty());
+    got.resize(compact.x.size());
+    EXPECT_EQ(got, ref) << "inactive particles changed the active particles' lists";
+    // all inactive: nobody has neighbours
+    std::vector<std::uint8_t> none(c.x.size(), 0);
+    g.build(c.x, c.h, nullptr, &none);
+    EXPECT_EQ(g.totalPairs(), 0u);
+    for (std::size_t a = 0; a < c.x.size(); ++a) EXPECT_EQ(g.count(a), 0u);
 }

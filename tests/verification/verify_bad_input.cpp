@@ -107,6 +107,8 @@ const BadCase kCases[] = {
     {"UnknownKey", GAS_HEAD GAS_REGION "\n[numerics]\ncfll = 0.3\n", "cfll", "numerics.cfll"},
     {"OutOfRange", GAS_HEAD GAS_REGION "\n[numerics]\ngradient_correction_limit = 0.5\n", "gradient_correction_limit",
      "numerics.gradient_correction_limit"},
+    {"AlphaOutsideItsClamp", GAS_HEAD GAS_REGION "\n[numerics]\nviscosity_switch = false\nalpha_initial = 0.0\n",
+     "alpha_initial", "numerics.alpha_initial"},
     {"MissingKey", GAS_HEAD "[[region]]\nmaterial = \"air\"\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
      "[[region]]", "region[0].spacing"},
     {"NegativeDensity",
