@@ -142,33 +142,43 @@ double Simulation<D>::stableTimeStep() const {
 }
 
 template <int D>
+void Simulation<D>::halfKickFluid(std::size_t a, double dt) {
+    // The switch's alpha is clamped to [alpha*, alpha_max] at every stage (Eq. 24; physics.md).
+    const auto& nu = spec_.numerics;
+    P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
+    P_.rho[a] = std::max(P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a], nu.minDensityRatio * P_.rho0[a]);
+    P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
+    P_.alpha[a] = std::clamp(P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a], nu.alphaMin, nu.alphaMax);
+}
+
+template <int D>
+void Simulation<D>::halfKickSolid(std::size_t a, double dt) {
+    P_.S[a] = P_.SHalf[a] + 0.5 * dt * P_.dSdt[a];
+    P_.damageRoot[a] = P_.damageRootHalf[a] + 0.5 * dt * P_.ddamageRootdt[a];
+}
+
+template <int D>
 void Simulation<D>::kickDrift(double dt) {
     // Half kick of every evolved field, drift of x with the XSPH velocity, then predict the
     // full-step values at which the next rates are evaluated.
-    // The switch's alpha is clamped to [alpha*, alpha_max] at every stage (Eq. 24; physics.md).
     const auto& nu = spec_.numerics;
     const double eps = nu.xsphEpsilon;
-    const double rhoMin = nu.minDensityRatio;
     const std::size_t n = P_.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
         P_.vHalf[a] = P_.v[a] + 0.5 * dt * P_.dvdt[a];
-        P_.rhoHalf[a] = std::max(P_.rho[a] + 0.5 * dt * P_.drhodt[a], rhoMin * P_.rho0[a]);
+        P_.rhoHalf[a] = std::max(P_.rho[a] + 0.5 * dt * P_.drhodt[a], nu.minDensityRatio * P_.rho0[a]);
         P_.eHalf[a] = P_.e[a] + 0.5 * dt * P_.dedt[a];
         P_.alphaHalf[a] = std::clamp(P_.alpha[a] + 0.5 * dt * P_.dalphadt[a], nu.alphaMin, nu.alphaMax);
         P_.x[a] += dt * (P_.vHalf[a] + eps * P_.xsph[a]);
-        P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
-        P_.rho[a] = std::max(P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a], rhoMin * P_.rho0[a]);
-        P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
-        P_.alpha[a] = std::clamp(P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a], nu.alphaMin, nu.alphaMax);
+        halfKickFluid(a, dt);
     }
     if (hasSolid_) {
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) {
             P_.SHalf[a] = P_.S[a] + 0.5 * dt * P_.dSdt[a];
             P_.damageRootHalf[a] = P_.damageRoot[a] + 0.5 * dt * P_.ddamageRootdt[a];
-            P_.S[a] = P_.SHalf[a] + 0.5 * dt * P_.dSdt[a];
-            P_.damageRoot[a] = P_.damageRootHalf[a] + 0.5 * dt * P_.ddamageRootdt[a];
+            halfKickSolid(a, dt);
         }
     }
 }
@@ -176,21 +186,11 @@ void Simulation<D>::kickDrift(double dt) {
 template <int D>
 void Simulation<D>::kick(double dt) {
     const std::size_t n = P_.size();
-    const auto& nu = spec_.numerics;
-    const double rhoMin = nu.minDensityRatio;
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) {
-        P_.v[a] = P_.vHalf[a] + 0.5 * dt * P_.dvdt[a];
-        P_.rho[a] = std::max(P_.rhoHalf[a] + 0.5 * dt * P_.drhodt[a], rhoMin * P_.rho0[a]);
-        P_.e[a] = P_.eHalf[a] + 0.5 * dt * P_.dedt[a];
-        P_.alpha[a] = std::clamp(P_.alphaHalf[a] + 0.5 * dt * P_.dalphadt[a], nu.alphaMin, nu.alphaMax);
-    }
+    for (std::size_t a = 0; a < n; ++a) halfKickFluid(a, dt);
     if (hasSolid_) {
 #pragma omp parallel for schedule(static)
-        for (std::size_t a = 0; a < n; ++a) {
-            P_.S[a] = P_.SHalf[a] + 0.5 * dt * P_.dSdt[a];
-            P_.damageRoot[a] = P_.damageRootHalf[a] + 0.5 * dt * P_.ddamageRootdt[a];
-        }
+        for (std::size_t a = 0; a < n; ++a) halfKickSolid(a, dt);
         applySolidCorrections(dt);
     }
 }

@@ -76,6 +76,10 @@ private:
     double stableTimeStep() const;
     void kickDrift(double dt);
     void kick(double dt);
+    /// Second half kick of particle a's fluid fields (v, rho, e, alpha) from their half-step values:
+    /// the prediction in kickDrift and the closing kick in kick.
+    void halfKickFluid(std::size_t a, double dt);
+    void halfKickSolid(std::size_t a, double dt);  ///< the same for S and D^(1/3)
     void rebuildRanges();
     void applySolidCorrections(double dt);
 
