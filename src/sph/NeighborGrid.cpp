@@ -139,13 +139,6 @@ template <int D>
 void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies,
                             const std::vector<std::uint8_t>* active) {
     const std::size_t n = x.size();
-    if (n == 0) {
-        offset_.assign(1, 0);
-        chunkLists_.clear();
-        fine_.members.clear();
-        coarse_.members.clear();
-        return;
-    }
     // Inactive particles take no part in the grid: not in its bounding box, its h statistics or
     // its cells (an escaped particle far away must not widen everyone's cells).
     auto isActive = [&](std::size_t a) { return !active || (*active)[a] != 0; };
@@ -177,7 +170,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
     for (std::size_t a = 0; a < n; ++a)
         if (isActive(a)) hScratch_.push_back(h[a]);
     const std::size_t nActive = hScratch_.size();
-    if (nActive == 0) {  // nobody active: no cells, no neighbours
+    if (nActive == 0) {  // no particles, or none active: no cells, no neighbours
         offset_.assign(n + 1, 0);
         chunkLists_.assign(nChunks, {});
         cellOf_.assign(n, 0);
