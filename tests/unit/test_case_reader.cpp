@@ -101,9 +101,11 @@ position = 0.0
 )";
 
 // A minimal valid gas case with an inline material, for the error classes.
-const std::string kGasHead = R"([case]
+/// A case head with one ideal-gas material, "air", in `dimension` dimensions; tests append regions.
+std::string gasHead(int dimension) {
+    return fmt::format(R"([case]
 name = "gas"
-dimension = 1
+dimension = {}
 end_time = 1e-3
 
 [[material]]
@@ -111,7 +113,9 @@ name = "air"
 type = "ideal_gas"
 gamma = 1.4
 rho0 = 1.2
-)";
+)", dimension);
+}
+const std::string kGasHead = gasHead(1);
 
 }  // namespace
 
@@ -748,16 +752,7 @@ shape = { type = "segment", min = 0.0, max = 0.004 }
 }
 
 TEST_F(CaseReaderTest, ZeroParticles2D) {
-    const std::string text = R"([case]
-dimension = 2
-end_time = 1e-3
-
-[[material]]
-name = "air"
-type = "ideal_gas"
-gamma = 1.4
-rho0 = 1.2
-
+    const std::string text = gasHead(2) + R"(
 [[region]]
 material = "air"
 spacing = 0.01
@@ -777,16 +772,7 @@ shape = { type = "disc", center = [0.5, 0.5], radius = 0.02 }
 }
 
 TEST_F(CaseReaderTest, WrongVectorLength) {
-    const std::string text = R"([case]
-dimension = 2
-end_time = 1e-3
-
-[[material]]
-name = "air"
-type = "ideal_gas"
-gamma = 1.4
-rho0 = 1.2
-
+    const std::string text = gasHead(2) + R"(
 [[region]]
 material = "air"
 spacing = 0.01
@@ -800,16 +786,7 @@ shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
 }
 
 TEST_F(CaseReaderTest, WrongVectorLengthInShape) {
-    const std::string text = R"([case]
-dimension = 3
-end_time = 1e-3
-
-[[material]]
-name = "air"
-type = "ideal_gas"
-gamma = 1.4
-rho0 = 1.2
-
+    const std::string text = gasHead(3) + R"(
 [[region]]
 material = "air"
 spacing = 0.01
