@@ -7,6 +7,7 @@
 // Exit codes: 0 success, 1 input or I/O error, 2 usage error, 3 simulation blew up,
 // 4 stopped on request (SIGINT/SIGTERM or a STOP file; resumable from the checkpoint it names).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <fmt/format.h>
 
 #include "analysis/ExactCase.hpp"
@@ -18,7 +19,44 @@
 
 using namespace blastsph;
 
+/// --checkpoint-every: a positive number of simulated seconds ("5e-6") or of wall-clock minutes
+/// ("10min"), nothing else (a "10m" or "5x" is a usage error, not 10 or 5 simulated seconds).
+static bool parseCheckpointInterval(const std::string& text, RunOptions& opt) {
+    const bool minutes = text.size() > 3 && text.compare(text.size() - 3, 3, "min") == 0;
+    const std::string number = minutes ? text.substr(0, text.size() - 3) : text;
+    double value = 0;
+    std::size_t used = 0;
+    try {
+        value = std::stod(number, &used);
+    } catch (const std::exception&) {
+        return false;
+    }
+    if (used != number.size() || !std::isfinite(value) || !(value > 0)) return false;
+    (minutes ? opt.checkpointWallMinutes : opt.checkpointEvery) = value;
+    return true;
+}
+
 int main(int argc, char** argv) {
+    constexpr int kMaxThreads = 1024;
+    const CLI::Validator nonEmpty([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
+                                  "NONEMPTY");
+    // A number in [lo, hi] (lo excluded when openLow); NaN is never in it.
+    auto within = [](double lo, double hi, bool openLow, const char* what) {
+        return CLI::Validator(
+            [=](std::string& v) {
+                double x = 0;
+                try {
+                    std::size_t used = 0;
+                    x = std::stod(v, &used);
+                    if (used != v.size()) return std::string("must be ") + what;
+                } catch (const std::exception&) {
+                    return std::string("must be ") + what;
+                }
+                const bool ok = std::isfinite(x) && (openLow ? x > lo : x >= lo) && x <= hi;
+                return ok ? std::string() : std::string("must be ") + what;
+            },
+            what);
+    };
     CLI::App app{"blastsph: SPH simulation of explosive detonation and rock fragmentation"};
     app.require_subcommand(1);
     std::string caseFile, outDir;
@@ -28,29 +66,30 @@ int main(int argc, char** argv) {
 
     auto* run = app.add_subcommand("run", "run a case");
     run->add_option("case", caseFile, "case file (TOML)")->required();
-    run->add_option("-o,--output", outDir, "output directory (default: out/<case name>)");
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
+    run->add_option("-o,--output", outDir, "output directory (default: out/<case name>)")->check(nonEmpty);
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, kMaxThreads));
     run->add_flag("-q,--quiet", quiet, "no progress output");
     std::string checkpointEvery, restart;
     run->add_option("--checkpoint-every", checkpointEvery,
                     "checkpoint interval: simulated seconds (e.g. 5e-6) or wall-clock minutes (e.g. 10min)");
-    run->add_option("--restart", restart, "continue from this checkpoint (checkpoints/checkpoint_*.bsph)");
+    run->add_option("--restart", restart, "continue from this checkpoint (checkpoints/checkpoint_*.bsph)")->check(nonEmpty);
 
     auto* check = app.add_subcommand("check", "validate a case; print particle count, steps and memory");
     check->add_option("case", caseFile, "case file (TOML)")->required();
 
     auto* exact = app.add_subcommand("exact", "exact 1D solution of the case's [exact] section as CSV");
     exact->add_option("case", caseFile, "case file (TOML)")->required();
-    exact->add_option("--time", time, "time, s")->required();
-    exact->add_option("-n,--points", points, "number of sample points");
+    exact->add_option("--time", time, "time, s")->required()->check(within(0.0, 1e300, false, "a finite time >= 0"));
+    exact->add_option("-n,--points", points, "number of sample points")->check(CLI::Range(2, 10000000));
 
     auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot: sizes, crushed zone, cracks");
     std::string snapshot;
     double threshold = 0.9;
     frag->add_option("case", caseFile, "the case file of the run")->required();
     frag->add_option("snapshot", snapshot, "snapshot .vtu written by the run")->required();
-    frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments)");
-    frag->add_option("--threshold", threshold, "damage below which rock is intact (default 0.9)");
+    frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments)")->check(nonEmpty);
+    frag->add_option("--threshold", threshold, "damage below which rock is intact, in (0, 1] (default 0.9)")
+        ->check(within(0.0, 1.0, true, "a number in (0, 1]"));
 
     try {
         app.parse(argc, argv);
@@ -68,19 +107,10 @@ int main(int argc, char** argv) {
             opt.threads = threads;
             opt.quiet = quiet;
             opt.restart = restart;
-            if (!checkpointEvery.empty()) {
-                const bool minutes = checkpointEvery.size() > 3 && checkpointEvery.substr(checkpointEvery.size() - 3) == "min";
-                double value = 0;
-                try {
-                    value = std::stod(minutes ? checkpointEvery.substr(0, checkpointEvery.size() - 3) : checkpointEvery);
-                } catch (const std::exception&) {
-                    value = 0;
-                }
-                if (!(value > 0)) {
-                    fmt::print(stderr, "blastsph: error: --checkpoint-every '{}': expected seconds (5e-6) or minutes (10min)\n", checkpointEvery);
-                    return 2;
-                }
-                (minutes ? opt.checkpointWallMinutes : opt.checkpointEvery) = value;
+            if (!checkpointEvery.empty() && !parseCheckpointInterval(checkpointEvery, opt)) {
+                fmt::print(stderr, "blastsph: error: --checkpoint-every '{}': expected positive simulated seconds (5e-6) "
+                           "or wall-clock minutes (10min)\n", checkpointEvery);
+                return 2;
             }
             const RunResult r = runCase(spec, opt);
             if (r.stopped) return 4;

@@ -32,6 +32,9 @@ static GasState gasState(const CaseSpec& spec, const RegionSpec& r) {
     if (!g) throw InputError(spec.file.string(), r.line, "exact.type", "a Riemann solution needs ideal-gas regions");
     const double rho = r.density.value_or(m.rho0);
     const double p = r.pressure ? *r.pressure : g->pressure(rho, r.energy.value_or(m.e0));
+    if (!(p > 0))
+        throw InputError(spec.file.string(), r.line, fmt::format("region[{}]", &r - spec.regions.data()),
+                         "a Riemann solution needs a positive pressure either side of exact.x0 (give pressure or energy)");
     return {rho, r.velocity[0], p};
 }
 

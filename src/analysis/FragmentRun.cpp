@@ -56,14 +56,21 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
     return s;
 }
 
+/// The snapshot must be one of this case's: the same particles (by count, id and material) in its
+/// dimension. Each particle's body (cut by open joints) comes from the initial lattice, as
+/// snapshots do not store it.
 template <int D>
 static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const std::filesystem::path& dir, double thr) {
     const std::size_t n = v.numPoints();
+    const Particles<D> initial = setupParticles<D>(spec);
+    if (n != initial.size())
+        throw std::runtime_error(fmt::format("the snapshot has {} particles, the case {}: not a snapshot of this case", n,
+                                             initial.size()));
     Particles<D> P;
     P.resize(n);
     auto field = [&](const char* name) -> const std::vector<double>& {
         auto it = v.fields.find(name);
-        if (it == v.fields.end() || it->second.size() < n) throw std::runtime_error(std::string("snapshot lacks field ") + name);
+        if (it == v.fields.end() || it->second.size() < n) throw std::runtime_error(std::string("the snapshot lacks field ") + name);
         return it->second;
     };
     const auto &id = field("id"), &mat = field("material"), &mass = field("mass"), &rho = field("density"),
@@ -71,8 +78,13 @@ static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const st
     for (std::size_t a = 0; a < n; ++a) {
         P.id[a] = static_cast<std::int64_t>(id[a]);
         P.material[a] = static_cast<int>(mat[a]);
-        if (P.material[a] < 0 || P.material[a] >= static_cast<int>(spec.materials.size()))
-            throw std::runtime_error("snapshot material index does not fit the case's materials");
+        if (!(id[a] >= 0 && id[a] < static_cast<double>(n)) || P.material[a] != initial.material[static_cast<std::size_t>(P.id[a])])
+            throw std::runtime_error(fmt::format("particle {} of the snapshot (id {}, material {}) is not one of the case's: "
+                                                 "not a snapshot of this case", a, id[a], mat[a]));
+        for (int k = 0; k < 3; ++k)
+            if (k >= D && (v.points[3 * a + k] != 0 || vel[3 * a + k] != 0))
+                throw std::runtime_error(fmt::format("the snapshot is not {}D, as the case is (particle {} has a coordinate {})",
+                                                     D, a, "xyz"[k]));
         for (int k = 0; k < D; ++k) {
             P.x[a][k] = v.points[3 * a + k];
             P.v[a][k] = vel[3 * a + k];
@@ -82,25 +94,25 @@ static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const st
         P.h[a] = h[a];
         P.damage[a] = dmg[a];
     }
-    // Bodies cut by open joints come from the initial lattice (snapshots do not store them).
-    if (std::any_of(spec.joints.begin(), spec.joints.end(), [](const JointSpec& j) { return j.aperture > 0; })) {
-        const Particles<D> initial = setupParticles<D>(spec);
-        for (std::size_t a = 0; a < n; ++a) {
-            if (P.id[a] < 0 || static_cast<std::size_t>(P.id[a]) >= initial.size())
-                throw std::runtime_error("snapshot particle id does not fit the case's particles");
-            P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
-        }
-    }
+    for (std::size_t a = 0; a < n; ++a) P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
     return fmt::format("snapshot at t = {:.6g} s\n", v.time) + writeFragmentAnalysis<D>(P, spec, dir, thr);
 }
 
 std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
                                   double thr) {
+    if (std::none_of(spec.materials.begin(), spec.materials.end(), [](const Material& m) { return m.isSolid(); }))
+        throw InputError(spec.file.string(), 0, "material", "the case has no rock: there are no fragments to find");
     const VtuData v = readVtu(vtu);
-    switch (spec.dim) {
-        case 1: return fromSnapshot<1>(spec, v, dir, thr);
-        case 2: return fromSnapshot<2>(spec, v, dir, thr);
-        default: return fromSnapshot<3>(spec, v, dir, thr);
+    try {
+        switch (spec.dim) {
+            case 1: return fromSnapshot<1>(spec, v, dir, thr);
+            case 2: return fromSnapshot<2>(spec, v, dir, thr);
+            default: return fromSnapshot<3>(spec, v, dir, thr);
+        }
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(vtu.string() + ": " + e.what());
     }
 }
 

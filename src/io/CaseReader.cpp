@@ -86,6 +86,8 @@ static SolidModel readSolid(const TomlTable& t) {
 
 static Material readMaterialBody(const TomlTable& t, Material m) {
     const std::string type = t.string("type");
+    if (type != "jwl" && type != "ideal_gas" && type != "rock")
+        t.fail("type", "unknown material type '" + type + "' (jwl, ideal_gas, rock)");
     m.source = t.string("source", "inline");
     m.rho0 = t.positive("rho0");
     if (type == "jwl") {
@@ -111,8 +113,6 @@ static Material readMaterialBody(const TomlTable& t, Material m) {
     } else if (type == "rock") {
         m.solid = readSolid(t);
         m.eos = LinearSolid{m.solid->K, m.rho0};
-    } else {
-        t.fail("type", "unknown material type '" + type + "' (jwl, ideal_gas, rock)");
     }
     return m;
 }
@@ -167,6 +167,9 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
     if (r.material < 0) t.fail("material", "no material named '" + mat + "' is defined");
     r.spacing = t.positive("spacing");
     r.hFactor = t.positive("h_factor", 1.2);
+    if (r.hFactor < kMinHFactor || r.hFactor > kMaxHFactor)
+        t.fail("h_factor", fmt::format("must lie in [{}, {}] (h0 = h_factor * spacing; below {} a particle has no "
+                                       "neighbours, above {} it has thousands)", kMinHFactor, kMaxHFactor, kMinHFactor, kMaxHFactor));
     r.shape = readShape(t.table("shape"), c.dim);
     if (t.has("density")) r.density = t.positive("density");
     if (t.has("pressure")) r.pressure = t.nonNegative("pressure", 0.0);
@@ -176,8 +179,35 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
         t.fail("pressure", "an initial pressure can only be given for an ideal gas");
     r.velocity = t.vector("velocity", c.dim, Vec3::Zero());
     r.latticeOrigin = t.vector("lattice_origin", c.dim, Vec3::Zero());
+    // The lattice points of the shape's bounding box, counted before any is made: a spacing far too
+    // small for the shape is an error here, not an exhausted memory later.
+    Vec3 lo, hi;
+    r.shape.bounds(lo, hi);
+    double points = 1;
+    for (int k = 0; k < c.dim; ++k) {
+        const double across = (hi[k] - lo[k]) / r.spacing + 1;
+        const double offset = std::max(std::abs(lo[k] - r.latticeOrigin[k]), std::abs(hi[k] - r.latticeOrigin[k])) / r.spacing;
+        if (!std::isfinite(across) || !(offset < 1e9))
+            t.fail("spacing", "the shape reaches more than 1e9 spacings from the lattice origin");
+        points *= across;
+    }
+    if (points > kMaxLatticePoints)
+        t.fail("spacing", fmt::format("the shape's bounding box holds {:.3g} lattice points at this spacing, more than "
+                                      "blastsph handles ({:.0e}); use a larger spacing", points, kMaxLatticePoints));
     t.finish();
     return r;
+}
+
+/// A name that becomes a file or folder name (the case's output folder, a gauge's CSV): letters,
+/// digits, '_', '-', '.' and '+', not starting with '.', so that it cannot leave the run folder.
+static void requireFileName(const TomlTable& t, std::string_view key, const std::string& name) {
+    const bool ok = !name.empty() && name.size() <= 200 && name[0] != '.' &&
+                    std::all_of(name.begin(), name.end(), [](char ch) {
+                        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+';
+                    });
+    if (!ok)
+        t.fail(key, "'" + name + "' is not a plain file name (letters, digits, _ - . +; not starting with '.'): "
+                    "it names an output file");
 }
 
 static void readNumerics(const TomlTable& t, NumericsSpec& n) {
@@ -241,6 +271,8 @@ CaseSpec readCase(const fs::path& file) {
     {
         TomlTable t = top.table("case");
         c.name = t.string("name", file.stem().string());
+        requireFileName(t, "name", c.name);
+        if (!t.has("dimension")) t.fail("dimension", "missing required key (1, 2 or 3)");
         c.dim = static_cast<int>(t.integer("dimension", 0));
         if (c.dim < 1 || c.dim > 3) t.fail("dimension", "must be 1, 2 or 3");
         c.endTime = t.positive("end_time");
@@ -251,6 +283,7 @@ CaseSpec readCase(const fs::path& file) {
         for (const auto& other : c.materials)
             if (other.name == m.name) t.fail("name", "material '" + m.name + "' is defined twice");
         c.materials.push_back(std::move(m));
+        c.materialLines.push_back(t.line());
     }
     if (c.materials.empty()) top.fail("material", "at least one [[material]] is required");
     for (const auto& t : top.tables("region")) c.regions.push_back(readRegion(t, c));
@@ -271,6 +304,7 @@ CaseSpec readCase(const fs::path& file) {
     for (const auto& t : top.tables("gauge")) {
         GaugeSpec g;
         g.name = t.string("name");
+        requireFileName(t, "name", g.name);
         g.position = t.vector("position", c.dim);
         const std::string mode = t.string("mode", "material");
         if (mode != "material" && mode != "fixed") t.fail("mode", "must be \"material\" or \"fixed\"");
@@ -282,6 +316,7 @@ CaseSpec readCase(const fs::path& file) {
     }
     for (const auto& t : top.tables("joint")) {
         JointSpec j;
+        j.line = t.line();
         j.point = t.vector("point", c.dim);
         j.normal = unitNormal(t, "normal", c.dim);
         j.width = t.nonNegative("width", 0.0);
@@ -298,17 +333,31 @@ CaseSpec readCase(const fs::path& file) {
     }
     {
         auto t = *top.optionalTable("burn");
-        c.burn.nb = t.positive("n_b", c.burn.nb);
-        if (t.has("reaction_zone")) c.burn.reactionZone = t.nonNegative("reaction_zone", 0.0);
+        // Two ways to give the burn interval (Eq. 2's n_b, or a reaction-zone length): one at most,
+        // and only the one in use goes to used_parameters.toml.
+        if (t.has("reaction_zone")) {
+            if (t.has("n_b")) t.fail("n_b", "give n_b or reaction_zone, not both");
+            c.burn.reactionZone = t.nonNegative("reaction_zone", 0.0);
+        } else {
+            c.burn.nb = t.positive("n_b", c.burn.nb);
+        }
         t.finish();
     }
     readNumerics(*top.optionalTable("numerics"), c.numerics);
+    for (std::size_t i = 0; i < c.regions.size(); ++i)
+        if (!(c.regions[i].velocity.norm() < c.numerics.maxVelocity))
+            throw InputError(fname, c.regions[i].line, fmt::format("region[{}].velocity", i),
+                             fmt::format("{:g} m/s is not below numerics.max_velocity ({:g} m/s), the runaway limit",
+                                         c.regions[i].velocity.norm(), c.numerics.maxVelocity));
     {
         auto t = *top.optionalTable("output");
         c.output.times = t.numbers("times", {});
         for (double x : c.output.times)
             if (x < 0 || x > c.endTime) t.fail("times", fmt::format("output time {} lies outside [0, end_time]", x));
         c.output.every = t.nonNegative("every", 0.0);
+        if (c.output.every > 0 && c.endTime / c.output.every > kMaxSnapshots)
+            t.fail("every", fmt::format("gives {:.3g} snapshots up to end_time, more than {}", c.endTime / c.output.every,
+                                        kMaxSnapshots));
         c.output.vtu = t.boolean("vtu", true);
         c.output.profiles = t.boolean("profiles", c.dim == 1);
         c.output.gaugeEvery = t.nonNegative("gauge_every", 0.0);
@@ -319,10 +368,16 @@ CaseSpec readCase(const fs::path& file) {
         c.exact.type = t.string("type");
         if (c.exact.type != "riemann" && c.exact.type != "detonation")
             t.fail("type", "must be \"riemann\" or \"detonation\"");
-        c.exact.x0 = t.number("x0", 0.5);
-        c.exact.end = t.string("end", "free_surface");
-        if (c.exact.end != "free_surface" && c.exact.end != "rigid_wall")
-            t.fail("end", "must be \"free_surface\" or \"rigid_wall\"");
+        // each key belongs to one type: x0 (the discontinuity) to riemann, end to detonation
+        if (c.exact.type == "riemann") {
+            if (t.has("end")) t.fail("end", "applies to type = \"detonation\" only");
+            c.exact.x0 = t.number("x0", 0.5);
+        } else {
+            if (t.has("x0")) t.fail("x0", "applies to type = \"riemann\" only");
+            c.exact.end = t.string("end", "free_surface");
+            if (c.exact.end != "free_surface" && c.exact.end != "rigid_wall")
+                t.fail("end", "must be \"free_surface\" or \"rigid_wall\"");
+        }
         t.finish();
     }
     top.finish();

@@ -48,6 +48,10 @@ struct GaugeSpec {
 /// open gap: no rock particle is placed within aperture/2 of the plane, so the gap's faces are
 /// free surfaces until they close (docs/design.md, "Joints").
 inline constexpr int kMaxOpenJoints = 30;  ///< joints with an aperture in one case
+inline constexpr double kMinHFactor = 0.5;  ///< h0 / spacing: below it the kernel (radius 2h) reaches no neighbour
+inline constexpr double kMaxHFactor = 10.0;
+inline constexpr double kMaxLatticePoints = 1e8;  ///< in one region's bounding box (memory: ~1 KB a particle)
+inline constexpr double kMaxSnapshots = 1e5;      ///< from [output] every
 
 struct JointSpec {
     Vec3 point = Vec3::Zero();
@@ -56,6 +60,7 @@ struct JointSpec {
     double strengthFactor = 0.1;   ///< in (0, 1]
     double initialDamage = 0;      ///< in [0, 1]
     double aperture = 0;           ///< open gap, m (0: a closed joint)
+    long line = 0;                 ///< of its [[joint]] header, for messages
 };
 
 struct BurnSpec {
@@ -107,6 +112,7 @@ struct CaseSpec {
     int dim = 1;
     double endTime = 0;
     std::vector<Material> materials;
+    std::vector<long> materialLines;  ///< of each [[material]] header, for messages
     std::vector<RegionSpec> regions;
     std::vector<DetonatorSpec> detonators;
     std::vector<GaugeSpec> gauges;

@@ -1,5 +1,7 @@
 #include "io/TomlTable.hpp"
 
+#include <filesystem>
+
 #include <cmath>
 #include <fmt/format.h>
 
@@ -239,6 +241,10 @@ void TomlTable::finish() const {
 }
 
 toml::table parseTomlFile(const std::string& file) {
+    // A directory or a device would read as an empty table and fail later on a missing key.
+    std::error_code ec;
+    if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec))
+        throw InputError(file, 0, "", "not a regular file (a directory or a device?)");
     try {
         return toml::parse_file(file);
     } catch (const toml::parse_error& err) {

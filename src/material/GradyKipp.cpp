@@ -14,7 +14,6 @@ namespace blastsph {
 
 namespace {
 
-constexpr double kMaxFlaws = 5e8;  ///< flaws one table may hold (8 bytes each, plus 4 while assigning)
 
 // High 64 bits of the 128-bit product a*b, portable (no __int128).
 std::uint64_t mulHigh(std::uint64_t a, std::uint64_t b, std::uint64_t& low) {

@@ -53,6 +53,10 @@ struct Weibull {
 
 /// Flaws of every particle in CSR layout: the activation strains of particle i are
 /// strains()[offsets()[i] .. offsets()[i+1]), sorted ascending.
+/// Flaws one table may hold (8 bytes each, plus 4 while assigning): min_flaws is checked
+/// against it when the case is set up.
+inline constexpr double kMaxFlaws = 5e8;
+
 class FlawTable {
 public:
     FlawTable() = default;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <omp.h>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -124,10 +125,60 @@ void importCounters(RunCounters& c, const CheckpointState& s) {
 
 }  // namespace
 
+/// A checkpoint to restart from, read and checked against the case before anything is written.
+template <int D>
+struct RestartState {
+    Particles<D> particles;
+    std::vector<FlawTable> flaws;
+    CheckpointState state;
+};
+
+/// The checkpoint must hold this case's particles: the same count, and for each particle (by id)
+/// the same material, mass, smoothing length, burn time and interval as the case sets up. So a
+/// changed region, material, h_factor or burn is refused; a changed end_time, output or
+/// [numerics] is not (a run may be continued further, or with a smaller time step).
+template <int D>
+static RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, double endTime) {
+    const std::string name = file.string();
+    if (checkpointDimension(file) != D) throw std::runtime_error(name + ": checkpoint of another dimension than the case");
+    RestartState<D> r;
+    readCheckpoint<D>(file, r.particles, r.flaws, r.state);
+    const Particles<D>& P = r.particles;
+    if (P.size() != set.size())
+        throw std::runtime_error(fmt::format("{}: checkpoint has {} particles, the case {}", name, P.size(), set.size()));
+    std::vector<std::size_t> slot(set.size(), set.size());
+    for (std::size_t b = 0; b < set.size(); ++b)
+        if (set.id[b] >= 0 && static_cast<std::size_t>(set.id[b]) < set.size()) slot[static_cast<std::size_t>(set.id[b])] = b;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const std::int64_t id = P.id[a];
+        const std::size_t b = id >= 0 && static_cast<std::size_t>(id) < set.size() ? slot[static_cast<std::size_t>(id)] : set.size();
+        const auto same = [](double x, double y) { return x == y || (std::isinf(x) && std::isinf(y)); };
+        if (b == set.size() || P.material[a] != set.material[b] || !same(P.mass[a], set.mass[b]) || !same(P.h0[a], set.h0[b]) ||
+            !same(P.burnTime[a], set.burnTime[b]) || !same(P.burnInterval[a], set.burnInterval[b]))
+            throw std::runtime_error(fmt::format("{}: particle {} of the checkpoint differs from the case's (its material, "
+                                                 "mass, smoothing length or burn): the checkpoint is not of this case, or its "
+                                                 "regions, materials or burn have changed",
+                                                 name, id));
+    }
+    if (r.state.time > endTime * (1 + 1e-12))
+        throw std::runtime_error(fmt::format("{}: checkpoint at t = {:.6e} s lies past the case's end_time ({:.6e} s)", name,
+                                             r.state.time, endTime));
+    return r;
+}
+
+/// A run that reached numerics.max_steps: stopped like a blow-up (exit 3), reported as itself.
+class StepLimitError : public BlowUpError {
+public:
+    using BlowUpError::BlowUpError;
+};
+
 template <int D>
 static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     using clock = std::chrono::steady_clock;
-    Simulation<D> sim(spec, setupParticles<D>(spec));  // input errors surface here, before any output
+    // Input errors, a bad checkpoint among them, surface here, before any output.
+    Simulation<D> sim(spec, setupParticles<D>(spec));
+    std::optional<RestartState<D>> restart;
+    if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec.endTime);
     ensureWritableDirectory(opt.outDir);
     RunResult res;
     const auto t0 = clock::now();
@@ -158,16 +209,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     double nextCheckpoint = opt.checkpointEvery > 0 ? opt.checkpointEvery : 1e300;
     double lastCheckpointWall = 0;
     try {
-        if (!opt.restart.empty()) {
-            if (checkpointDimension(opt.restart) != D)
-                throw std::runtime_error(opt.restart.string() + ": checkpoint of another dimension than the case");
-            Particles<D> P;
-            std::vector<FlawTable> flaws;
-            CheckpointState s;
-            readCheckpoint<D>(opt.restart, P, flaws, s);
-            if (P.size() != sim.particles().size())
-                throw std::runtime_error(opt.restart.string() + ": checkpoint has another particle count than the case");
-            sim.restore(std::move(P), std::move(flaws), s.time, s.dt, s.steps);
+        if (restart) {
+            const CheckpointState& s = restart->state;
+            sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
             importCounters(k, s);
             out.importState(s, s.time);
             while (opt.checkpointEvery > 0 && nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
@@ -180,7 +224,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         }
         while (next < times.size()) {
             if (sim.steps() >= spec.numerics.maxSteps)
-                throw BlowUpError(fmt::format("numerics.max_steps = {} reached at t = {:.6e} s (time step {:.3e} s)",
+                throw StepLimitError(fmt::format("numerics.max_steps = {} reached at t = {:.6e} s (time step {:.3e} s)",
                                               spec.numerics.maxSteps, sim.time(), sim.dt()));
             sim.step(times[next] - sim.time());
             particleSteps += static_cast<double>(sim.particles().size());
@@ -197,8 +241,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 out.snapshot(sim, "stopped_state");
                 if (stopFile) fs::remove(opt.outDir / "STOP");
                 res.stopped = true;
-                if (!opt.quiet)
-                    fmt::print(stderr, "\nblastsph: stopped at t = {:.6e} s (step {}); checkpoint {}\n"
+                fmt::print(stderr, "\nblastsph: stopped at t = {:.6e} s (step {}); checkpoint {}\n"
                                "blastsph: resume with: blastsph run {} -o {} --restart {}\n",
                                sim.time(), sim.steps(), file.string(), spec.file.string(), opt.outDir.string(), file.string());
                 break;
@@ -220,10 +263,13 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             if (!opt.quiet) fmt::print(stderr, "{}", s);
         }
     } catch (const BlowUpError& e) {
+        // Reported with or without --quiet: it says why the run stopped and where its last state is.
         res.message = e.what();
-        out.snapshot(sim, "blowup_last_state");
-        if (!opt.quiet) fmt::print(stderr, "\nblastsph: {}\nblastsph: last state written to {}\n", res.message,
-                                   (opt.outDir / "snapshots" / "blowup_last_state.vtu").string());
+        res.stepLimit = dynamic_cast<const StepLimitError*>(&e) != nullptr;
+        const std::string name = res.stepLimit ? "max_steps_last_state" : "blowup_last_state";
+        out.snapshot(sim, name);
+        fmt::print(stderr, "\nblastsph: {}\nblastsph: last state written to {}\n", res.message,
+                   (opt.outDir / "snapshots" / (name + ".vtu")).string());
     }
     res.steps = sim.steps();
     res.wallSeconds = wall();
@@ -231,7 +277,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     JsonObject j;
     j.add("case", spec.name);
     j.add("dimension", static_cast<long>(D));
-    j.add("status", res.completed ? "completed" : res.stopped ? "stopped" : "blow-up");
+    j.add("status", res.completed ? "completed" : res.stopped ? "stopped" : res.stepLimit ? "max_steps" : "blow-up");
     if (!res.completed) j.add("message", res.message);
     j.add("particles", static_cast<long>(sim.particles().size()));
     j.add("escaped_particles", static_cast<long>(sim.escapedCount()));
@@ -280,6 +326,9 @@ static std::string checkDim(const CaseSpec& spec) {
     s += fmt::format("neighbours per particle: {:.1f}\n", pairs / std::max<std::size_t>(n, 1));
     s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {:.0f} (more if the time step falls)\n",
                      sim.dt(), spec.endTime, estSteps);
+    if (!(estSteps <= static_cast<double>(spec.numerics.maxSteps)))
+        s += fmt::format("warning: that is more than numerics.max_steps ({}): the run would stop there (exit 3)\n",
+                         spec.numerics.maxSteps);
     s += fmt::format("estimated memory: {:.1f} MB ({:.0f} bytes per particle)\n", bytesPerParticle * n / 1e6, bytesPerParticle);
     return s;
 }

@@ -13,7 +13,7 @@ namespace blastsph {
 struct RunOptions {
     std::filesystem::path outDir;
     int threads = 0;       ///< 0: OpenMP default
-    bool quiet = false;    ///< no progress output
+    bool quiet = false;    ///< no progress output (why a run stopped is still reported)
     double checkpointEvery = 0;         ///< simulated seconds between checkpoints (0: off)
     double checkpointWallMinutes = 0;   ///< wall-clock minutes between checkpoints (0: off)
     std::filesystem::path restart;      ///< continue from this checkpoint
@@ -21,8 +21,9 @@ struct RunOptions {
 
 struct RunResult {
     bool completed = false;
-    bool stopped = false;  ///< stopped on request (signal or STOP file); resumable
-    std::string message;   ///< blow-up description when !completed
+    bool stopped = false;    ///< stopped on request (signal or STOP file); resumable
+    bool stepLimit = false;  ///< stopped at numerics.max_steps (exit 3, like a blow-up)
+    std::string message;     ///< blow-up or step-limit description when !completed
     long steps = 0;
     double wallSeconds = 0;
 };

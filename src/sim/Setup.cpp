@@ -1,5 +1,6 @@
 #include "sim/Setup.hpp"
 
+#include "material/GradyKipp.hpp"
 #include "sim/Charges.hpp"
 
 #include <algorithm>
@@ -116,6 +117,17 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                              "the region holds no particles (shape smaller than the spacing, or fully painted over by later regions)");
     }
     if (P.size() == 0) throw InputError(file, 0, "region", "the case has zero particles");
+    // Flaws of a damaging rock: at least min_flaws per particle, within what a table may hold.
+    for (std::size_t k = 0; k < spec.materials.size(); ++k) {
+        const auto& s = spec.materials[k].solid;
+        if (!s || !s->damage) continue;
+        const auto n = std::count(P.material.begin(), P.material.end(), static_cast<int>(k));
+        if (static_cast<double>(n) * s->minFlaws > kMaxFlaws)
+            throw InputError(file, k < spec.materialLines.size() ? spec.materialLines[k] : 0,
+                             fmt::format("material[{}].min_flaws", k),
+                             fmt::format("min_flaws = {} for its {} particles would assign more than {:g} flaws: lower it",
+                                         s->minFlaws, n, kMaxFlaws));
+    }
     // Every detonator must sit in (within one spacing of) an explosive particle; it lights the
     // charge (the connected explosive particles, sim/Charges.hpp) of the nearest one:
     // t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators of that charge, so separate holes fire

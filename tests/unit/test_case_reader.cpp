@@ -2,6 +2,7 @@
 // the particle set-up (sim/Setup.cpp): valid cases with their documented defaults, and one case per
 // class of input error, each of which must throw InputError naming the file, the line and the key.
 #include "core/Error.hpp"
+#include "analysis/ExactCase.hpp"
 #include "io/CaseSpec.hpp"
 #include "io/CaseWarnings.hpp"
 #include "material/DruckerPrager.hpp"
@@ -100,8 +101,8 @@ shape = { type = "segment", min = 0.0, max = 0.02 }
 position = 0.0
 )";
 
-// A minimal valid gas case with an inline material, for the error classes.
-/// A case head with one ideal-gas material, "air", in `dimension` dimensions; tests append regions.
+/// A minimal valid gas case head for the error classes: one inline ideal-gas material, "air", in
+/// `dimension` dimensions; tests append regions.
 std::string gasHead(int dimension) {
     return fmt::format(R"([case]
 name = "gas"
@@ -194,6 +195,25 @@ n_b = 6
     EXPECT_DOUBLE_EQ(c.burn.nb, 6.0);
     EXPECT_EQ(c.used["numerics"]["cfl"].value<double>(), 0.25);
     EXPECT_EQ(c.used["burn"]["n_b"].value<double>(), 6.0);
+}
+
+// The burn interval is given by n_b or by a reaction-zone length, not both (the zone would win
+// silently), and used_parameters.toml records only the one in use, so that it reads back as a case.
+TEST_F(CaseReaderTest, BurnIntervalIsNbOrReactionZone) {
+    const CaseSpec zone = readCase(write("zone.toml", kTnt + "\n[burn]\nreaction_zone = 6e-4\n"));
+    ASSERT_TRUE(zone.burn.reactionZone.has_value());
+    EXPECT_DOUBLE_EQ(*zone.burn.reactionZone, 6e-4);
+    EXPECT_EQ(zone.used["burn"]["reaction_zone"].value<double>(), 6e-4);
+    EXPECT_FALSE(zone.used["burn"]["n_b"]);
+    const CaseSpec again = readCase(write("zone_used.toml", usedParametersToml(zone)));
+    ASSERT_TRUE(again.burn.reactionZone.has_value());
+    EXPECT_DOUBLE_EQ(*again.burn.reactionZone, 6e-4);
+
+    const std::string both = kTnt + "\n[burn]\nreaction_zone = 6e-4\nn_b = 4\n";
+    const fs::path f = write("both.toml", both);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(both, "n_b = 4"), "burn.n_b");
+    EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
 }
 
 TEST_F(CaseReaderTest, MaterialFromDataDirectoryResolves) {
@@ -865,4 +885,172 @@ TEST_F(CaseReaderTest, ExplosiveWithoutDetonator) {
     const InputError e = expectInputError([&] { readCase(f); });
     EXPECT_EQ(e.file(), f.string());
     EXPECT_EQ(e.key(), "detonator");
+}
+
+// Input that used to pass the reader and fail later, or not at all: each is now an error naming
+// the key, before any particle is made.
+namespace {
+const std::string kGasRegion = "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
+                               "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+}
+}  // namespace
+
+// Names become file names: the case's output folder, a gauge's CSV. A name with a path in it
+// would write outside the run folder; an empty one would write into out/ itself or make ".csv".
+TEST_F(CaseReaderTest, NamesThatAreNotPlainFileNames) {
+    for (const char* bad : {"../../escaped", "a/b", "", ".hidden", "sp ace"}) {
+        const std::string caseName = replaced(kGasHead, "name = \"gas\"", fmt::format("name = \"{}\"", bad)) + kGasRegion;
+        const fs::path f = write("casename.toml", caseName);
+        expectNames(expectInputError([&] { readCase(f); }), f, 2, "case.name");
+        const std::string gauge = kGasHead + kGasRegion + fmt::format("\n[[gauge]]\nname = \"{}\"\nposition = 0.5\n", bad);
+        const fs::path g = write("gaugename.toml", gauge);
+        expectNames(expectInputError([&] { readCase(g); }), g, lineOf(gauge, "name = \"" + std::string(bad) + "\""),
+                    "gauge[0].name");
+    }
+    EXPECT_NO_THROW(readCase(write("fine.toml", replaced(kGasHead, "name = \"gas\"", "name = \"tnt_slab-2d.v2+\"") + kGasRegion)));
+}
+
+TEST_F(CaseReaderTest, MissingDimensionIsAMissingKey) {
+    const std::string text = replaced(kGasHead, "dimension = 1\n", "") + kGasRegion;
+    const fs::path f = write("nodim.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, 1, "case.dimension");
+    EXPECT_NE(std::string(e.what()).find("missing required key"), std::string::npos) << e.what();
+}
+
+// An unknown material type is reported as such, not as the first key its reading would miss.
+TEST_F(CaseReaderTest, UnknownMaterialTypeBeforeItsKeys) {
+    const std::string text = replaced(replaced(kGasHead, "\"ideal_gas\"", "\"plasma\""), "rho0 = 1.2\n", "") + kGasRegion;
+    const fs::path f = write("plasma.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "plasma"), "material[0].type");
+}
+
+TEST_F(CaseReaderTest, SmoothingLengthFactorOutOfRange) {
+    for (const char* bad : {"0.01", "0.49", "10.5", "1e6"}) {
+        const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", fmt::format("spacing = 0.01\nh_factor = {}\n", bad));
+        const fs::path f = write("hfactor.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "h_factor"), "region[0].h_factor");
+    }
+}
+
+// A spacing far too small for its shape: an error when the case is read (it used to exhaust the
+// memory making the particles), also when the indices would not fit an int.
+TEST_F(CaseReaderTest, SpacingTooSmallForItsShape) {
+    for (const char* bad : {"1e-9", "1e-300"}) {
+        const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01", fmt::format("spacing = {}", bad));
+        const fs::path f = write("tiny.toml", text);
+        const InputError e = expectInputError([&] { readCase(f); });
+        expectNames(e, f, lineOf(text, "spacing"), "region[0].spacing");
+    }
+    const std::string far = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", "spacing = 0.01\nlattice_origin = 1e300\n");
+    const fs::path f = write("far.toml", far);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(far, "spacing"), "region[0].spacing");
+    // 2D: 1e4 x 5e3 lattice points is within the limit (1e8), 1e5 x 1e4 is not
+    const std::string ok = gasHead(2) + "\n[[region]]\nmaterial = \"air\"\nspacing = 1e-4\n"
+                                        "shape = { type = \"box\", min = [0.0, 0.0], max = [1.0, 0.5] }\n";
+    EXPECT_NO_THROW(readCase(write("big_ok.toml", ok)));
+    const std::string big = replaced(ok, "max = [1.0, 0.5]", "max = [10.0, 1.0]");
+    const fs::path b = write("big.toml", big);
+    expectNames(expectInputError([&] { readCase(b); }), b, lineOf(big, "spacing"), "region[0].spacing");
+}
+
+TEST_F(CaseReaderTest, SnapshotIntervalTooSmall) {
+    for (const char* bad : {"1e-300", "1e-9"}) {  // end_time 1e-3: 1e300 and 1e6 snapshots
+        const std::string text = kGasHead + kGasRegion + fmt::format("\n[output]\nevery = {}\n", bad);
+        const fs::path f = write("every.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "every"), "output.every");
+    }
+    EXPECT_NO_THROW(readCase(write("every_ok.toml", kGasHead + kGasRegion + "\n[output]\nevery = 1e-5\n")));
+}
+
+// Valid but without effect: a warning naming the key (as `run` and `check` print them).
+TEST_F(CaseReaderTest, JointWithoutRockAndLateDetonatorWarn) {
+    const std::string text = kGasHead + kGasRegion + "\n[[joint]]\npoint = 0.5\nnormal = 1.0\n";
+    const fs::path f = write("joint_gas.toml", text);
+    const std::vector<std::string> w = caseWarnings(readCase(f));
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find(fmt::format("{}:{}: key 'joint[0]'", f.string(), lineOf(text, "[[joint]]"))), std::string::npos) << w[0];
+    const std::string late = replaced(kTnt, "position = 0.0", "position = 0.0\ntime = 2e-6");  // end_time 1e-6
+    const fs::path l = write("late.toml", late);
+    const std::vector<std::string> v = caseWarnings(readCase(l));
+    ASSERT_EQ(v.size(), 1u);
+    EXPECT_NE(v[0].find(fmt::format("{}:{}: key 'detonator[0].time'", l.string(), lineOf(late, "[[detonator]]"))), std::string::npos) << v[0];
+    EXPECT_TRUE(caseWarnings(readCase(write("ontime.toml", kTnt))).empty());
+}
+
+// A material file that is a directory is not read as an empty file.
+TEST_F(CaseReaderTest, DataFileThatIsADirectory) {
+    fs::create_directories(dir_ / "adir");
+    const std::string text = replaced(kGasHead, "type = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.2\n", "file = \"adir\"\n") + kGasRegion;
+    const fs::path f = write("dirdata.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("adir"), std::string::npos) << e.what();
+    const InputError c = expectInputError([&] { readCase(dir_ / "adir"); });
+    EXPECT_NE(std::string(c.what()).find("not a regular file"), std::string::npos) << c.what();
+}
+
+TEST_F(CaseReaderTest, InitialVelocityAtTheRunawayLimit) {
+    const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", "spacing = 0.01\nvelocity = 2e5\n");
+    const fs::path f = write("fast.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "[[region]]"), "region[0].velocity");
+    EXPECT_NE(std::string(e.what()).find("max_velocity"), std::string::npos) << e.what();
+}
+
+// Each [exact] key belongs to one type of solution.
+TEST_F(CaseReaderTest, ExactKeysOfTheOtherType) {
+    const std::string riemannEnd = kGasHead + kGasRegion + "\n[exact]\ntype = \"riemann\"\nend = \"rigid_wall\"\n";
+    const fs::path f = write("riemann_end.toml", riemannEnd);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(riemannEnd, "end = "), "exact.end");
+    const std::string detonationX0 = kTnt + "\n[exact]\ntype = \"detonation\"\nx0 = 0.3\n";
+    const fs::path g = write("detonation_x0.toml", detonationX0);
+    expectNames(expectInputError([&] { readCase(g); }), g, lineOf(detonationX0, "x0 = "), "exact.x0");
+}
+
+// A Riemann problem with a side at zero pressure: an error naming that region, not the solver's.
+TEST_F(CaseReaderTest, ExactRiemannNeedsPressureEitherSide) {
+    const std::string text = kGasHead +
+                             "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n"
+                             "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n"
+                             "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
+                             "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n"
+                             "\n[exact]\ntype = \"riemann\"\nx0 = 0.5\n";
+    const fs::path f = write("vacuum.toml", text);
+    const CaseSpec c = readCase(f);
+    const long second = lineOf(text, "min = 0.5") - 3;
+    expectNames(expectInputError([&] { exactSolutionCsv(c, 1e-4, 11); }), f, second, "region[1]");
+}
+
+// More flaws than a table holds: an error naming the material's min_flaws when the particles are
+// set up (it used to come from the flaw assignment, naming nothing).
+TEST_F(CaseReaderTest, TooManyFlaws) {
+    const std::string text = R"([case]
+dimension = 1
+end_time = 1e-6
+
+[[material]]
+name = "granite"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+min_flaws = 1000000
+
+[[region]]
+material = "granite"
+spacing = 1e-3
+shape = { type = "segment", min = 0.0, max = 1.0 }
+)";
+    const fs::path f = write("flaws.toml", text);
+    const CaseSpec c = readCase(f);
+    const InputError e = expectInputError([&] { setupParticles<1>(c); });
+    expectNames(e, f, lineOf(text, "[[material]]"), "material[0].min_flaws");
+    EXPECT_NO_THROW(setupParticles<1>(readCase(write("flaws_ok.toml", replaced(text, "min_flaws = 1000000", "min_flaws = 1000")))));
 }

@@ -283,6 +283,27 @@ TEST(BlowUp, StopsNamingTheParticleAndWritesTheLastState) {
     fs::remove_all(dir);
 }
 
+// A run that reaches numerics.max_steps stops with exit 3, like a blow-up, but is reported as what
+// it is: the message names the limit (also with --quiet), summary.json says "max_steps", and the
+// last state is snapshots/max_steps_last_state.vtu.
+TEST(BlowUp, StepLimitIsReportedAsItself) {
+    const fs::path dir = freshDir("step_limit");
+    const fs::path file = dir / "limit.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION "\n[numerics]\nmax_steps = 10\n\n[output]\nvtu = false\n";
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --threads 1 --quiet", quote(file.string()), quote(outDir.string())));
+    std::cout << "[StepLimit] exit " << r.exitCode << ", stderr: " << r.err;
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    EXPECT_NE(r.err.find("numerics.max_steps = 10 reached"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("max_steps_last_state.vtu"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(outDir / "snapshots" / "max_steps_last_state.vtu"));
+    EXPECT_FALSE(fs::exists(outDir / "snapshots" / "blowup_last_state.vtu"));
+    const std::string summary = readFile(outDir / "summary.json");
+    EXPECT_NE(summary.find("\"status\": \"max_steps\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"steps\": 10,"), std::string::npos) << summary;
+    fs::remove_all(dir);
+}
+
 // Usage errors (an unknown flag, a missing subcommand or argument, a malformed number) exit 2 with
 // a message; --help exits 0.
 TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
@@ -290,8 +311,12 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
     const fs::path file = dir / "good.toml";
     std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
     const std::string f = quote(file.string());
-    const std::vector<std::string> usages = {"", "run", "run " + f + " --no-such-flag", "run " + f + " --threads two",
+    std::vector<std::string> usages = {"", "run", "run " + f + " --no-such-flag", "run " + f + " --threads two",
                                              "frobnicate " + f, "run " + f + " --checkpoint-every soon"};
+    // --checkpoint-every takes simulated seconds or "<n>min", nothing else: a unit typo is not
+    // read as a number of simulated seconds (a "10m" would otherwise never checkpoint)
+    for (const char* bad : {"10m", "5x", "0.05s", "-1", "0", "nan", "inf", "0min", "min", "1e-6 min"})
+        usages.push_back("run " + f + " --checkpoint-every '" + bad + "'");
     for (const std::string& args : usages) {
         const CliResult r = runCli(dir, args + " -o " + quote((dir / "out").string()));
         std::cout << "[Usage '" << args << "'] exit " << r.exitCode << ", stderr: " << r.err;
@@ -299,7 +324,52 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
         EXPECT_FALSE(r.err.empty() && r.out.empty()) << args;
         EXPECT_FALSE(fs::exists(dir / "out")) << args;
     }
+    // out-of-range and empty values, for run and for the other subcommands (no -o appended)
+    for (const char* bad : {"--threads 0", "--threads -1", "--threads 100000", "-o ''", "--restart ''"}) {
+        const CliResult r = runCli(dir, "run " + f + " " + bad);
+        std::cout << "[Usage 'run " << bad << "'] exit " << r.exitCode << ", stderr: " << r.err;
+        EXPECT_EQ(r.exitCode, 2) << bad << ": " << r.err;
+    }
+    for (const std::string& args : {"exact " + f + " --time nan", "exact " + f + " --time -1", "exact " + f + " --time inf",
+                                    "exact " + f + " --time 1e-4 -n 1", "fragments " + f + " x.vtu --threshold 2",
+                                    "fragments " + f + " x.vtu --threshold nan", "fragments " + f + " x.vtu --threshold 0"}) {
+        const CliResult r = runCli(dir, args);
+        std::cout << "[Usage '" << args << "'] exit " << r.exitCode << ", stderr: " << r.err;
+        EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out"));
     EXPECT_EQ(runCli(dir, "--help").exitCode, 0);
     EXPECT_EQ(runCli(dir, "run --help").exitCode, 0);
+    fs::remove_all(dir);
+}
+
+// `fragments` analyses a snapshot of the case it is given, and only a case with rock: a snapshot
+// of another case (other particles) or a case without rock is an error (exit 1) that names the
+// snapshot or the case, and nothing is written.
+TEST(BadFragmentsInput, SnapshotOfAnotherCaseOrNoRock) {
+    const fs::path dir = freshDir("bad_fragments");
+    const fs::path gas = dir / "gas.toml";
+    std::ofstream(gas, std::ios::binary) << GAS_HEAD GAS_REGION;
+    const fs::path run = dir / "run";
+    ASSERT_EQ(runCli(dir, fmt::format("run {} -o {} -q --threads 1", quote(gas.string()), quote(run.string()))).exitCode, 0);
+    const fs::path snap = run / "snapshots" / "snap_0000.vtu";
+    ASSERT_TRUE(fs::exists(snap));
+    const fs::path rock = dir / "rock.toml";
+    std::ofstream(rock, std::ios::binary)
+        << "[case]\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\nrho0 = 2261.0\n"
+           "E = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\nspacing = 0.02\n"
+           "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+    const fs::path out = dir / "fragments";
+    const CliResult other = runCli(dir, fmt::format("fragments {} {} -o {}", quote(rock.string()), quote(snap.string()), quote(out.string())));
+    std::cout << "[FragmentsOtherCase] exit " << other.exitCode << ", stderr: " << other.err;
+    EXPECT_EQ(other.exitCode, 1) << other.err;
+    EXPECT_NE(other.err.find(snap.string()), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("not a snapshot of this case"), std::string::npos) << other.err;
+    const CliResult noRock = runCli(dir, fmt::format("fragments {} {} -o {}", quote(gas.string()), quote(snap.string()), quote(out.string())));
+    std::cout << "[FragmentsNoRock] exit " << noRock.exitCode << ", stderr: " << noRock.err;
+    EXPECT_EQ(noRock.exitCode, 1) << noRock.err;
+    EXPECT_NE(noRock.err.find(gas.string()), std::string::npos) << noRock.err;
+    EXPECT_NE(noRock.err.find("no rock"), std::string::npos) << noRock.err;
+    EXPECT_FALSE(fs::exists(out));
     fs::remove_all(dir);
 }

@@ -178,5 +178,59 @@ TEST(Restart, CorruptCheckpointIsRefused) {
                  err.string()),
               1);
     EXPECT_NE(slurp(err).find("checksum"), std::string::npos) << slurp(err);
+    // into a new output directory: refused before anything is written there
+    const fs::path elsewhere = fresh("corrupt_elsewhere");
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + elsewhere.string() + " -q --restart " + ckpt.string() +
+                 " 2> " + err.string()),
+              1);
+    EXPECT_NE(slurp(err).find(ckpt.string()), std::string::npos) << slurp(err);
+    EXPECT_FALSE(fs::exists(elsewhere)) << "a refused restart wrote " << elsewhere;
+    fs::remove_all(d);
+}
+
+// A checkpoint continues only the case it was written by: a changed smoothing length, burn or
+// spacing is refused (exit 1, naming the checkpoint, nothing written), as is a checkpoint past
+// the case's end_time. A longer end_time is accepted: a run may be continued further.
+TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
+    const fs::path d = fresh("other_case");
+    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + d.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    fs::path ckpt;
+    for (const auto& e : fs::directory_iterator(d / "checkpoints"))
+        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();  // the first, at 2 us
+    ASSERT_FALSE(ckpt.empty());
+    // The case with some lines changed (and its data file named by its full path), in d.
+    using Edits = std::vector<std::pair<std::string, std::string>>;
+    auto variant = [&](Edits edits) {
+        std::string t = slurp(cases + "tnt_1d_short.toml");
+        edits.emplace_back("\"../../../data/explosives/tnt.toml\"",
+                           "\"" + std::string(BLASTSPH_SOURCE_DIR) + "/data/explosives/tnt.toml\"");
+        for (const auto& [from, to] : edits) {
+            const auto at = t.find(from);
+            EXPECT_NE(at, std::string::npos) << from;
+            if (at != std::string::npos) t.replace(at, from.size(), to);
+        }
+        const fs::path f = d / "variant.toml";
+        std::ofstream(f, std::ios::binary) << t;
+        return f;
+    };
+    struct Probe { Edits edits; std::string message; };
+    const Probe probes[] = {{{{"h_factor = 2.0", "h_factor = 1.5"}}, "differs from the case's"},
+                            {{{"n_b = 4", "n_b = 3"}}, "differs from the case's"},
+                            {{{"spacing = 2.5e-5", "spacing = 2.4e-5"}}, "particles, the case"},
+                            {{{"end_time = 4e-6", "end_time = 1.5e-6"}, {"times = [1e-6, 3e-6]", "times = [1e-6]"}},
+                             "past the case's end_time"}};
+    for (const Probe& p : probes) {
+        const fs::path f = variant(p.edits);
+        const fs::path out = fresh("other_case_out"), err = d / "err.txt";
+        EXPECT_EQ(sh(exe + " run " + f.string() + " -o " + out.string() + " -q --restart " + ckpt.string() + " 2> " + err.string()), 1)
+            << p.edits[0].second;
+        EXPECT_NE(slurp(err).find(p.message), std::string::npos) << p.edits[0].second << ": " << slurp(err);
+        EXPECT_NE(slurp(err).find(ckpt.string()), std::string::npos) << p.edits[0].second << ": " << slurp(err);
+        EXPECT_FALSE(fs::exists(out)) << p.edits[0].second;
+    }
+    const fs::path longer = variant({{"end_time = 4e-6", "end_time = 5e-6"}});
+    const fs::path out = fresh("other_case_longer");
+    EXPECT_EQ(sh(exe + " run " + longer.string() + " -o " + out.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
+    fs::remove_all(out);
     fs::remove_all(d);
 }
