@@ -30,6 +30,7 @@ set(BLASTSPH_CORE_SOURCES
   src/sph/NeighborGrid.cpp
   src/material/Jwl.cpp
   src/material/Material.cpp
+  src/material/SolidEos.cpp
   src/material/DruckerPrager.cpp
   src/material/GradyKipp.cpp
   src/physics/StressSplit.cpp

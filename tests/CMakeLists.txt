@@ -20,6 +20,8 @@ set(BLASTSPH_UNIT_TESTS
   test_unreacted
   test_density_cutoff
   test_viscosity_switch
+  test_plastic_flow
+  test_solid_eos
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)
@@ -35,6 +37,7 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_threads
   verify_slab_2d
   verify_rock_waves
+  verify_rock_shock
   verify_artificial_stress
   verify_rock_strength
   verify_interface

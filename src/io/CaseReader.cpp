@@ -84,6 +84,26 @@ static SolidModel readSolid(const TomlTable& t) {
     return s;
 }
 
+/// The rock's equation of state (material/SolidEos.hpp): eos = "linear" (default, p = K mu) or
+/// "mie_gruneisen" with hugoniot_slope s and gruneisen_gamma Gamma0 (required) and
+/// bulk_sound_speed c0 (default sqrt(K/rho0), the linear EOS's small-strain stiffness).
+static SolidEos readSolidEos(const TomlTable& t, const SolidModel& s, double rho0) {
+    SolidEos eos{s.K, rho0};
+    const std::string kind = t.string("eos", "linear");
+    if (kind != "linear" && kind != "mie_gruneisen") t.fail("eos", "must be \"linear\" or \"mie_gruneisen\"");
+    if (kind == "linear") {
+        for (const char* key : {"bulk_sound_speed", "hugoniot_slope", "gruneisen_gamma"})
+            if (t.has(key)) t.fail(key, "applies to eos = \"mie_gruneisen\" only");
+        return eos;
+    }
+    eos.mieGruneisen = true;
+    eos.c0 = t.positive("bulk_sound_speed", std::sqrt(s.K / rho0));
+    eos.s = t.positive("hugoniot_slope");
+    eos.gamma0 = t.number("gruneisen_gamma");
+    if (!(eos.gamma0 >= 0 && eos.gamma0 < 10)) t.fail("gruneisen_gamma", "must lie in [0, 10)");
+    return eos;
+}
+
 static Material readMaterialBody(const TomlTable& t, Material m) {
     const std::string type = t.string("type");
     if (type != "jwl" && type != "ideal_gas" && type != "rock")
@@ -112,7 +132,7 @@ static Material readMaterialBody(const TomlTable& t, Material m) {
         m.e0 = t.nonNegative("e0", 0.0);
     } else if (type == "rock") {
         m.solid = readSolid(t);
-        m.eos = LinearSolid{m.solid->K, m.rho0};
+        m.eos = readSolidEos(t, *m.solid, m.rho0);
     }
     return m;
 }
@@ -134,6 +154,15 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
             readDamageSwitches(t, *m.solid);
         }
         if (auto* j = std::get_if<Jwl>(&m.eos)) j->Ku = t.nonNegative("unreacted_bulk_modulus", j->Ku);
+        // The material's own parameters belong in its data file: say so, rather than "unknown key".
+        for (const char* key : {"type", "rho0", "A", "B", "R1", "R2", "omega", "E0", "D_cj", "P_cj", "gamma", "e0", "E",
+                                "nu", "sigma_c", "sigma_t", "cohesion", "friction_angle", "rate_dependent", "zhao_A",
+                                "zhao_rate0", "weibull_m", "weibull_k", "weibull_vref", "eos", "bulk_sound_speed",
+                                "hugoniot_slope", "gruneisen_gamma", "source"})
+            if (t.has(key))
+                t.fail(key, "a parameter of a material taken from a data file: set it in the data file, or give the "
+                            "material inline (a case may set only plasticity, the damage switches and "
+                            "unreacted_bulk_modulus on it)");
         m.source = path.string() + " (" + m.source + ")";
         // used_parameters.toml records the material inline: every parameter it ran with, and a
         // case that re-reads to the same material without the data file.
@@ -303,6 +332,7 @@ CaseSpec readCase(const fs::path& file) {
         top.fail("detonator", "the case has an explosive but no [[detonator]]");
     for (const auto& t : top.tables("gauge")) {
         GaugeSpec g;
+        g.line = t.line();
         g.name = t.string("name");
         requireFileName(t, "name", g.name);
         g.position = t.vector("position", c.dim);

@@ -40,6 +40,7 @@ struct GaugeSpec {
     std::string name;
     Vec3 position = Vec3::Zero();
     bool follow = true;       ///< follow the nearest material point (else: fixed point, SPH-interpolated)
+    long line = 0;            ///< of its [[gauge]] header, for messages
 };
 
 /// A joint (discontinuity plane; a line in 2D): rock particles within width/2 of the plane get

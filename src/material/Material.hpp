@@ -2,7 +2,7 @@
 // The equation of state is a std::variant dispatched once per material range by the solver.
 //   IdealGas:   p = (gamma - 1) rho e                     (shock-tube validation)
 //   Jwl:        Eq. 3 with program burn, Eq. 4            (explosives, see Jwl.hpp)
-//   LinearSolid: p = K (rho/rho0 - 1)                     (rock, physics.md section 4)
+//   SolidEos:   p = K (rho/rho0 - 1), or Mie-Grueneisen   (rock, physics.md section 4; SolidEos.hpp)
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -12,6 +12,7 @@
 
 #include "material/GradyKipp.hpp"
 #include "material/Jwl.hpp"
+#include "material/SolidEos.hpp"
 
 namespace blastsph {
 
@@ -21,13 +22,7 @@ struct IdealGas {
     double soundSpeed2(double /*rho*/, double e) const { return std::max(gamma * (gamma - 1.0) * e, 0.0); }
 };
 
-struct LinearSolid {
-    double K = 0;     ///< bulk modulus, Pa
-    double rho0 = 0;  ///< reference density
-    double pressure(double rho) const { return K * (rho / rho0 - 1.0); }
-};
-
-using Eos = std::variant<IdealGas, Jwl, LinearSolid>;
+using Eos = std::variant<IdealGas, Jwl, SolidEos>;
 
 /// Strength and damage of a solid (rock): physics.md section 4.
 struct SolidModel {
@@ -44,7 +39,9 @@ struct SolidModel {
     bool damageCap = true;               ///< D <= n_act/n_tot (Benz & Asphaug), else D <= 1 only
     int minFlaws = 1;                    ///< flaws are assigned until each particle has this many
     std::uint64_t seed = 1;
-    double pWaveSpeed(double rho) const { return std::sqrt((K + 4.0 * G / 3.0) / rho); }
+    /// Eq. 32's c = sqrt((K_b + 4G/3)/rho), K_b the bulk modulus of the EOS (K when linear).
+    double pWaveSpeed(double rho, double bulkModulus) const { return std::sqrt((bulkModulus + 4.0 * G / 3.0) / rho); }
+    double pWaveSpeed(double rho) const { return pWaveSpeed(rho, K); }  ///< of the linear EOS
 };
 
 enum class MaterialKind { Gas, Explosive, Solid };

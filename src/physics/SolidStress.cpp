@@ -24,8 +24,8 @@ double smoothingLength(const Particles<D>& P, std::size_t a, double hMaxFactor) 
 /// Pressure of the rock: the equation of state's, but with plasticity on never below the
 /// Drucker-Prager apex p_apex = -kc/(3 alpha_phi): the rock carries no mean tension beyond the apex
 /// (the apex return of the mean stress, kept in the pressure since density is the state variable).
-double solidPressure(const SolidModel& s, const LinearSolid& eos, double rho, double pApex) {
-    const double p = eos.pressure(rho);
+double solidPressure(const SolidModel& s, const SolidEos& eos, double rho, double e, double pApex) {
+    const double p = eos.pressure(rho, e);
     return s.plasticity ? std::max(p, pApex) : p;
 }
 
@@ -56,8 +56,8 @@ double damageCap(const SolidModel& s, int nAct, int nTot) {
 
 /// Undamaged stress -p I + S from the current density and deviator.
 template <int D>
-Mat3 undamagedStress(const Particles<D>& P, const SolidModel& s, const LinearSolid& eos, std::size_t a, double pApex) {
-    return -solidPressure(s, eos, P.rho[a], pApex) * Mat3::Identity() + P.S[a];
+Mat3 undamagedStress(const Particles<D>& P, const SolidModel& s, const SolidEos& eos, std::size_t a, double pApex) {
+    return -solidPressure(s, eos, P.rho[a], P.e[a], pApex) * Mat3::Identity() + P.S[a];
 }
 
 }  // namespace
@@ -65,15 +65,15 @@ Mat3 undamagedStress(const Particles<D>& P, const SolidModel& s, const LinearSol
 template <int D>
 void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end) {
     const SolidModel& s = *ctx.material.solid;
-    const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
+    const SolidEos& eos = std::get<SolidEos>(ctx.material.eos);
     const auto& nu = ctx.numerics;
     const bool damage = s.damage && ctx.flaws;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         P.h[a] = smoothingLength(P, a, nu.hMaxFactor);
-        const double p = solidPressure(s, eos, P.rho[a], apexPressure(P, s, a));
+        const double p = solidPressure(s, eos, P.rho[a], P.e[a], apexPressure(P, s, a));
         P.p[a] = p;
-        P.c[a] = s.pWaveSpeed(P.rho[a]);
+        P.c[a] = s.pWaveSpeed(P.rho[a], eos.bulkModulus(P.rho[a], P.e[a]));
         const Mat3 sigma0 = -p * Mat3::Identity() + P.S[a];
         const Mat3 sigma = damage ? damagedStress(sigma0, P.damage[a]) : sigma0;  // Eqs. 9-13
         P.stress[a] = sigma;
@@ -89,7 +89,7 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
 template <int D>
 void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end) {
     const SolidModel& s = *ctx.material.solid;
-    const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
+    const SolidEos& eos = std::get<SolidEos>(ctx.material.eos);
     const double G = s.G;
     const bool damage = s.damage && ctx.flaws;
 #pragma omp parallel for schedule(static)
@@ -113,20 +113,23 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
 }
 
 template <int D>
-void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::size_t begin, std::size_t end) {
-    (void)dt;
+void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage, std::size_t begin, std::size_t end) {
     const SolidModel& s = *ctx.material.solid;
-    const LinearSolid& eos = std::get<LinearSolid>(ctx.material.eos);
-    const bool damage = s.damage && ctx.flaws;
+    const SolidEos& eos = std::get<SolidEos>(ctx.material.eos);
+    const bool endOfStep = stage == SolidStage::EndOfStep;
+    if (!s.plasticity && !endOfStep) return;
+    const bool damage = s.damage && ctx.flaws && endOfStep;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         const DruckerPrager yield = yieldSurface<D>(s, P.gradv[a]);
         const double pApex = s.plasticity ? apexPressure(yield) : -1e300;
         if (s.plasticity) {
-            // Return mapping on the undamaged state; the apex return of the mean stress is the
-            // pressure floor pApex (docs/design.md).
-            double p = solidPressure(s, eos, P.rho[a], pApex);
-            P.plasticStrain[a] += yield.returnMap(P.S[a], p, s.G, s.K);
+            // Return mapping on the undamaged state, from the pressure of the density: beyond the
+            // apex it returns there (S = 0, and the volumetric plastic strain counts); the mean
+            // stress itself is kept at the apex by the pressure floor pApex (docs/design.md).
+            double p = eos.pressure(P.rho[a], P.e[a]);
+            const double plastic = yield.returnMap(P.S[a], p, s.G, s.K);
+            if (endOfStep) P.plasticStrain[a] += plastic;
         }
         if (damage && P.flawSlot[a] >= 0) {
             // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995) or 1
@@ -162,7 +165,7 @@ FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s) {
 #define BLASTSPH_INSTANTIATE(D)                                                                             \
     template void solidStateUpdate<D>(Particles<D>&, const SolidContext&, std::size_t, std::size_t);       \
     template void solidRates<D>(Particles<D>&, const SolidContext&, std::size_t, std::size_t);             \
-    template void solidCorrections<D>(Particles<D>&, const SolidContext&, double, std::size_t, std::size_t); \
+    template void solidCorrections<D>(Particles<D>&, const SolidContext&, SolidStage, std::size_t, std::size_t); \
     template FlawTable assignFlaws<D>(Particles<D>&, int, const SolidModel&);
 BLASTSPH_INSTANTIATE(1)
 BLASTSPH_INSTANTIATE(2)

@@ -1,14 +1,16 @@
 // Solid (rock) stress per particle, physics.md section 4:
-//  state:  p = K (rho/rho0 - 1); sigma = -p I + S (3x3: plane strain in 2D, uniaxial strain in 1D);
+//  state:  p from the EOS (linear K (rho/rho0 - 1) or Mie-Grueneisen, SolidEos.hpp); sigma = -p I + S (3x3: plane strain in 2D, uniaxial strain in 1D);
 //          acting stress sigma- + (1 - D) sigma+ (Eqs. 9-13); artificial stress R (Gray et al. 2001);
-//          sound speed c = sqrt((K + 4G/3)/rho).
+//          sound speed c = sqrt((K_b + 4G/3)/rho), K_b the EOS's bulk modulus (K when linear).
 //  rates:  Jaumann rate dS/dt = 2G(eps_dot - tr(eps_dot) I/3) + S Omega^T + Omega S;
 //          Grady-Kipp growth d(D^(1/3))/dt = n_act c_g / R_s, c_g = 0.4 c_l, R_s = h, n_act the
 //          particle's flaws with activation strain <= sigma1/E (undamaged sigma1); in a joint band
 //          (case [[joint]]) the strain is divided by the joint's strength factor (weaker flaws).
-//  after each kick: Drucker-Prager return mapping (rate-dependent sigma_c of Zhao 2000), damage
-//          monotone and capped at n_act/n_tot; rock whose density has fallen 1% below rho0 has
-//          separated and gets D = 1 (docs/design.md).
+//  after each kick: Drucker-Prager return mapping (rate-dependent sigma_c of Zhao 2000): of the
+//          predicted stress the rates are evaluated at, and of the step's end state, which also
+//          counts the plastic strain and updates the damage: monotone and capped at n_act/n_tot;
+//          rock whose density has fallen 1% below rho0 has separated and gets D = 1
+//          (docs/design.md "Leapfrog", "Plasticity").
 #pragma once
 #include <cstddef>
 
@@ -30,8 +32,12 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
 template <int D>
 void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end);
 
+/// Which state solidCorrections corrects: the prediction of kickDrift (return mapping only) or
+/// the end of the step (return mapping with its plastic strain, then damage).
+enum class SolidStage { Prediction, EndOfStep };
+
 template <int D>
-void solidCorrections(Particles<D>& P, const SolidContext& ctx, double dt, std::size_t begin, std::size_t end);
+void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage, std::size_t begin, std::size_t end);
 
 /// Flaws for the particles of solid material `mat` (Benz & Asphaug assignment, seeded); sets
 /// P.flawSlot of those particles (in order of their ids, so the result does not depend on storage

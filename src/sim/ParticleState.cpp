@@ -57,7 +57,7 @@ struct GasStateUpdate {
             finish(a, std::max(g.pressure(P.rho[a], P.e[a]), 0.0));
         }
     }
-    void operator()(const LinearSolid&, std::size_t, std::size_t) const {}
+    void operator()(const SolidEos&, std::size_t, std::size_t) const {}
 };
 
 }  // namespace
@@ -111,10 +111,10 @@ void Simulation<D>::localRates() {
 }
 
 template <int D>
-void Simulation<D>::applySolidCorrections(double dt) {
+void Simulation<D>::applySolidCorrections(SolidStage stage) {
     for (const auto& r : ranges_) {
         const Material& m = spec_.materials[r.material];
-        if (m.isSolid()) solidCorrections<D>(P_, solidContext(r.material), dt, r.begin, r.end);
+        if (m.isSolid()) solidCorrections<D>(P_, solidContext(r.material), stage, r.begin, r.end);
     }
 }
 
@@ -122,7 +122,7 @@ void Simulation<D>::applySolidCorrections(double dt) {
     template void Simulation<D>::updateState();              \
     template SolidContext Simulation<D>::solidContext(int) const; \
     template void Simulation<D>::localRates();               \
-    template void Simulation<D>::applySolidCorrections(double);
+    template void Simulation<D>::applySolidCorrections(SolidStage);
 BLASTSPH_INSTANTIATE(1)
 BLASTSPH_INSTANTIATE(2)
 BLASTSPH_INSTANTIATE(3)

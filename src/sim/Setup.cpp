@@ -128,6 +128,17 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                              fmt::format("min_flaws = {} for its {} particles would assign more than {:g} flaws: lower it",
                                          s->minFlaws, n, kMaxFlaws));
     }
+    // A gauge must sit among the particles (within a kernel support, 2 h0, of one): far outside,
+    // a material gauge would follow a particle somewhere else and a fixed one read nothing.
+    for (std::size_t k = 0; k < spec.gauges.size(); ++k) {
+        const Vec3& g = spec.gauges[k].position;
+        bool near = false;
+        for (std::size_t a = 0; a < P.size() && !near; ++a)
+            near = (embed<D>(P.x[a]) - g).norm() <= 2.0 * P.h0[a] * (1.0 + 1e-9);
+        if (!near)
+            throw InputError(file, spec.gauges[k].line, fmt::format("gauge[{}].position", k),
+                             "the gauge lies outside the particles (farther than 2 h0 from every one)");
+    }
     // Every detonator must sit in (within one spacing of) an explosive particle; it lights the
     // charge (the connected explosive particles, sim/Charges.hpp) of the nearest one:
     // t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators of that charge, so separate holes fire

@@ -180,6 +180,9 @@ void Simulation<D>::kickDrift(double dt) {
             P_.damageRootHalf[a] = P_.damageRoot[a] + 0.5 * dt * P_.ddamageRootdt[a];
             halfKickSolid(a, dt);
         }
+        // The rates are evaluated at this prediction: its stress is returned to the yield surface
+        // too (else they see the elastic trial stress, up to 2G eps_dot' dt beyond it).
+        applySolidCorrections(SolidStage::Prediction);
     }
 }
 
@@ -191,7 +194,7 @@ void Simulation<D>::kick(double dt) {
     if (hasSolid_) {
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) halfKickSolid(a, dt);
-        applySolidCorrections(dt);
+        applySolidCorrections(SolidStage::EndOfStep);
     }
 }
 

@@ -81,7 +81,8 @@ private:
     void halfKickFluid(std::size_t a, double dt);
     void halfKickSolid(std::size_t a, double dt);  ///< the same for S and D^(1/3)
     void rebuildRanges();
-    void applySolidCorrections(double dt);
+    /// Drucker-Prager return mapping (and, at the end of the step, plastic strain and damage) of the solids.
+    void applySolidCorrections(SolidStage stage);
 
     const CaseSpec& spec_;
     Particles<D> P_;

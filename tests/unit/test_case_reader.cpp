@@ -1054,3 +1054,22 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
     expectNames(e, f, lineOf(text, "[[material]]"), "material[0].min_flaws");
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("flaws_ok.toml", replaced(text, "min_flaws = 1000000", "min_flaws = 1000")))));
 }
+
+// A parameter of a material from a data file, set in the case: named as such, not as unknown.
+TEST_F(CaseReaderTest, DataFileMaterialParameterInTheCase) {
+    const std::string text = "[case]\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"rock\"\n"
+                             "file = \"data/rocks/paper_rock.toml\"\nweibull_m = 6\n" + kGasRegion;
+    const fs::path f = write("override.toml", replaced(text, "material = \"air\"", "material = \"rock\""));
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "weibull_m"), "material[0].weibull_m");
+    EXPECT_NE(std::string(e.what()).find("data file"), std::string::npos) << e.what();
+}
+
+// A gauge must sit among the particles; one far outside is an error when they are set up.
+TEST_F(CaseReaderTest, GaugeOutsideTheParticles) {
+    const std::string text = kGasHead + kGasRegion + "\n[[gauge]]\nname = \"far\"\nposition = 5.0\n";
+    const fs::path f = write("gauge_far.toml", text);
+    const CaseSpec c = readCase(f);
+    expectNames(expectInputError([&] { setupParticles<1>(c); }), f, lineOf(text, "[[gauge]]"), "gauge[0].position");
+    EXPECT_NO_THROW(setupParticles<1>(readCase(write("gauge_edge.toml", replaced(text, "position = 5.0", "position = 1.0")))));
+}

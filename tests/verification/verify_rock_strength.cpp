@@ -124,7 +124,7 @@ struct Homogeneous {
             P.S[a] += dt * P.dSdt[a];
             P.damageRoot[a] += dt * P.ddamageRootdt[a];
         }
-        solidCorrections<D>(P, ctx(), dt, 0, n);
+        solidCorrections<D>(P, ctx(), SolidStage::EndOfStep, 0, n);
         stateUpdate();
     }
 };

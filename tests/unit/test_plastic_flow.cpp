@@ -1,0 +1,86 @@
+// Rock in steady plastic flow: the rates of the leapfrog (sim/Simulation.cpp kickDrift) are
+// evaluated at a predicted stress that is returned to the Drucker-Prager surface (physics.md
+// section 4, "return mapping after the elastic update"; docs/design.md "Leapfrog", "Plasticity").
+//
+// A 2D block of the paper's rock in simple shear, v = (gamma_dot y, 0), shears at constant
+// volume (p = 0), so once it yields its deviatoric stress sits on the static surface,
+// sqrt(J2) = |S_xy| = kc, and the energy rate of Eq. 21 is the plastic work rate
+// de/dt = sigma : eps_dot / rho = kc gamma_dot / rho. The rates come from the predicted stress:
+// unmapped, it is the elastic trial stress kc + G gamma_dot dt, which at gamma_dot = 1e4 /s is
+// more than twice kc, and de/dt would be too.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "io/CaseSpec.hpp"
+#include "material/DruckerPrager.hpp"
+#include "sim/Setup.hpp"
+#include "sim/Simulation.hpp"
+
+using namespace blastsph;
+
+namespace {
+
+CaseSpec shearBlock() {
+    const std::string file = ::testing::TempDir() + "/plastic_shear_block.toml";
+    std::ofstream(file) << R"([case]
+dimension = 2
+end_time = 1e-5
+
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+rate_dependent = false
+damage = false
+
+[[region]]
+material = "rock"
+spacing = 1e-3
+shape = { type = "box", min = [0.0, 0.0], max = [0.06, 0.06] }
+
+[numerics]
+artificial_stress = false
+viscosity_switch = false
+alpha_initial = 0.0
+alpha_min = 0.0
+xsph_epsilon = 0.0
+)";
+    return readCase(file);
+}
+
+}  // namespace
+
+TEST(PlasticFlow, RatesSeeTheStressOnTheYieldSurface) {
+    const CaseSpec spec = shearBlock();
+    const double gammaDot = 1e4;
+    Particles<2> P = setupParticles<2>(spec);
+    for (std::size_t a = 0; a < P.size(); ++a) P.v[a] = Dim<2>::Vec(gammaDot * (P.x[a][1] - 0.03), 0.0);
+    Simulation<2> sim(spec, std::move(P));
+    sim.initialise();
+    const SolidModel& rock = *spec.materials[0].solid;
+    const DruckerPrager dp = DruckerPrager::fromStrengths(rock.sigmaC, rock.sigmaT);
+    const double G = rock.G, rho0 = spec.materials[0].rho0;
+    for (int k = 0; k < 8; ++k) sim.step(1.0);  // yield is reached within the first step
+    const double dt = sim.dt();
+    ASSERT_GT(G * gammaDot * dt, dp.kc) << "the elastic trial overshoot must exceed kc for the check to bite";
+    ASSERT_LT(sim.time() * 3143.0, 0.02) << "the free faces' release must not reach the centre";
+    // the particles of the central 10 mm square
+    const Particles<2>& Q = sim.particles();
+    int checked = 0;
+    for (std::size_t a = 0; a < Q.size(); ++a) {
+        if (std::abs(Q.x[a][0] - 0.03) > 0.005 || std::abs(Q.x[a][1] - 0.03) > 0.005) continue;
+        ++checked;
+        const double sqrtJ2 = std::sqrt(0.5 * Q.S[a].squaredNorm());
+        EXPECT_NEAR(sqrtJ2, dp.kc, 0.01 * dp.kc) << "particle " << Q.id[a];
+        const double work = dp.kc * gammaDot / rho0;
+        EXPECT_NEAR(Q.dedt[a], work, 0.03 * work) << "particle " << Q.id[a] << ": de/dt from a stress off the surface";
+    }
+    EXPECT_GT(checked, 50);
+}
