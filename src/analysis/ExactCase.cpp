@@ -1,5 +1,6 @@
 #include "analysis/ExactCase.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #include "analysis/ExactDetonation.hpp"
@@ -59,6 +60,18 @@ std::string exactSolutionCsv(const CaseSpec& spec, double t, int points) {
             if (const Jwl* j = std::get_if<Jwl>(&m.eos)) jwl = j;
         if (!jwl || spec.detonators.empty())
             throw InputError(spec.file.string(), 0, "exact.type", "a detonation solution needs an explosive and a detonator");
+        // The solution is that of a charge lit at its left end, running to +x (ExactDetonation.hpp).
+        double charge = 1e300, spacing = 0;
+        for (const auto& r : spec.regions)
+            if (std::holds_alternative<Jwl>(spec.materials[r.material].eos)) {
+                Vec3 l, h;
+                r.shape.bounds(l, h);
+                if (l[0] < charge) { charge = l[0]; spacing = r.spacing; }
+            }
+        if (spec.detonators.size() != 1 || std::abs(spec.detonators.front().position[0] - charge) > spacing * (1 + 1e-9))
+            throw InputError(spec.file.string(), spec.detonators.front().line, "detonator[0].position",
+                             fmt::format("the exact detonation solution is that of one detonator at the left end of the "
+                                         "charge (x = {}), the front running to +x", charge));
         const double xd = spec.detonators.front().position[0], td = spec.detonators.front().time;
         TaylorWave wave(*jwl, spec.exact.end == "rigid_wall" ? DetonationEnd::RigidWall : DetonationEnd::FreeSurface);
         // Include the region escaping past the free surface.

@@ -1073,3 +1073,13 @@ TEST_F(CaseReaderTest, GaugeOutsideTheParticles) {
     expectNames(expectInputError([&] { setupParticles<1>(c); }), f, lineOf(text, "[[gauge]]"), "gauge[0].position");
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("gauge_edge.toml", replaced(text, "position = 5.0", "position = 1.0")))));
 }
+
+// The exact detonation is that of one detonator at the charge's left end: another is an error.
+TEST_F(CaseReaderTest, ExactDetonationNeedsTheDetonatorAtTheLeftEnd) {
+    const std::string ok = kTnt + "\n[exact]\ntype = \"detonation\"\n";
+    EXPECT_NO_THROW(exactSolutionCsv(readCase(write("left.toml", ok)), 1e-6, 11));
+    const std::string middle = replaced(ok, "position = 0.0", "position = 0.01");
+    const fs::path f = write("middle.toml", middle);
+    expectNames(expectInputError([&] { exactSolutionCsv(readCase(f), 1e-6, 11); }), f, lineOf(middle, "[[detonator]]"),
+                "detonator[0].position");
+}
