@@ -207,6 +207,7 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
     if (r.pressure && !std::holds_alternative<IdealGas>(c.materials[r.material].eos))
         t.fail("pressure", "an initial pressure can only be given for an ideal gas");
     r.velocity = t.vector("velocity", c.dim, Vec3::Zero());
+    r.velocityLine = t.line("velocity");
     r.latticeOrigin = t.vector("lattice_origin", c.dim, Vec3::Zero());
     // The lattice points of the shape's bounding box, counted before any is made: a spacing far too
     // small for the shape is an error here, not an exhausted memory later.
@@ -299,8 +300,18 @@ CaseSpec readCase(const fs::path& file) {
 
     {
         TomlTable t = top.table("case");
-        c.name = t.string("name", file.stem().string());
-        requireFileName(t, "name", c.name);
+        // An explicit name must be a plain file name; the default, the case file's own name, is
+        // made one (other characters become '_').
+        if (t.has("name")) {
+            c.name = t.string("name");
+            requireFileName(t, "name", c.name);
+        } else {
+            std::string stem = file.stem().string();
+            for (char& ch : stem)
+                if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+')) ch = '_';
+            if (stem.empty() || stem[0] == '.') stem.insert(0, "case");
+            c.name = t.string("name", stem.substr(0, 200));
+        }
         if (!t.has("dimension")) t.fail("dimension", "missing required key (1, 2 or 3)");
         c.dim = static_cast<int>(t.integer("dimension", 0));
         if (c.dim < 1 || c.dim > 3) t.fail("dimension", "must be 1, 2 or 3");
@@ -312,7 +323,7 @@ CaseSpec readCase(const fs::path& file) {
         for (const auto& other : c.materials)
             if (other.name == m.name) t.fail("name", "material '" + m.name + "' is defined twice");
         c.materials.push_back(std::move(m));
-        c.materialLines.push_back(t.line());
+        c.minFlawsLines.push_back(t.line("min_flaws"));
     }
     if (c.materials.empty()) top.fail("material", "at least one [[material]] is required");
     for (const auto& t : top.tables("region")) c.regions.push_back(readRegion(t, c));
@@ -332,7 +343,7 @@ CaseSpec readCase(const fs::path& file) {
         top.fail("detonator", "the case has an explosive but no [[detonator]]");
     for (const auto& t : top.tables("gauge")) {
         GaugeSpec g;
-        g.line = t.line();
+        g.line = t.line("position");
         g.name = t.string("name");
         requireFileName(t, "name", g.name);
         g.position = t.vector("position", c.dim);
@@ -376,7 +387,7 @@ CaseSpec readCase(const fs::path& file) {
     readNumerics(*top.optionalTable("numerics"), c.numerics);
     for (std::size_t i = 0; i < c.regions.size(); ++i)
         if (!(c.regions[i].velocity.norm() < c.numerics.maxVelocity))
-            throw InputError(fname, c.regions[i].line, fmt::format("region[{}].velocity", i),
+            throw InputError(fname, c.regions[i].velocityLine, fmt::format("region[{}].velocity", i),
                              fmt::format("{:g} m/s is not below numerics.max_velocity ({:g} m/s), the runaway limit",
                                          c.regions[i].velocity.norm(), c.numerics.maxVelocity));
     {

@@ -25,6 +25,7 @@ struct RegionSpec {
     Vec3 velocity = Vec3::Zero();
     Vec3 latticeOrigin = Vec3::Zero();  ///< lattice points at origin + (i + 1/2) spacing
     long line = 0;
+    long velocityLine = 0;  ///< of the velocity key (or the header), for messages
 };
 
 struct DetonatorSpec {
@@ -40,7 +41,7 @@ struct GaugeSpec {
     std::string name;
     Vec3 position = Vec3::Zero();
     bool follow = true;       ///< follow the nearest material point (else: fixed point, SPH-interpolated)
-    long line = 0;            ///< of its [[gauge]] header, for messages
+    long line = 0;            ///< of its position key, for messages
 };
 
 /// A joint (discontinuity plane; a line in 2D): rock particles within width/2 of the plane get
@@ -113,7 +114,7 @@ struct CaseSpec {
     int dim = 1;
     double endTime = 0;
     std::vector<Material> materials;
-    std::vector<long> materialLines;  ///< of each [[material]] header, for messages
+    std::vector<long> minFlawsLines;  ///< of each material's min_flaws key (or its header), for messages
     std::vector<RegionSpec> regions;
     std::vector<DetonatorSpec> detonators;
     std::vector<GaugeSpec> gauges;

@@ -8,7 +8,8 @@ namespace blastsph {
 namespace {
 
 /// The Hugoniot term f(mu) = rho0 c0^2 mu [1 + (1 - Gamma0/2) mu] / [1 - (s - 1) mu]^2 (mu >= 0;
-/// rho0 c0^2 mu below) and its derivative df/dmu; mu is held below the pole.
+/// rho0 c0^2 mu below) and its derivative df/dmu. Beyond kPoleFraction of the pole it continues
+/// along its tangent there, so that it stays finite and still resists compression.
 void hugoniotTerm(const SolidEos& m, double mu, double& f, double& dfdmu) {
     const double k = m.rho0 * m.c0 * m.c0;
     if (mu < 0) {
@@ -16,11 +17,13 @@ void hugoniotTerm(const SolidEos& m, double mu, double& f, double& dfdmu) {
         dfdmu = k;
         return;
     }
-    if (m.s > 1) mu = std::min(mu, SolidEos::kPoleFraction / (m.s - 1));
+    const double clamp = m.s > 1 ? SolidEos::kPoleFraction / (m.s - 1) : mu;
+    const double at = std::min(mu, clamp);
     const double a = 1.0 - 0.5 * m.gamma0;
-    const double num = mu * (1.0 + a * mu), den = 1.0 - (m.s - 1.0) * mu;
+    const double num = at * (1.0 + a * at), den = 1.0 - (m.s - 1.0) * at;
     f = k * num / (den * den);
-    dfdmu = k * ((1.0 + 2.0 * a * mu) * den + 2.0 * (m.s - 1.0) * num) / (den * den * den);
+    dfdmu = k * ((1.0 + 2.0 * a * at) * den + 2.0 * (m.s - 1.0) * num) / (den * den * den);
+    if (mu > at) f += dfdmu * (mu - at);
 }
 
 }  // namespace

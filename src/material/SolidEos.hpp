@@ -20,8 +20,8 @@ struct SolidEos {
     double s = 0;       ///< Mie-Grueneisen: slope of U_s(u_p)
     double gamma0 = 0;  ///< Mie-Grueneisen: Grueneisen coefficient at rho0
 
-    /// Compressions beyond this fraction of the Hugoniot's pole mu = 1/(s - 1) are evaluated at it
-    /// (the shock law is a fit, not valid up to its pole; keeps p finite).
+    /// Beyond this fraction of the Hugoniot's pole mu = 1/(s - 1) the pressure continues along its
+    /// tangent (the shock law is a fit, not valid up to its pole; keeps p finite and rising).
     static constexpr double kPoleFraction = 0.9;
 
     double pressure(double rho, double e) const;

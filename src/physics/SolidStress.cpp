@@ -124,10 +124,11 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage
         const DruckerPrager yield = yieldSurface<D>(s, P.gradv[a]);
         const double pApex = s.plasticity ? apexPressure(yield) : -1e300;
         if (s.plasticity) {
-            // Return mapping on the undamaged state, from the pressure of the density: beyond the
-            // apex it returns there (S = 0, and the volumetric plastic strain counts); the mean
-            // stress itself is kept at the apex by the pressure floor pApex (docs/design.md).
-            double p = eos.pressure(P.rho[a], P.e[a]);
+            // Return mapping on the undamaged state, from the floored pressure: the apex return of
+            // the mean stress is the floor pApex, so beyond the apex S is scaled to zero. Its
+            // volumetric part is not counted as plastic strain: the density keeps the excess, and
+            // counting it at every mapping would add it again each step (docs/design.md).
+            double p = solidPressure(s, eos, P.rho[a], P.e[a], pApex);
             const double plastic = yield.returnMap(P.S[a], p, s.G, s.K);
             if (endOfStep) P.plasticStrain[a] += plastic;
         }

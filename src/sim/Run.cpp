@@ -135,8 +135,10 @@ struct RestartState {
 
 /// The checkpoint must hold this case's particles: the same count, and for each particle (by id)
 /// the same material, mass, smoothing length, burn time and interval as the case sets up. So a
-/// changed region, material, h_factor or burn is refused; a changed end_time, output or
-/// [numerics] is not (a run may be continued further, or with a smaller time step).
+/// changed region (spacing, shape, density), h_factor, material order or burn is refused; a
+/// changed end_time, output or [numerics] is not (a run may be continued further, or with a
+/// smaller time step), nor, unchecked, a changed material parameter (K, G, strengths, flaws) or
+/// joint strength.
 template <int D>
 static RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, double endTime) {
     const std::string name = file.string();

@@ -123,7 +123,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
         if (!s || !s->damage) continue;
         const auto n = std::count(P.material.begin(), P.material.end(), static_cast<int>(k));
         if (static_cast<double>(n) * s->minFlaws > kMaxFlaws)
-            throw InputError(file, k < spec.materialLines.size() ? spec.materialLines[k] : 0,
+            throw InputError(file, k < spec.minFlawsLines.size() ? spec.minFlawsLines[k] : 0,
                              fmt::format("material[{}].min_flaws", k),
                              fmt::format("min_flaws = {} for its {} particles would assign more than {:g} flaws: lower it",
                                          s->minFlaws, n, kMaxFlaws));

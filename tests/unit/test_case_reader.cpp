@@ -998,7 +998,7 @@ TEST_F(CaseReaderTest, InitialVelocityAtTheRunawayLimit) {
     const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", "spacing = 0.01\nvelocity = 2e5\n");
     const fs::path f = write("fast.toml", text);
     const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "[[region]]"), "region[0].velocity");
+    expectNames(e, f, lineOf(text, "velocity = 2e5"), "region[0].velocity");
     EXPECT_NE(std::string(e.what()).find("max_velocity"), std::string::npos) << e.what();
 }
 
@@ -1051,7 +1051,7 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
     const fs::path f = write("flaws.toml", text);
     const CaseSpec c = readCase(f);
     const InputError e = expectInputError([&] { setupParticles<1>(c); });
-    expectNames(e, f, lineOf(text, "[[material]]"), "material[0].min_flaws");
+    expectNames(e, f, lineOf(text, "min_flaws = 1000000"), "material[0].min_flaws");
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("flaws_ok.toml", replaced(text, "min_flaws = 1000000", "min_flaws = 1000")))));
 }
 
@@ -1070,7 +1070,7 @@ TEST_F(CaseReaderTest, GaugeOutsideTheParticles) {
     const std::string text = kGasHead + kGasRegion + "\n[[gauge]]\nname = \"far\"\nposition = 5.0\n";
     const fs::path f = write("gauge_far.toml", text);
     const CaseSpec c = readCase(f);
-    expectNames(expectInputError([&] { setupParticles<1>(c); }), f, lineOf(text, "[[gauge]]"), "gauge[0].position");
+    expectNames(expectInputError([&] { setupParticles<1>(c); }), f, lineOf(text, "position = 5.0"), "gauge[0].position");
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("gauge_edge.toml", replaced(text, "position = 5.0", "position = 1.0")))));
 }
 
@@ -1082,4 +1082,11 @@ TEST_F(CaseReaderTest, ExactDetonationNeedsTheDetonatorAtTheLeftEnd) {
     const fs::path f = write("middle.toml", middle);
     expectNames(expectInputError([&] { exactSolutionCsv(readCase(f), 1e-6, 11); }), f, lineOf(middle, "[[detonator]]"),
                 "detonator[0].position");
+}
+
+// Without a name, the case is named after its file, made a plain file name.
+TEST_F(CaseReaderTest, DefaultNameFromAnOddFileName) {
+    const std::string text = replaced(kGasHead, "name = \"gas\"\n", "") + kGasRegion;
+    EXPECT_EQ(readCase(write("my case(2).toml", text)).name, "my_case_2_");
+    EXPECT_EQ(readCase(write(".hidden.toml", text)).name, "case.hidden");
 }

@@ -84,3 +84,49 @@ TEST(PlasticFlow, RatesSeeTheStressOnTheYieldSurface) {
     }
     EXPECT_GT(checked, 50);
 }
+
+// Rock at rest, stretched past the Drucker-Prager apex (uniform density 0.1% below rho0: the
+// linear EOS gives -13 MPa, the apex holds it at -3.5 MPa): the mean stress stays at the apex and
+// no plastic strain accrues while nothing moves (an earlier mapping counted the whole volumetric
+// excess again at every step, 2.9e-4 a step).
+TEST(PlasticFlow, RockAtRestBeyondTheApexAccruesNoPlasticStrain) {
+    const std::string file = ::testing::TempDir() + "/plastic_apex_bar.toml";
+    std::ofstream(file) << R"([case]
+dimension = 1
+end_time = 1e-5
+
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+rate_dependent = false
+damage = false
+
+[[region]]
+material = "rock"
+spacing = 1e-3
+density = 2258.739
+shape = { type = "segment", min = 0.0, max = 0.1 }
+)";
+    const CaseSpec spec = readCase(file);
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.initialise();
+    const SolidModel& rock = *spec.materials[0].solid;
+    const DruckerPrager dp = DruckerPrager::fromStrengths(rock.sigmaC, rock.sigmaT);
+    const double pApex = -dp.kc / (3 * dp.alphaPhi);
+    for (int k = 0; k < 10; ++k) sim.step(1.0);
+    ASSERT_LT(sim.time() * 3143.0, 0.03) << "the free ends' release must not reach the centre";
+    const Particles<1>& Q = sim.particles();
+    int checked = 0;
+    for (std::size_t a = 0; a < Q.size(); ++a) {
+        if (std::abs(Q.x[a][0] - 0.05) > 0.01) continue;
+        ++checked;
+        EXPECT_NEAR(Q.p[a], pApex, 1e-9 * std::abs(pApex)) << "particle " << Q.id[a];
+        EXPECT_LT(Q.plasticStrain[a], 1e-12) << "particle " << Q.id[a];
+    }
+    EXPECT_GT(checked, 10);
+}

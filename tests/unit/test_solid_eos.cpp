@@ -72,18 +72,21 @@ TEST(SolidEos, MieGruneisenIsLinearAtSmallStrain) {
     EXPECT_NEAR(m.bulkModulus(m.rho0, 0.0) / m.K, 1.0, 1e-12);
 }
 
-// Beyond the shock law's pole, mu = 1/(s - 1), the pressure stays finite and rising up to the
-// clamp and constant beyond it.
+// Near and beyond the shock law's pole, mu = 1/(s - 1), the pressure stays finite and keeps
+// rising (along its tangent past 0.9 of the pole), with a positive bulk modulus.
 TEST(SolidEos, MieGruneisenStaysFiniteNearItsPole) {
     const SolidEos m = granite();
     const double pole = m.rho0 * (1 + 1 / (m.s - 1));
     double last = 0;
-    for (double f : {0.5, 0.8, 0.89}) {
-        const double p = m.pressure(m.rho0 + f * (pole - m.rho0), 0.0);
-        EXPECT_GT(p, last);
+    for (double f : {0.5, 0.8, 0.89, 0.9, 0.91, 1.0, 2.0, 5.0}) {
+        const double rho = m.rho0 + f * (pole - m.rho0);
+        const double p = m.pressure(rho, 0.0);
+        EXPECT_TRUE(std::isfinite(p)) << f;
+        EXPECT_GT(p, last) << f;
+        EXPECT_GT(m.bulkModulus(rho, 0.0), 0.0) << f;
         last = p;
     }
-    EXPECT_TRUE(std::isfinite(m.pressure(pole, 0.0)));
-    EXPECT_TRUE(std::isfinite(m.pressure(2 * pole, 0.0)));
-    EXPECT_EQ(m.pressure(pole, 0.0), m.pressure(2 * pole, 0.0));
+    // continuous at the clamp
+    const double at = m.rho0 + 0.9 * (pole - m.rho0);
+    EXPECT_NEAR(m.pressure(at * (1 + 1e-9), 0.0) / m.pressure(at * (1 - 1e-9), 0.0), 1.0, 1e-6);
 }
