@@ -123,6 +123,40 @@ void importCounters(RunCounters& c, const CheckpointState& s) {
     c.start.internal = v[6];
 }
 
+/// Each material's parameters as used (its table of used_parameters.toml, without the name and
+/// the source, which may change harmlessly), for the checkpoint: a restart must find them unchanged.
+std::vector<std::string> materialParameters(const CaseSpec& spec) {
+    std::vector<std::string> out;
+    if (const auto* materials = spec.used["material"].as_array())
+        for (const auto& node : *materials)
+            if (const auto* table = node.as_table()) {
+                toml::table copy = *table;
+                copy.erase("name");
+                copy.erase("source");
+                std::ostringstream text;
+                text << toml::toml_formatter(copy);
+                out.push_back(text.str());
+            }
+    return out;
+}
+
+void exportMaterials(const CaseSpec& spec, CheckpointState& s) {
+    const std::vector<std::string> m = materialParameters(spec);
+    for (std::size_t k = 0; k < m.size(); ++k) s.texts.emplace_back(fmt::format("case.material.{}", k), m[k]);
+}
+
+/// The materials of the checkpoint (when it records them: checkpoints before 2026-12-17 do not)
+/// against the case's.
+void checkMaterials(const CaseSpec& spec, const CheckpointState& s, const std::string& file) {
+    const std::vector<std::string> m = materialParameters(spec);
+    for (std::size_t k = 0; k < m.size(); ++k)
+        for (const auto& [key, text] : s.texts)
+            if (key == fmt::format("case.material.{}", k) && text != m[k])
+                throw std::runtime_error(fmt::format("{}: material {} ('{}') has other parameters in the case than in the "
+                                                     "checkpoint: a restart continues the same materials",
+                                                     file, k, spec.materials[k].name));
+}
+
 }  // namespace
 
 /// A checkpoint to restart from, read and checked against the case before anything is written.
@@ -134,13 +168,13 @@ struct RestartState {
 };
 
 /// The checkpoint must hold this case's particles: the same count, and for each particle (by id)
-/// the same material, mass, smoothing length, burn time and interval as the case sets up. So a
-/// changed region (spacing, shape, density), h_factor, material order or burn is refused; a
-/// changed end_time, output or [numerics] is not (a run may be continued further, or with a
-/// smaller time step), nor, unchecked, a changed material parameter (K, G, strengths, flaws) or
-/// joint strength.
+/// the same material, mass, smoothing length, burn time and interval, joint strength factor and
+/// body as the case sets up, and each material with the same parameters. So a changed region
+/// (spacing, shape, density), h_factor, material, joint or burn is refused; a changed end_time,
+/// output or [numerics] is not (a run may be continued further, or with a smaller time step).
 template <int D>
-static RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, double endTime) {
+static RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const CaseSpec& spec) {
+    const double endTime = spec.endTime;
     const std::string name = file.string();
     if (checkpointDimension(file) != D) throw std::runtime_error(name + ": checkpoint of another dimension than the case");
     RestartState<D> r;
@@ -156,12 +190,14 @@ static RestartState<D> readRestart(const fs::path& file, const Particles<D>& set
         const std::size_t b = id >= 0 && static_cast<std::size_t>(id) < set.size() ? slot[static_cast<std::size_t>(id)] : set.size();
         const auto same = [](double x, double y) { return x == y || (std::isinf(x) && std::isinf(y)); };
         if (b == set.size() || P.material[a] != set.material[b] || !same(P.mass[a], set.mass[b]) || !same(P.h0[a], set.h0[b]) ||
-            !same(P.burnTime[a], set.burnTime[b]) || !same(P.burnInterval[a], set.burnInterval[b]))
+            !same(P.burnTime[a], set.burnTime[b]) || !same(P.burnInterval[a], set.burnInterval[b]) ||
+            P.flawStrength[a] != set.flawStrength[b] || P.body[a] != set.body[b])
             throw std::runtime_error(fmt::format("{}: particle {} of the checkpoint differs from the case's (its material, "
-                                                 "mass, smoothing length or burn): the checkpoint is not of this case, or its "
-                                                 "regions, materials or burn have changed",
+                                                 "mass, smoothing length, burn or joint): the checkpoint is not of this case, or "
+                                                 "its regions, materials, joints or burn have changed",
                                                  name, id));
     }
+    checkMaterials(spec, r.state, name);
     if (r.state.time > endTime * (1 + 1e-12))
         throw std::runtime_error(fmt::format("{}: checkpoint at t = {:.6e} s lies past the case's end_time ({:.6e} s)", name,
                                              r.state.time, endTime));
@@ -180,7 +216,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     // Input errors, a bad checkpoint among them, surface here, before any output.
     Simulation<D> sim(spec, setupParticles<D>(spec));
     std::optional<RestartState<D>> restart;
-    if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec.endTime);
+    if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     ensureWritableDirectory(opt.outDir);
     RunResult res;
     const auto t0 = clock::now();
@@ -199,6 +235,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         fs::create_directories(ckptDir);
         CheckpointState s{sim.time(), sim.dt(), sim.steps(), {}, {}};
         exportCounters(k, s);
+        exportMaterials(spec, s);
         out.exportState(s);
         const fs::path file = ckptDir / fmt::format("checkpoint_{:010d}.bsph", sim.steps());
         writeCheckpoint<D>(file, sim.particles(), sim.flaws(), s);

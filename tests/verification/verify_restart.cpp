@@ -188,8 +188,8 @@ TEST(Restart, CorruptCheckpointIsRefused) {
     fs::remove_all(d);
 }
 
-// A checkpoint continues only the case it was written by: a changed smoothing length, burn or
-// spacing is refused (exit 1, naming the checkpoint, nothing written), as is a checkpoint past
+// A checkpoint continues only the case it was written by: a changed smoothing length, burn,
+// spacing or material parameter is refused (exit 1, naming the checkpoint, nothing written), as is a checkpoint past
 // the case's end_time. A longer end_time is accepted: a run may be continued further.
 TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
     const fs::path d = fresh("other_case");
@@ -217,6 +217,8 @@ TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
     const Probe probes[] = {{{{"h_factor = 2.0", "h_factor = 1.5"}}, "differs from the case's"},
                             {{{"n_b = 4", "n_b = 3"}}, "differs from the case's"},
                             {{{"spacing = 2.5e-5", "spacing = 2.4e-5"}}, "particles, the case"},
+                            {{{"name = \"tnt\"\n", "name = \"tnt\"\nunreacted_bulk_modulus = 5e9\n"}},
+                             "other parameters in the case than in the checkpoint"},
                             {{{"end_time = 4e-6", "end_time = 1.5e-6"}, {"times = [1e-6, 3e-6]", "times = [1e-6]"}},
                              "past the case's end_time"}};
     for (const Probe& p : probes) {
