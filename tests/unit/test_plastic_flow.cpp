@@ -23,10 +23,11 @@ using namespace blastsph;
 
 namespace {
 
-CaseSpec shearBlock() {
-    const std::string file = ::testing::TempDir() + "/plastic_shear_block.toml";
-    std::ofstream(file) << R"([case]
-dimension = 2
+/// A case of the paper's rock (static strength, no damage) in `dimension` dimensions with the
+/// given region and numerics lines.
+CaseSpec rockCase(const std::string& name, int dimension, const std::string& region, const std::string& numerics = "") {
+    const std::string file = ::testing::TempDir() + "/" + name + ".toml";
+    std::ofstream(file) << "[case]\ndimension = " << dimension << R"(
 end_time = 1e-5
 
 [[material]]
@@ -43,16 +44,14 @@ damage = false
 [[region]]
 material = "rock"
 spacing = 1e-3
-shape = { type = "box", min = [0.0, 0.0], max = [0.06, 0.06] }
-
-[numerics]
-artificial_stress = false
-viscosity_switch = false
-alpha_initial = 0.0
-alpha_min = 0.0
-xsph_epsilon = 0.0
-)";
+)" << region << "\n" << numerics;
     return readCase(file);
+}
+
+CaseSpec shearBlock() {
+    return rockCase("plastic_shear_block", 2, "shape = { type = \"box\", min = [0.0, 0.0], max = [0.06, 0.06] }",
+                    "[numerics]\nartificial_stress = false\nviscosity_switch = false\nalpha_initial = 0.0\n"
+                    "alpha_min = 0.0\nxsph_epsilon = 0.0\n");
 }
 
 }  // namespace
@@ -90,29 +89,7 @@ TEST(PlasticFlow, RatesSeeTheStressOnTheYieldSurface) {
 // no plastic strain accrues while nothing moves (an earlier mapping counted the whole volumetric
 // excess again at every step, 2.9e-4 a step).
 TEST(PlasticFlow, RockAtRestBeyondTheApexAccruesNoPlasticStrain) {
-    const std::string file = ::testing::TempDir() + "/plastic_apex_bar.toml";
-    std::ofstream(file) << R"([case]
-dimension = 1
-end_time = 1e-5
-
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-rate_dependent = false
-damage = false
-
-[[region]]
-material = "rock"
-spacing = 1e-3
-density = 2258.739
-shape = { type = "segment", min = 0.0, max = 0.1 }
-)";
-    const CaseSpec spec = readCase(file);
+    const CaseSpec spec = rockCase("plastic_apex_bar", 1, "density = 2258.739\nshape = { type = \"segment\", min = 0.0, max = 0.1 }");
     Simulation<1> sim(spec, setupParticles<1>(spec));
     sim.initialise();
     const SolidModel& rock = *spec.materials[0].solid;
