@@ -58,6 +58,7 @@ set(BLASTSPH_CORE_SOURCES
   src/sim/PairForces.cpp
   src/sim/GradientCorrection.cpp
   src/sim/Run.cpp
+  src/sim/Restart.cpp
   src/sim/Outputs.cpp
 )
 add_library(blastsph_core STATIC ${BLASTSPH_CORE_SOURCES})

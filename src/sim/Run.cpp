@@ -16,6 +16,7 @@
 #include "io/Checkpoint.hpp"
 #include "io/Json.hpp"
 #include "sim/Outputs.hpp"
+#include "sim/Restart.hpp"
 #include "sim/Setup.hpp"
 
 namespace blastsph {
@@ -81,128 +82,7 @@ namespace {
 volatile std::sig_atomic_t stopSignal = 0;
 extern "C" void onStopSignal(int) { stopSignal = 1; }
 
-/// Checkpoint files of a run: checkpoints/checkpoint_<step>.bsph, the last two kept.
-void pruneCheckpoints(const fs::path& dir) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".bsph") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (std::size_t i = 0; i + 2 < files.size(); ++i) fs::remove(files[i]);
-}
-
-struct RunCounters {
-    std::size_t next = 0;
-    double particleSteps = 0, pairSteps = 0;
-    Conserved start;
-};
-
-void exportCounters(const RunCounters& c, CheckpointState& s) {
-    s.numbers.emplace_back("run.next", static_cast<double>(c.next));
-    s.numbers.emplace_back("run.particle_steps", c.particleSteps);
-    s.numbers.emplace_back("run.pair_steps", c.pairSteps);
-    const double v[] = {c.start.mass, c.start.momentum[0], c.start.momentum[1], c.start.momentum[2],
-                        c.start.momentumScale, c.start.kinetic, c.start.internal};
-    for (int k = 0; k < 7; ++k) s.numbers.emplace_back(fmt::format("run.start.{}", k), v[k]);
-}
-
-void importCounters(RunCounters& c, const CheckpointState& s) {
-    auto get = [&](const std::string& key) {
-        for (const auto& [k, v] : s.numbers)
-            if (k == key) return v;
-        throw std::runtime_error("checkpoint lacks '" + key + "'");
-    };
-    c.next = static_cast<std::size_t>(get("run.next"));
-    c.particleSteps = get("run.particle_steps");
-    c.pairSteps = get("run.pair_steps");
-    double v[7];
-    for (int k = 0; k < 7; ++k) v[k] = get(fmt::format("run.start.{}", k));
-    c.start.mass = v[0];
-    c.start.momentum = Vec3(v[1], v[2], v[3]);
-    c.start.momentumScale = v[4];
-    c.start.kinetic = v[5];
-    c.start.internal = v[6];
-}
-
-/// Each material's parameters as used (its table of used_parameters.toml, without the name and
-/// the source, which may change harmlessly), for the checkpoint: a restart must find them unchanged.
-std::vector<std::string> materialParameters(const CaseSpec& spec) {
-    std::vector<std::string> out;
-    if (const auto* materials = spec.used["material"].as_array())
-        for (const auto& node : *materials)
-            if (const auto* table = node.as_table()) {
-                toml::table copy = *table;
-                copy.erase("name");
-                copy.erase("source");
-                std::ostringstream text;
-                text << toml::toml_formatter(copy);
-                out.push_back(text.str());
-            }
-    return out;
-}
-
-void exportMaterials(const CaseSpec& spec, CheckpointState& s) {
-    const std::vector<std::string> m = materialParameters(spec);
-    for (std::size_t k = 0; k < m.size(); ++k) s.texts.emplace_back(fmt::format("case.material.{}", k), m[k]);
-}
-
-/// The materials of the checkpoint (when it records them: checkpoints before 2026-12-17 do not)
-/// against the case's.
-void checkMaterials(const CaseSpec& spec, const CheckpointState& s, const std::string& file) {
-    const std::vector<std::string> m = materialParameters(spec);
-    for (std::size_t k = 0; k < m.size(); ++k)
-        for (const auto& [key, text] : s.texts)
-            if (key == fmt::format("case.material.{}", k) && text != m[k])
-                throw std::runtime_error(fmt::format("{}: material {} ('{}') has other parameters in the case than in the "
-                                                     "checkpoint: a restart continues the same materials",
-                                                     file, k, spec.materials[k].name));
-}
-
 }  // namespace
-
-/// A checkpoint to restart from, read and checked against the case before anything is written.
-template <int D>
-struct RestartState {
-    Particles<D> particles;
-    std::vector<FlawTable> flaws;
-    CheckpointState state;
-};
-
-/// The checkpoint must hold this case's particles: the same count, and for each particle (by id)
-/// the same material, mass, smoothing length, burn time and interval, joint strength factor and
-/// body as the case sets up, and each material with the same parameters. So a changed region
-/// (spacing, shape, density), h_factor, material, joint or burn is refused; a changed end_time,
-/// output or [numerics] is not (a run may be continued further, or with a smaller time step).
-template <int D>
-static RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const CaseSpec& spec) {
-    const double endTime = spec.endTime;
-    const std::string name = file.string();
-    if (checkpointDimension(file) != D) throw std::runtime_error(name + ": checkpoint of another dimension than the case");
-    RestartState<D> r;
-    readCheckpoint<D>(file, r.particles, r.flaws, r.state);
-    const Particles<D>& P = r.particles;
-    if (P.size() != set.size())
-        throw std::runtime_error(fmt::format("{}: checkpoint has {} particles, the case {}", name, P.size(), set.size()));
-    std::vector<std::size_t> slot(set.size(), set.size());
-    for (std::size_t b = 0; b < set.size(); ++b)
-        if (set.id[b] >= 0 && static_cast<std::size_t>(set.id[b]) < set.size()) slot[static_cast<std::size_t>(set.id[b])] = b;
-    for (std::size_t a = 0; a < P.size(); ++a) {
-        const std::int64_t id = P.id[a];
-        const std::size_t b = id >= 0 && static_cast<std::size_t>(id) < set.size() ? slot[static_cast<std::size_t>(id)] : set.size();
-        const auto same = [](double x, double y) { return x == y || (std::isinf(x) && std::isinf(y)); };
-        if (b == set.size() || P.material[a] != set.material[b] || !same(P.mass[a], set.mass[b]) || !same(P.h0[a], set.h0[b]) ||
-            !same(P.burnTime[a], set.burnTime[b]) || !same(P.burnInterval[a], set.burnInterval[b]) ||
-            P.flawStrength[a] != set.flawStrength[b] || P.body[a] != set.body[b])
-            throw std::runtime_error(fmt::format("{}: particle {} of the checkpoint differs from the case's (its material, "
-                                                 "mass, smoothing length, burn or joint): the checkpoint is not of this case, or "
-                                                 "its regions, materials, joints or burn have changed",
-                                                 name, id));
-    }
-    checkMaterials(spec, r.state, name);
-    if (r.state.time > endTime * (1 + 1e-12))
-        throw std::runtime_error(fmt::format("{}: checkpoint at t = {:.6e} s lies past the case's end_time ({:.6e} s)", name,
-                                             r.state.time, endTime));
-    return r;
-}
 
 /// A run that reached numerics.max_steps: stopped like a blow-up (exit 3), reported as itself.
 class StepLimitError : public BlowUpError {

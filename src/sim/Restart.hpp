@@ -1,0 +1,50 @@
+// Checkpoint bookkeeping of a run (docs/design.md "Checkpoints"): the run's counters and the
+// case's material parameters stored in a checkpoint, pruning to the last two, and reading a
+// checkpoint to restart from, checked against the case before anything is written.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/CaseSpec.hpp"
+#include "io/Checkpoint.hpp"
+#include "material/GradyKipp.hpp"
+#include "sim/Simulation.hpp"
+#include "sph/Particles.hpp"
+
+namespace blastsph {
+
+/// A run's progress through its output times and its work and conservation counters.
+struct RunCounters {
+    std::size_t next = 0;  ///< next output time
+    double particleSteps = 0, pairSteps = 0;
+    Conserved start;       ///< mass, momentum and energy at t = 0
+};
+
+void exportCounters(const RunCounters& c, CheckpointState& s);
+void importCounters(RunCounters& c, const CheckpointState& s);
+
+/// Each material's parameters, recorded so that a restart can check them.
+void exportMaterials(const CaseSpec& spec, CheckpointState& s);
+
+/// Checkpoint files of a run: checkpoints/checkpoint_<step>.bsph, the last two kept.
+void pruneCheckpoints(const std::filesystem::path& dir);
+
+/// A checkpoint to restart from, read and checked against the case before anything is written.
+template <int D>
+struct RestartState {
+    Particles<D> particles;
+    std::vector<FlawTable> flaws;
+    CheckpointState state;
+};
+
+/// Reads `file` and checks it against the case (`set`: the case's particles as set up): the same
+/// count, and for each particle (by id) the same material, mass, smoothing length, burn time and
+/// interval, joint strength factor and body, and each material with the same parameters; its time
+/// not past end_time. So a changed region (spacing, shape, density), h_factor, material, joint or
+/// burn is refused; a changed end_time, output or [numerics] is not (a run may be continued
+/// further, or with a smaller time step). Throws std::runtime_error naming the file.
+template <int D>
+RestartState<D> readRestart(const std::filesystem::path& file, const Particles<D>& set, const CaseSpec& spec);
+
+}  // namespace blastsph
