@@ -145,6 +145,7 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
         const toml::table data = parseTomlFile(path.string());
         toml::table dataUsed;  // what the data file gave, defaults included
         TomlTable d(data, path.string(), "", &dataUsed);
+        if (d.has("file")) d.fail("file", "a data file holds a material's parameters; it cannot name another file");
         d.string("name", m.name);  // the data file's own name is informational
         m = readMaterialBody(d, m);
         d.finish();

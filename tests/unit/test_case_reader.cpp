@@ -1090,3 +1090,11 @@ TEST_F(CaseReaderTest, DefaultNameFromAnOddFileName) {
     EXPECT_EQ(readCase(write("my case(2).toml", text)).name, "my_case_2_");
     EXPECT_EQ(readCase(write(".hidden.toml", text)).name, "case.hidden");
 }
+
+TEST_F(CaseReaderTest, DataFileNamingAnotherFile) {
+    const std::string data = "name = \"chain\"\nfile = \"other.toml\"\n";
+    const fs::path d = write("chain.toml", data);
+    const std::string text = "[case]\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"g\"\nfile = \"chain.toml\"\n";
+    const fs::path f = write("useschain.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), d, lineOf(data, "file ="), "file");
+}
