@@ -19,19 +19,23 @@
 
 using namespace blastsph;
 
+/// A finite number that is the whole of `text` ("5x", "nan" and "" are not).
+static bool finiteNumber(const std::string& text, double& value) {
+    try {
+        std::size_t used = 0;
+        value = std::stod(text, &used);
+        return used == text.size() && std::isfinite(value);
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 /// --checkpoint-every: a positive number of simulated seconds ("5e-6") or of wall-clock minutes
 /// ("10min"), nothing else (a "10m" or "5x" is a usage error, not 10 or 5 simulated seconds).
 static bool parseCheckpointInterval(const std::string& text, RunOptions& opt) {
     const bool minutes = text.size() > 3 && text.compare(text.size() - 3, 3, "min") == 0;
-    const std::string number = minutes ? text.substr(0, text.size() - 3) : text;
     double value = 0;
-    std::size_t used = 0;
-    try {
-        value = std::stod(number, &used);
-    } catch (const std::exception&) {
-        return false;
-    }
-    if (used != number.size() || !std::isfinite(value) || !(value > 0)) return false;
+    if (!finiteNumber(minutes ? text.substr(0, text.size() - 3) : text, value) || !(value > 0)) return false;
     (minutes ? opt.checkpointWallMinutes : opt.checkpointEvery) = value;
     return true;
 }
@@ -45,14 +49,7 @@ int main(int argc, char** argv) {
         return CLI::Validator(
             [=](std::string& v) {
                 double x = 0;
-                try {
-                    std::size_t used = 0;
-                    x = std::stod(v, &used);
-                    if (used != v.size()) return std::string("must be ") + what;
-                } catch (const std::exception&) {
-                    return std::string("must be ") + what;
-                }
-                const bool ok = std::isfinite(x) && (openLow ? x > lo : x >= lo) && x <= hi;
+                const bool ok = finiteNumber(v, x) && (openLow ? x > lo : x >= lo) && x <= hi;
                 return ok ? std::string() : std::string("must be ") + what;
             },
             what);

@@ -155,15 +155,13 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
             readDamageSwitches(t, *m.solid);
         }
         if (auto* j = std::get_if<Jwl>(&m.eos)) j->Ku = t.nonNegative("unreacted_bulk_modulus", j->Ku);
-        // The material's own parameters belong in its data file: say so, rather than "unknown key".
-        for (const char* key : {"type", "rho0", "A", "B", "R1", "R2", "omega", "E0", "D_cj", "P_cj", "gamma", "e0", "E",
-                                "nu", "sigma_c", "sigma_t", "cohesion", "friction_angle", "rate_dependent", "zhao_A",
-                                "zhao_rate0", "weibull_m", "weibull_k", "weibull_vref", "eos", "bulk_sound_speed",
-                                "hugoniot_slope", "gruneisen_gamma", "source"})
-            if (t.has(key))
-                t.fail(key, "a parameter of a material taken from a data file: set it in the data file, or give the "
-                            "material inline (a case may set only plasticity, the damage switches and "
-                            "unreacted_bulk_modulus on it)");
+        // The material's own parameters (every key its data file gave or defaulted) belong in the
+        // data file: one set in the case, and not read above as a switch, says so.
+        for (auto&& [key, value] : dataUsed)
+            if (t.has(key.str()) && !t.read(key.str()))
+                t.fail(key.str(), "a parameter of a material taken from a data file: set it in the data file, or give the "
+                                  "material inline (a case may set only plasticity, the damage switches and "
+                                  "unreacted_bulk_modulus on it)");
         m.source = path.string() + " (" + m.source + ")";
         // used_parameters.toml records the material inline: every parameter it ran with, and a
         // case that re-reads to the same material without the data file.
@@ -229,13 +227,15 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
     return r;
 }
 
-/// A name that becomes a file or folder name (the case's output folder, a gauge's CSV): letters,
-/// digits, '_', '-', '.' and '+', not starting with '.', so that it cannot leave the run folder.
+/// The characters of a name that becomes a file or folder name (the case's output folder, a
+/// gauge's CSV): letters, digits, '_', '-', '.' and '+'.
+static bool isFileNameChar(char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+';
+}
+
+/// Such a name must be made of them and not start with '.', so that it cannot leave the run folder.
 static void requireFileName(const TomlTable& t, std::string_view key, const std::string& name) {
-    const bool ok = !name.empty() && name.size() <= 200 && name[0] != '.' &&
-                    std::all_of(name.begin(), name.end(), [](char ch) {
-                        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+';
-                    });
+    const bool ok = !name.empty() && name.size() <= 200 && name[0] != '.' && std::all_of(name.begin(), name.end(), isFileNameChar);
     if (!ok)
         t.fail(key, "'" + name + "' is not a plain file name (letters, digits, _ - . +; not starting with '.'): "
                     "it names an output file");
@@ -308,8 +308,7 @@ CaseSpec readCase(const fs::path& file) {
             requireFileName(t, "name", c.name);
         } else {
             std::string stem = file.stem().string();
-            for (char& ch : stem)
-                if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+')) ch = '_';
+            std::replace_if(stem.begin(), stem.end(), [](char ch) { return !isFileNameChar(ch); }, '_');
             if (stem.empty() || stem[0] == '.') stem.insert(0, "case");
             c.name = t.string("name", stem.substr(0, 200));
         }

@@ -43,9 +43,10 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
     }
     bool rock = false;
     for (const auto& r : spec.regions) rock |= spec.materials[r.material].isSolid();
-    for (std::size_t k = 0; k < spec.joints.size() && !rock; ++k)
-        out.push_back(fmt::format("{}:{}: key 'joint[{}]': a joint acts on rock only, and no region of the case is "
-                                  "rock: it has no effect", spec.file.string(), spec.joints[k].line, k));
+    if (!rock)
+        for (std::size_t k = 0; k < spec.joints.size(); ++k)
+            out.push_back(fmt::format("{}:{}: key 'joint[{}]': a joint acts on rock only, and no region of the case "
+                                      "is rock: it has no effect", spec.file.string(), spec.joints[k].line, k));
     for (std::size_t k = 0; k < spec.detonators.size(); ++k)
         if (spec.detonators[k].time >= spec.endTime)
             out.push_back(fmt::format("{}:{}: key 'detonator[{}].time': {:g} s is not before end_time ({:g} s): "

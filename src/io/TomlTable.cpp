@@ -54,6 +54,8 @@ void TomlTable::unecho(std::string_view key) const {
 
 bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
 
+bool TomlTable::read(std::string_view key) const { return used_->count(std::string(key)) > 0; }
+
 static double asNumber(const TomlTable& t, std::string_view key, const toml::node& n) {
     if (auto v = n.value<double>()) {
         if (!std::isfinite(*v)) t.fail(key, "must be a finite number");

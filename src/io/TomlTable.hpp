@@ -22,6 +22,7 @@ public:
     TomlTable(const toml::table& table, std::string file, std::string path, toml::table* echo);
 
     bool has(std::string_view key) const;
+    bool read(std::string_view key) const;  ///< some accessor has read the key
     double number(std::string_view key) const;
     double number(std::string_view key, double fallback) const;
     double positive(std::string_view key) const;                 ///< required, > 0

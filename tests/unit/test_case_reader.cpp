@@ -1063,6 +1063,18 @@ TEST_F(CaseReaderTest, DataFileMaterialParameterInTheCase) {
     const InputError e = expectInputError([&] { readCase(f); });
     expectNames(e, f, lineOf(text, "weibull_m"), "material[0].weibull_m");
     EXPECT_NE(std::string(e.what()).find("data file"), std::string::npos) << e.what();
+    // an explosive's too
+    for (const char* key : {"E0 = 7e9", "P_cj = 2.1e10"}) {
+        const std::string tnt = replaced(kTnt, "file = \"data/explosives/tnt.toml\"\n",
+                                         "file = \"data/explosives/tnt.toml\"\n" + std::string(key) + "\n");
+        const fs::path g = write("override_tnt.toml", tnt);
+        const std::string name = std::string(key).substr(0, std::string(key).find(' '));
+        expectNames(expectInputError([&] { readCase(g); }), g, lineOf(tnt, key), "material[0]." + name);
+    }
+    // the switches a case may set stay allowed
+    const std::string switches = replaced(replaced(text, "weibull_m = 6", "plasticity = false\nseed = 7"),
+                                          "material = \"air\"", "material = \"rock\"");
+    EXPECT_NO_THROW(readCase(write("switch.toml", switches)));
 }
 
 // A gauge must sit among the particles; one far outside is an error when they are set up.
