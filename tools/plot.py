@@ -307,9 +307,13 @@ def plot_sod(args):
         ax.plot(prof["x"][m], prof[key][m], "o", color="tab:red", ms=2.2, markeredgewidth=0,
                 alpha=0.8, label=f"SPH ({m.sum()} particles)")
         ax.set_ylabel(label)
-        ref = np.interp(prof["x"][m], ex["x"], ex[key])
-        errors[key] = {"L1": float(np.mean(np.abs(prof[key][m] - ref))),
-                       "L1_rel": float(np.mean(np.abs(prof[key][m] - ref)) / np.mean(np.abs(ref)))}
+        # L1 = (1/(hi - lo)) integral of |f - f_exact| dx, trapezoidal over the sorted particles
+        # (as tests/verification/verify_sod.cpp): the particles of Sod's case are not evenly spaced
+        order = np.argsort(prof["x"][m])
+        xs, fs = prof["x"][m][order], prof[key][m][order]
+        ref = np.interp(xs, ex["x"], ex[key])
+        l1 = float(np.trapz(np.abs(fs - ref), xs) / (hi - lo))
+        errors[key] = {"L1": l1, "L1_rel": l1 / float(np.trapz(np.abs(ref), xs) / (hi - lo))}
     for ax in axes[1]:
         ax.set_xlabel("x")
     axes[0, 0].legend(loc="upper right")
