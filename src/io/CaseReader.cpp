@@ -244,8 +244,10 @@ static void requireFileName(const TomlTable& t, std::string_view key, const std:
 static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.cfl = t.positive("cfl", n.cfl);
     const std::string cont = t.string("continuity", "paper");
-    if (cont != "paper" && cont != "volume") t.fail("continuity", "must be \"paper\" (Eq. 19) or \"volume\"");
-    n.volumeContinuity = cont == "volume";
+    if (cont != "paper" && cont != "volume" && cont != "volume_gas")
+        t.fail("continuity", "must be \"paper\" (Eq. 19), \"volume\" or \"volume_gas\" (volume for gas, Eq. 19 for rock)");
+    n.volumeContinuity = cont == "volume" || cont == "volume_gas";
+    n.volumeContinuityGasOnly = cont == "volume_gas";
     if (n.cfl > 1.0) t.fail("cfl", "Courant number must not exceed 1");
     n.accelerationFactor = t.positive("acceleration_factor", n.accelerationFactor);
     n.xsphEpsilon = t.nonNegative("xsph_epsilon", n.xsphEpsilon);

@@ -72,7 +72,10 @@ struct BurnSpec {
 
 struct NumericsSpec {
     double cfl = 0.3;                 ///< xi of Eq. 30
-    bool volumeContinuity = false;    ///< "volume": drho_a/dt = rho_a sum (m_b/rho_b) v_ab.gradW, else Eq. 19
+    /// "volume": drho_a/dt = rho_a sum (m_b/rho_b) v_ab.gradW, else Eq. 19; "volume_gas": the volume
+    /// form for gas particles, Eq. 19 for solids (docs/design.md, "Continuity equation")
+    bool volumeContinuity = false;
+    bool volumeContinuityGasOnly = false;  ///< with volumeContinuity: solids use Eq. 19
     double accelerationFactor = 0.25; ///< dt <= f sqrt(h/|a|)
     double xsphEpsilon = 0.5;
     double alphaInitial = 1.0, alphaMin = 0.1, alphaMax = 2.0;

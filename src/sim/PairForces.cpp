@@ -4,6 +4,7 @@
 // solids pass 2 needs nothing from pass 1 and both run in one neighbour loop (pairPassGas).
 //  pass 1: drho_a/dt = sum_b m_b (v_a - v_b) . grad_a W_ab                          (Eq. 19)
 //          or, numerics.continuity = "volume": rho_a sum_b (m_b/rho_b) (v_a - v_b) . grad_a W_ab
+//          ("volume_gas": that for gas particles, Eq. 19 for rock)
 //          grad v_a  = sum_b (m_b/rho_b) (v_b - v_a) (x) grad_a W_ab
 //          XSPH      = sum_b (m_b/rho_ab) (v_b - v_a) W_ab                           (section 3.3)
 //          For a rock particle the first two sums run over its rock neighbours only (default,
@@ -236,6 +237,7 @@ void Simulation<D>::pairPass1() {
     const std::size_t n = P_.size();
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool volumeForm = spec_.numerics.volumeContinuity;
+    const bool solidEq19 = spec_.numerics.volumeContinuityGasOnly;  // "volume_gas": solids use Eq. 19
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
@@ -262,7 +264,7 @@ void Simulation<D>::pairPass1() {
                 rockWeight += w;
             }
         });
-        sums.store(P_, a, rhoa, volumeForm);
+        sums.store(P_, a, rhoa, volumeForm && !(solidEq19 && !gasA));
         if (gasA) {
             P_.touchesRock[a] = rockWeight > 0;
             if (rockWeight > 0) {

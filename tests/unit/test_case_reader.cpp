@@ -197,6 +197,18 @@ n_b = 6
     EXPECT_EQ(c.used["burn"]["n_b"].value<double>(), 6.0);
 }
 
+TEST_F(CaseReaderTest, ContinuityForms) {
+    auto read = [&](const std::string& form) {
+        return readCase(write("cont.toml", kTnt + "\n[numerics]\ncontinuity = \"" + form + "\"\n")).numerics;
+    };
+    EXPECT_FALSE(read("paper").volumeContinuity);
+    EXPECT_TRUE(read("volume").volumeContinuity);
+    EXPECT_FALSE(read("volume").volumeContinuityGasOnly);
+    EXPECT_TRUE(read("volume_gas").volumeContinuity);
+    EXPECT_TRUE(read("volume_gas").volumeContinuityGasOnly);
+    EXPECT_THROW(read("summation"), InputError);
+}
+
 // The burn interval is given by n_b or by a reaction-zone length, not both (the zone would win
 // silently), and used_parameters.toml records only the one in use, so that it reads back as a case.
 TEST_F(CaseReaderTest, BurnIntervalIsNbOrReactionZone) {
