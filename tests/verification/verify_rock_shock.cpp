@@ -146,3 +146,22 @@ TEST(RockShock, LinearEosIsToldApart) {
     EXPECT_LT(exactLinear.us, 0.9 * exactMg.us);
     EXPECT_NEAR((lab + kUp) / exactLinear.us, 1.0, 0.02);
 }
+
+// The volume form of the continuity equation integrates an inexact divergence through the shock
+// front: the shock runs 2.5% fast (docs/design.md, "Continuity equation"). continuity =
+// "volume_gas" gives rock particles Eq. 19, so on this all-rock case it must equal the default.
+TEST(RockShock, VolumeFormIsFastAndVolumeGasGivesRockEq19) {
+    CaseSpec spec = impact("eos = \"mie_gruneisen\"\nhugoniot_slope = 1.5\ngruneisen_gamma = 1.1");
+    const Jump exact = exactJump(spec.materials[0]);
+    double labPaper = 0, labVolume = 0, labVolumeGas = 0;
+    const Measured paper = run(spec, labPaper);
+    spec.numerics.volumeContinuity = true;
+    run(spec, labVolume);
+    spec.numerics.volumeContinuityGasOnly = true;
+    const Measured volumeGas = run(spec, labVolumeGas);
+    std::printf("U_s: exact %.1f, Eq. 19 %.1f, volume %.1f, volume_gas %.1f m/s\n", exact.us, labPaper + kUp,
+                labVolume + kUp, labVolumeGas + kUp);
+    EXPECT_GT((labVolume + kUp) / exact.us, 1.02) << "the volume form's shock error (if it is gone, update the docs)";
+    EXPECT_EQ(labVolumeGas, labPaper);
+    EXPECT_EQ(volumeGas.rho, paper.rho);
+}
