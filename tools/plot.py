@@ -304,8 +304,12 @@ def plot_sod(args):
     errors = {}
     for ax, (key, label) in zip(axes.flat, fields):
         ax.plot(ex["x"][me], ex[key][me], "k-", lw=1.5, label="exact Riemann")
-        ax.plot(prof["x"][m], prof[key][m], "o", color="tab:red", ms=2.2, markeredgewidth=0,
-                alpha=0.8, label=f"SPH ({m.sum()} particles)")
+        out_of = prof["escaped"][m] > 0 if "escaped" in prof else np.zeros(m.sum(), bool)
+        ax.plot(prof["x"][m][~out_of], prof[key][m][~out_of], "o", color="tab:red", ms=2.2, markeredgewidth=0,
+                alpha=0.8, label=f"SPH ({(~out_of).sum()} particles)")
+        if out_of.any():
+            ax.plot(prof["x"][m][out_of], prof[key][m][out_of], "o", mfc="none", mec="tab:gray", ms=5,
+                    label=f"{out_of.sum()} at the density cut-off, out of the calculation")
         ax.set_ylabel(label)
         # L1 = (1/(hi - lo)) integral of |f - f_exact| dx, trapezoidal over the sorted particles
         # (as tests/verification/verify_sod.cpp): the particles of Sod's case are not evenly spaced

@@ -93,10 +93,10 @@ void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
         std::vector<std::size_t> order(P.size());
         std::iota(order.begin(), order.end(), 0);
         std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.x[a][0] < P.x[b][0]; });
-        std::string csv = fmt::format("# t = {}\nx,rho,p,v,e,Y,h,alpha,c,material\n", sim.time());
+        std::string csv = fmt::format("# t = {}\nx,rho,p,v,e,Y,h,alpha,c,material,escaped\n", sim.time());
         for (std::size_t a : order)
-            csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", P.x[a][0], P.rho[a], P.p[a], P.v[a][0], P.e[a],
-                               P.burnFraction[a], P.h[a], P.alpha[a], P.c[a], P.material[a]);
+            csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", P.x[a][0], P.rho[a], P.p[a], P.v[a][0], P.e[a],
+                               P.burnFraction[a], P.h[a], P.alpha[a], P.c[a], P.material[a], sim.escaped(a) ? 1 : 0);
         writeFileAtomically(dir_ / "profiles" / (base + ".csv"), csv);
     }
     flushGauges();

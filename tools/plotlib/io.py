@@ -2,7 +2,9 @@
 
 Run directory layout (see the solver's output writer):
     profiles/snap_NNNN.csv   1D only; first line "# t = <seconds>", then header
-                             x,rho,p,v,e,Y,h,alpha,c,material
+                             x,rho,p,v,e,Y,h,alpha,c,material,escaped
+                             (escaped = 1: the particle reached the density cut-off
+                             and left the calculation; runs before 2026-12-17 lack it)
     gauges/<name>.csv        header t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage
     summary.json             run statistics and conservation checks
     snapshots/*.vtu, snapshots.pvd
