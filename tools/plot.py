@@ -293,7 +293,7 @@ def plot_sod(args):
     end_time = float(case["case"]["end_time"])
     if abs(t - end_time) > 1e-6 * end_time:
         print(f"warning: last profile at t = {t:g}, case end_time = {end_time:g}")
-    ex = run_exact(exe, case_path, t, points=4000)
+    ex = run_exact(exe, case_path, t, points=400000)  # fine enough to interpolate at the particles
     ex["e"] = ex["p"] / ((gamma - 1) * ex["rho"])
     lo, hi = args.xrange
     m = (prof["x"] >= lo) & (prof["x"] <= hi)
@@ -316,8 +316,10 @@ def plot_sod(args):
         order = np.argsort(prof["x"][m])
         xs, fs = prof["x"][m][order], prof[key][m][order]
         ref = np.interp(xs, ex["x"], ex[key])
-        l1 = float(np.trapz(np.abs(fs - ref), xs) / (hi - lo))
-        errors[key] = {"L1": l1, "L1_rel": l1 / float(np.trapz(np.abs(ref), xs) / (hi - lo))}
+        def trapezoid(f):
+            return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(xs)))
+        l1 = trapezoid(np.abs(fs - ref)) / (hi - lo)
+        errors[key] = {"L1": l1, "L1_rel": l1 / (trapezoid(np.abs(ref)) / (hi - lo))}
     for ax in axes[1]:
         ax.set_xlabel("x")
     axes[0, 0].legend(loc="upper right")

@@ -35,6 +35,7 @@ void Simulation<D>::restore(Particles<D> particles, std::vector<FlawTable> flaws
     steps_ = steps;
     hasOpenJoints_ = P_.cutByOpenJoints();
     rebuildRanges();
+    markEscaped();  // so that outputs written before the first step know the escaped particles
 }
 
 template <int D>

@@ -446,3 +446,34 @@ TEST(Interface, ExpandedProductsEvenSplitReported) {
     std::printf("Interface (even split, reported, not asserted): gas plateau / exact = %.3f: %s\n", r,
                 std::abs(r - 1) <= 0.10 ? "meets the target" : "MISSES the target");
 }
+
+// continuity = "volume_gas" (docs/design.md, "Continuity equation"): the volume form's density
+// rate for the gas particles, Eq. 19's for the rock, each exactly as that form alone gives it.
+// Evaluated on the Riemann problem's state after 40 steps, when both columns move.
+TEST(Interface, VolumeGasContinuityGivesEachMaterialItsForm) {
+    const CaseSpec spec = interfaceCase(kDense, 0.02, 0.02, true);
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.initialise();
+    for (int k = 0; k < 40; ++k) sim.step(1.0);
+    auto rates = [&](bool volume, bool gasOnly) {
+        CaseSpec s = spec;
+        s.numerics.volumeContinuity = volume;
+        s.numerics.volumeContinuityGasOnly = gasOnly;
+        Simulation<1> q(s, sim.particles());
+        q.initialise();
+        return q.particles();
+    };
+    const Particles<1> paper = rates(false, false), volume = rates(true, false), mixed = rates(true, true);
+    int gas = 0, rock = 0, differ = 0;
+    for (std::size_t a = 0; a < mixed.size(); ++a) {
+        ASSERT_EQ(mixed.id[a], paper.id[a]);
+        ASSERT_EQ(mixed.id[a], volume.id[a]);
+        const bool isGas = mixed.material[a] == kGas;
+        EXPECT_EQ(mixed.drhodt[a], isGas ? volume.drhodt[a] : paper.drhodt[a]) << "particle " << mixed.id[a];
+        (isGas ? gas : rock) += 1;
+        differ += std::abs(volume.drhodt[a] - paper.drhodt[a]) > 1e-9 * std::abs(paper.drhodt[a]);
+    }
+    EXPECT_GT(gas, 0);
+    EXPECT_GT(rock, 0);
+    EXPECT_GT(differ, 10) << "the two forms must differ on this state, or the test cannot tell them apart";
+}

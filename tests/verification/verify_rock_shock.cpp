@@ -156,11 +156,13 @@ TEST(RockShock, VolumeFormIsFastAndVolumeGasGivesRockEq19) {
     double labPaper = 0, labVolume = 0, labVolumeGas = 0;
     const Measured paper = run(spec, labPaper);
     spec.numerics.volumeContinuity = true;
-    run(spec, labVolume);
+    const Measured volume = run(spec, labVolume);
     spec.numerics.volumeContinuityGasOnly = true;
     const Measured volumeGas = run(spec, labVolumeGas);
-    std::printf("U_s: exact %.1f, Eq. 19 %.1f, volume %.1f, volume_gas %.1f m/s\n", exact.us, labPaper + kUp,
-                labVolume + kUp, labVolumeGas + kUp);
+    std::printf("U_s: exact %.1f, Eq. 19 %.1f, volume %.1f, volume_gas %.1f m/s; volume form: rho1 %.1f (exact %.1f; "
+                "%.1f conserves mass at its U_s), -sigma_xx %.4g Pa (exact %.4g)\n",
+                exact.us, labPaper + kUp, labVolume + kUp, labVolumeGas + kUp, volume.rho, exact.rho,
+                spec.materials[0].rho0 * (labVolume + kUp) / labVolume, volume.sigma, exact.sigma);
     EXPECT_GT((labVolume + kUp) / exact.us, 1.02) << "the volume form's shock error (if it is gone, update the docs)";
     EXPECT_EQ(labVolumeGas, labPaper);
     EXPECT_EQ(volumeGas.rho, paper.rho);
