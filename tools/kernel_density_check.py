@@ -53,8 +53,8 @@ def main():
             print(f"{f}: no particle in the box")
             continue
         i, r_int, r_sum = max(rows, key=lambda t: p[t[0]])
-        print(f"{f}: largest p {p[i] / 1e9:.3f} GPa (Y {Y[i]:.2f}) at {np.round(x[i] * 1e3, 3)} mm: "
-              f"rho {r_int:.1f}, kernel sum {r_sum:.1f}, ratio {r_int / r_sum:.4f}")
+        print(f"{f}: largest p {p[i]:.5g} (Y {Y[i]:.2f}) at {np.array2string(x[i], precision=6)}: "
+              f"rho {r_int:.6g}, kernel sum {r_sum:.6g}, ratio {r_int / r_sum:.4f}")
         for label, keep in (("burnt (Y = 1)", lambda j: Y[j] >= 1.0),
                             ("unburnt (Y = 0)", lambda j: Y[j] == 0.0)):
             ratios = [ri / rs for j, ri, rs in rows if keep(j)]
