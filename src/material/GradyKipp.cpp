@@ -14,7 +14,6 @@ namespace blastsph {
 
 namespace {
 
-
 // High 64 bits of the 128-bit product a*b, portable (no __int128).
 std::uint64_t mulHigh(std::uint64_t a, std::uint64_t b, std::uint64_t& low) {
     const std::uint64_t aLo = a & 0xffffffffu, aHi = a >> 32;
