@@ -1,9 +1,11 @@
 #include "sim/Outputs.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <fmt/format.h>
 #include <numeric>
 
+#include "core/Error.hpp"
 #include "io/AtomicFile.hpp"
 #include "physics/StressSplit.hpp"
 #include "sph/Kernel.hpp"
@@ -143,31 +145,64 @@ void Outputs<D>::sampleGauges(const Simulation<D>& sim) {
     }
 }
 
+bool clearEarlierResults(const fs::path& dir) {
+    std::ifstream used(dir / "used_parameters.toml");
+    std::string first;
+    std::getline(used, first);
+    if (first.rfind(kUsedParametersHeader, 0) != 0) return false;
+    for (const char* name : {"snapshots", "snapshots.pvd", "profiles", "gauges", "fragments", "checkpoints", "summary.json"})
+        fs::remove_all(dir / name);
+    return true;
+}
+
+// The keys of the outputs' records in a checkpoint.
+static const char* const kSnapshotIndexKey = "outputs.snapshot_index";
+static const char* const kLastGaugeTimeKey = "outputs.last_gauge_time";
+static std::string gaugeParticleKey(const GaugeSpec& g) { return "gauge." + g.name + ".particle"; }
+static std::string gaugeRowsKey(const GaugeSpec& g) { return "gauge." + g.name + ".rows"; }
+
+template <class List>
+static const typename List::value_type::second_type* findRecord(const List& list, const std::string& key) {
+    for (const auto& [k, v] : list)
+        if (k == key) return &v;
+    return nullptr;
+}
+
+void checkOutputsState(const CaseSpec& spec, const CheckpointState& s, const std::string& file) {
+    for (const char* key : {kSnapshotIndexKey, kLastGaugeTimeKey})
+        if (!findRecord(s.numbers, key))
+            throw std::runtime_error(fmt::format("{}: the checkpoint lacks '{}' (written for another case?)", file, key));
+    for (std::size_t k = 0; k < spec.gauges.size(); ++k) {
+        const GaugeSpec& g = spec.gauges[k];
+        if (!findRecord(s.numbers, gaugeParticleKey(g)) || !findRecord(s.texts, gaugeRowsKey(g)))
+            throw InputError(spec.file.string(), g.line, fmt::format("gauge[{}]", k),
+                             fmt::format("the checkpoint {} has no gauge '{}': a restart continues the case's gauges, "
+                                         "so the checkpoint's must be the same", file, g.name));
+    }
+}
+
 template <int D>
 void Outputs<D>::exportState(CheckpointState& s) const {
-    s.numbers.emplace_back("outputs.snapshot_index", snapshotIndex_);
-    s.numbers.emplace_back("outputs.last_gauge_time", lastGaugeTime_);
+    s.numbers.emplace_back(kSnapshotIndexKey, snapshotIndex_);
+    s.numbers.emplace_back(kLastGaugeTimeKey, lastGaugeTime_);
     for (const auto& g : gauges_) {
-        s.numbers.emplace_back("gauge." + g.spec.name + ".particle", static_cast<double>(g.particleId));
-        s.texts.emplace_back("gauge." + g.spec.name + ".rows", g.rows);
+        s.numbers.emplace_back(gaugeParticleKey(g.spec), static_cast<double>(g.particleId));
+        s.texts.emplace_back(gaugeRowsKey(g.spec), g.rows);
     }
 }
 
 template <int D>
 void Outputs<D>::importState(const CheckpointState& s, double t) {
-    auto number = [&](const std::string& key) {
-        for (const auto& [k, v] : s.numbers)
-            if (k == key) return v;
-        throw std::runtime_error("checkpoint lacks '" + key + "' (written for another case?)");
+    // checkOutputsState has been called on s before anything was written (readRestart)
+    auto require = [](const auto* record, const std::string& key) {
+        if (!record) throw std::runtime_error("checkpoint lacks '" + key + "'");
+        return *record;
     };
-    snapshotIndex_ = static_cast<int>(number("outputs.snapshot_index"));
-    lastGaugeTime_ = number("outputs.last_gauge_time");
+    snapshotIndex_ = static_cast<int>(require(findRecord(s.numbers, kSnapshotIndexKey), kSnapshotIndexKey));
+    lastGaugeTime_ = require(findRecord(s.numbers, kLastGaugeTimeKey), kLastGaugeTimeKey);
     for (auto& g : gauges_) {
-        g.particleId = static_cast<std::int64_t>(number("gauge." + g.spec.name + ".particle"));
-        bool found = false;
-        for (const auto& [k, v] : s.texts)
-            if (k == "gauge." + g.spec.name + ".rows") { g.rows = v; found = true; }
-        if (!found) throw std::runtime_error("checkpoint lacks the rows of gauge '" + g.spec.name + "'");
+        g.particleId = static_cast<std::int64_t>(require(findRecord(s.numbers, gaugeParticleKey(g.spec)), gaugeParticleKey(g.spec)));
+        g.rows = require(findRecord(s.texts, gaugeRowsKey(g.spec)), gaugeRowsKey(g.spec));
     }
     if (fs::exists(pvd_path())) {
         pvd_.load();

@@ -45,6 +45,20 @@ private:
     double lastGaugeTime_ = -1e300;
 };
 
+/// The first line of used_parameters.toml, which marks a folder as a run's.
+inline constexpr const char* kUsedParametersHeader = "# Parameters used by blastsph for ";
+
+/// Before a run that does not restart: removes what an earlier run wrote into `dir` (snapshots,
+/// the PVD series, profiles, gauges, fragments, checkpoints, summary.json), so that no result of it
+/// is left beside the new ones. Only in a folder whose used_parameters.toml a run wrote (a folder
+/// of other files is left alone); returns whether it did.
+bool clearEarlierResults(const std::filesystem::path& dir);
+
+/// Throws unless the checkpoint state s holds every record Outputs::importState reads for this
+/// case: the snapshot counter and each gauge's followed particle and rows (a missing gauge is an
+/// InputError naming the case's line of it). `file` names the checkpoint in messages.
+void checkOutputsState(const CaseSpec& spec, const CheckpointState& s, const std::string& file);
+
 /// All per-particle output fields of the current state (also used for the blow-up snapshot).
 template <int D>
 std::vector<VtuField> particleFields(const Simulation<D>& sim);

@@ -44,12 +44,22 @@ void checkMaterials(const CaseSpec& spec, const CheckpointState& s, const std::s
 
 }  // namespace
 
-void pruneCheckpoints(const fs::path& dir) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".bsph") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (std::size_t i = 0; i + 2 < files.size(); ++i) fs::remove(files[i]);
+fs::path checkpointPath(const fs::path& dir, long step) { return dir / fmt::format("checkpoint_{:010d}.bsph", step); }
+
+void pruneCheckpoints(const fs::path& dir, long step) {
+    // Only names of this pattern, and only steps before the one just written: a checkpoint of a
+    // later step is left for the run to reach (and overwrite) or for its user.
+    std::vector<long> before;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        long k = -1;
+        if (name.size() == 26 && name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".bsph" &&
+            std::all_of(name.begin() + 11, name.begin() + 21, [](char ch) { return ch >= '0' && ch <= '9'; }))
+            k = std::stol(name.substr(11, 10));
+        if (k >= 0 && k < step) before.push_back(k);
+    }
+    std::sort(before.begin(), before.end());
+    for (std::size_t i = 0; i + 1 < before.size(); ++i) fs::remove(checkpointPath(dir, before[i]));
 }
 
 void exportCounters(const RunCounters& c, CheckpointState& s) {
@@ -79,9 +89,39 @@ void importCounters(RunCounters& c, const CheckpointState& s) {
     c.start.internal = v[6];
 }
 
-void exportMaterials(const CaseSpec& spec, CheckpointState& s) {
+void exportCaseParameters(const CaseSpec& spec, CheckpointState& s) {
     const std::vector<std::string> m = materialParameters(spec);
     for (std::size_t k = 0; k < m.size(); ++k) s.texts.emplace_back(fmt::format("case.material.{}", k), m[k]);
+    std::ostringstream numerics;
+    if (const auto* t = spec.used["numerics"].as_table()) numerics << toml::toml_formatter(*t);
+    s.texts.emplace_back("case.numerics", numerics.str());
+}
+
+std::vector<std::string> numericsChanges(const CaseSpec& spec, const CheckpointState& s) {
+    std::vector<std::string> out;
+    const toml::table* now = spec.used["numerics"].as_table();
+    for (const auto& [key, text] : s.texts) {
+        if (key != "case.numerics" || !now) continue;
+        toml::table then;
+        try {
+            then = toml::parse(text);
+        } catch (const toml::parse_error&) {
+            return {"(the checkpoint's record of them is unreadable)"};
+        }
+        auto show = [](const toml::node* n) {
+            if (!n) return std::string("unset");
+            if (const auto* x = n->as_floating_point()) return fmt::format("{}", x->get());  // shortest form
+            std::ostringstream o;
+            n->visit([&](const auto& v) { o << toml::toml_formatter(v); });
+            return o.str();
+        };
+        for (const auto& [k, v] : *now) {
+            const toml::node* old = then.get(k);
+            if (!old || show(old) != show(&v))
+                out.push_back(fmt::format("{} = {} (checkpoint: {})", k.str(), show(&v), show(old)));
+        }
+    }
+    return out;
 }
 
 template <int D>
@@ -110,6 +150,14 @@ RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const
                                                  name, id));
     }
     checkMaterials(spec, r.state, name);
+    // Every record the run and its outputs continue from, before anything is written.
+    RunCounters counters;
+    try {
+        importCounters(counters, r.state);
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(name + ": " + e.what());
+    }
+    checkOutputsState(spec, r.state, name);
     if (r.state.time > endTime * (1 + 1e-12))
         throw std::runtime_error(fmt::format("{}: checkpoint at t = {:.6e} s lies past the case's end_time ({:.6e} s)", name,
                                              r.state.time, endTime));

@@ -9,6 +9,7 @@
 #include "io/CaseSpec.hpp"
 #include "io/Checkpoint.hpp"
 #include "material/GradyKipp.hpp"
+#include "sim/Outputs.hpp"
 #include "sim/Simulation.hpp"
 #include "sph/Particles.hpp"
 
@@ -24,11 +25,22 @@ struct RunCounters {
 void exportCounters(const RunCounters& c, CheckpointState& s);
 void importCounters(RunCounters& c, const CheckpointState& s);
 
-/// Each material's parameters, recorded so that a restart can check them.
-void exportMaterials(const CaseSpec& spec, CheckpointState& s);
+/// Each material's parameters and the [numerics] used, recorded so that a restart can check them.
+void exportCaseParameters(const CaseSpec& spec, CheckpointState& s);
 
-/// Checkpoint files of a run: checkpoints/checkpoint_<step>.bsph, the last two kept.
-void pruneCheckpoints(const std::filesystem::path& dir);
+/// The [numerics] keys whose values differ from the checkpoint's, as "key = now (checkpoint:
+/// then)"; empty when they are the same or the checkpoint does not record them (before
+/// 2026-12-17). A restart may change them (a smaller time step, say), but the continued run is
+/// then not the uninterrupted one.
+std::vector<std::string> numericsChanges(const CaseSpec& spec, const CheckpointState& s);
+
+/// checkpoints/checkpoint_<step>.bsph of a run.
+std::filesystem::path checkpointPath(const std::filesystem::path& dir, long step);
+
+/// After writing the checkpoint of `step` in `dir`: keep it and the newest earlier one, remove the
+/// older ones. Files of later steps (left by an earlier, longer run in the same folder) and files
+/// of other names are not touched.
+void pruneCheckpoints(const std::filesystem::path& dir, long step);
 
 /// A checkpoint to restart from, read and checked against the case before anything is written.
 template <int D>
@@ -43,7 +55,9 @@ struct RestartState {
 /// interval, joint strength factor and body, and each material with the same parameters; its time
 /// not past end_time. So a changed region (spacing, shape, density), h_factor, material, joint or
 /// burn is refused; a changed end_time, output or [numerics] is not (a run may be continued
-/// further, or with a smaller time step). Throws std::runtime_error naming the file.
+/// further, or with a smaller time step). The run's counters and every gauge's record must be in
+/// the checkpoint. Throws std::runtime_error naming the file (InputError for a gauge the
+/// checkpoint lacks: it names the case's line and key).
 template <int D>
 RestartState<D> readRestart(const std::filesystem::path& file, const Particles<D>& set, const CaseSpec& spec);
 

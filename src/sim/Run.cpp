@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 std::string usedParametersToml(const CaseSpec& spec) {
     std::ostringstream s;
-    s << "# Parameters used by blastsph for " << spec.file.string() << " (defaults included)\n";
+    s << kUsedParametersHeader << spec.file.string() << " (defaults included)\n";
     s << toml::toml_formatter(spec.used) << "\n";
     return s.str();
 }
@@ -39,6 +39,25 @@ static std::vector<double> snapshotTimes(const CaseSpec& spec) {
     std::sort(t.begin(), t.end());
     t.erase(std::unique(t.begin(), t.end(), [](double a, double b) { return std::abs(a - b) <= 1e-15 + 1e-12 * std::abs(b); }), t.end());
     return t;
+}
+
+/// Index of the first of `times` after t (one written at t, within the tolerance of the step
+/// loop's match, counts as passed).
+static std::size_t firstTimeAfter(const std::vector<double>& times, double t) {
+    std::size_t i = 0;
+    while (i < times.size() && times[i] <= t + 1e-12 * std::max(times[i], 1e-30)) ++i;
+    return i;
+}
+
+/// The state files a stopped or failed run leaves for inspection (snapshots/NAME.vtu, and in 1D
+/// profiles/NAME.csv).
+static const char* const kLastStates[] = {"stopped_state", "blowup_last_state", "max_steps_last_state"};
+
+static void removeLastStates(const fs::path& dir) {
+    for (const char* name : kLastStates) {
+        fs::remove(dir / "snapshots" / (std::string(name) + ".vtu"));
+        fs::remove(dir / "profiles" / (std::string(name) + ".csv"));
+    }
 }
 
 static JsonObject conservedJson(const Conserved& c) {
@@ -98,6 +117,14 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     std::optional<RestartState<D>> restart;
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     ensureWritableDirectory(opt.outDir);
+    if (restart) {
+        removeLastStates(opt.outDir);  // of the run being continued: superseded
+        for (const std::string& change : numericsChanges(spec, restart->state))
+            fmt::print(stderr, "blastsph: warning: [numerics] differs from the checkpoint's: {}; the continued run is not "
+                               "the uninterrupted one\n", change);
+    } else if (clearEarlierResults(opt.outDir) && !opt.quiet) {
+        fmt::print(stderr, "blastsph: replacing the results of an earlier run in {}\n", opt.outDir.string());
+    }
     RunResult res;
     const auto t0 = clock::now();
     auto wall = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
@@ -115,11 +142,11 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         fs::create_directories(ckptDir);
         CheckpointState s{sim.time(), sim.dt(), sim.steps(), {}, {}};
         exportCounters(k, s);
-        exportMaterials(spec, s);
+        exportCaseParameters(spec, s);
         out.exportState(s);
-        const fs::path file = ckptDir / fmt::format("checkpoint_{:010d}.bsph", sim.steps());
+        const fs::path file = checkpointPath(ckptDir, sim.steps());
         writeCheckpoint<D>(file, sim.particles(), sim.flaws(), s);
-        pruneCheckpoints(ckptDir);
+        pruneCheckpoints(ckptDir, sim.steps());
         return file;
     };
     stopSignal = 0;
@@ -132,6 +159,10 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             const CheckpointState& s = restart->state;
             sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
             importCounters(k, s);
+            // The next output time from the checkpoint's time, not its stored index: a restart may
+            // change [output] (the stored index is that of the old list). A time the checkpoint has
+            // passed is not written.
+            next = firstTimeAfter(times, sim.time());
             out.importState(s, s.time);
             while (opt.checkpointEvery > 0 && nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
             if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
@@ -157,7 +188,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             const bool stopFile = sim.steps() % 20 == 0 && fs::exists(opt.outDir / "STOP");
             if ((stopSignal || stopFile) && next < times.size()) {
                 const fs::path file = writeCheckpointNow();
-                out.snapshot(sim, "stopped_state");
+                out.snapshot(sim, kLastStates[0]);
                 if (stopFile) fs::remove(opt.outDir / "STOP");
                 res.stopped = true;
                 fmt::print(stderr, "\nblastsph: stopped at t = {:.6e} s (step {}); checkpoint {}\n"
@@ -185,7 +216,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         // Reported with or without --quiet: it says why the run stopped and where its last state is.
         res.message = e.what();
         res.stepLimit = dynamic_cast<const StepLimitError*>(&e) != nullptr;
-        const std::string name = res.stepLimit ? "max_steps_last_state" : "blowup_last_state";
+        const std::string name = res.stepLimit ? kLastStates[2] : kLastStates[1];
         out.snapshot(sim, name);
         fmt::print(stderr, "\nblastsph: {}\nblastsph: last state written to {}\n", res.message,
                    (opt.outDir / "snapshots" / (name + ".vtu")).string());

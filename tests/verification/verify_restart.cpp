@@ -87,6 +87,40 @@ void stopAndRestartIsBitwiseIdentical(const std::string& caseFile) {
     fs::remove_all(b);
 }
 
+using Edits = std::vector<std::pair<std::string, std::string>>;
+
+/// tnt_1d_short.toml with some text replaced (and its data file named by its full path), written
+/// to dir/name.
+fs::path variantCase(const fs::path& dir, Edits edits, const std::string& name = "variant.toml") {
+    std::string t = slurp(cases + "tnt_1d_short.toml");
+    edits.emplace_back("\"../../../data/explosives/tnt.toml\"",
+                       "\"" + std::string(BLASTSPH_SOURCE_DIR) + "/data/explosives/tnt.toml\"");
+    for (const auto& [from, to] : edits) {
+        const auto at = t.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) t.replace(at, from.size(), to);
+    }
+    fs::create_directories(dir);
+    const fs::path f = dir / name;
+    std::ofstream(f, std::ios::binary) << t;
+    return f;
+}
+
+/// Runs `args` (after "blastsph run") with stderr to a file; returns the exit code and the text.
+std::pair<int, std::string> runLogged(const std::string& args, const fs::path& log) {
+    const int rc = sh(exe + " run " + args + " 2> " + log.string());
+    return {rc, slurp(log)};
+}
+
+/// The single checkpoint file of a folder.
+fs::path onlyCheckpoint(const fs::path& dir) {
+    fs::path ckpt;
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) ckpt = e.path(), ++n;
+    EXPECT_EQ(n, 1) << dir;
+    return ckpt;
+}
+
 }  // namespace
 
 TEST(Restart, Tnt1dStoppedAndRestartedIsBitwiseIdentical) { stopAndRestartIsBitwiseIdentical("tnt_1d_short.toml"); }
@@ -198,21 +232,7 @@ TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
     for (const auto& e : fs::directory_iterator(d / "checkpoints"))
         if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();  // the first, at 2 us
     ASSERT_FALSE(ckpt.empty());
-    // The case with some lines changed (and its data file named by its full path), in d.
-    using Edits = std::vector<std::pair<std::string, std::string>>;
-    auto variant = [&](Edits edits) {
-        std::string t = slurp(cases + "tnt_1d_short.toml");
-        edits.emplace_back("\"../../../data/explosives/tnt.toml\"",
-                           "\"" + std::string(BLASTSPH_SOURCE_DIR) + "/data/explosives/tnt.toml\"");
-        for (const auto& [from, to] : edits) {
-            const auto at = t.find(from);
-            EXPECT_NE(at, std::string::npos) << from;
-            if (at != std::string::npos) t.replace(at, from.size(), to);
-        }
-        const fs::path f = d / "variant.toml";
-        std::ofstream(f, std::ios::binary) << t;
-        return f;
-    };
+    auto variant = [&](Edits edits) { return variantCase(d, std::move(edits)); };
     struct Probe { Edits edits; std::string message; };
     const Probe probes[] = {{{{"h_factor = 2.0", "h_factor = 1.5"}}, "differs from the case's"},
                             {{{"n_b = 4", "n_b = 3"}}, "differs from the case's"},
@@ -234,5 +254,139 @@ TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
     const fs::path out = fresh("other_case_longer");
     EXPECT_EQ(sh(exe + " run " + longer.string() + " -o " + out.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
     fs::remove_all(out);
+    fs::remove_all(d);
+}
+
+// A restart may change [output]: the next snapshot follows from the checkpoint's time, not from
+// the index it stored for the old list of times. Stopped at step 20 (t = 35 ns) of a run with
+// snapshots every 10 ns, then restarted with only the case's own times: the run must go on to
+// end_time (it used to stop at once, "completed", when the old index pointed past the new list),
+// and with an earlier time added (20 ns, passed) no snapshot may be written before the
+// checkpoint's time.
+TEST(Restart, ChangedOutputTimesContinueFromTheCheckpointsTime) {
+    const fs::path d = fresh("output_times");
+    const fs::path every = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\nevery = 0.01e-6"}}, "every.toml");
+    const fs::path fewer = variantCase(d, {}, "fewer.toml");
+    const fs::path earlier = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [0.02e-6, 1e-6, 3e-6]"}}, "earlier.toml");
+    const fs::path a = d / "a";
+    fs::create_directories(a);
+    std::ofstream(a / "STOP") << "stop\n";
+    ASSERT_EQ(sh(exe + " run " + every.string() + " -o " + a.string() + " -q --threads 1"), 4);
+    const fs::path ckpt = onlyCheckpoint(a / "checkpoints");
+    for (const fs::path& variant : {fewer, earlier}) {
+        const fs::path out = d / ("from_" + variant.stem().string());
+        ASSERT_EQ(sh(exe + " run " + variant.string() + " -o " + out.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
+        const std::string summary = slurp(out / "summary.json");
+        EXPECT_NE(summary.find("\"end_time\": 4e-06"), std::string::npos) << variant << ": " << summary;
+        std::vector<double> times;
+        for (const auto& e : fs::directory_iterator(out / "snapshots")) times.push_back(blastsph::readVtu(e.path()).time);
+        std::sort(times.begin(), times.end());
+        ASSERT_EQ(times.size(), 3u) << variant << ": 1, 3 and 4 us";
+        EXPECT_NEAR(times[0], 1e-6, 1e-18) << variant << ": nothing may be written before the checkpoint's time";
+    }
+    fs::remove_all(d);
+}
+
+// Pruning keeps the checkpoint just written and never removes one of a later step or another
+// name: a run stopped at step 20 in a folder that holds the checkpoints of a longer earlier run
+// (here copied in, without that run's used_parameters.toml, so that they are not cleared) must be
+// resumable from the checkpoint its message names (it used to be deleted at once, as the two
+// highest-numbered files were kept).
+TEST(Restart, PruningKeepsTheCheckpointJustWritten) {
+    const fs::path d = fresh("prune");
+    const fs::path first = d / "first", second = d / "second";
+    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + first.string() + " -q --threads 1 --checkpoint-every 1e-6"), 0);
+    std::vector<fs::path> earlier;
+    for (const auto& e : fs::directory_iterator(first / "checkpoints")) earlier.push_back(e.path().filename());
+    ASSERT_EQ(earlier.size(), 2u) << "the last two are kept";
+    fs::create_directories(second / "checkpoints");
+    for (const fs::path& f : earlier) fs::copy_file(first / "checkpoints" / f, second / "checkpoints" / f);
+    std::ofstream(second / "checkpoints" / "notes.bsph") << "not a checkpoint of this run\n";
+    std::ofstream(second / "STOP") << "stop\n";
+    const auto [rc, log] = runLogged(cases + "tnt_1d_short.toml -o " + second.string() + " --threads 1", d / "err.txt");
+    ASSERT_EQ(rc, 4) << log;
+    const fs::path named = second / "checkpoints" / "checkpoint_0000000020.bsph";
+    EXPECT_NE(log.find("--restart " + named.string()), std::string::npos) << log;
+    EXPECT_TRUE(fs::exists(named)) << "the checkpoint to resume from was pruned";
+    for (const fs::path& f : earlier) EXPECT_TRUE(fs::exists(second / "checkpoints" / f)) << "a later step's checkpoint was removed: " << f;
+    EXPECT_TRUE(fs::exists(second / "checkpoints" / "notes.bsph"));
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + second.string() + " -q --threads 1 --restart " + named.string()), 0);
+    fs::remove_all(d);
+}
+
+// A run without --restart replaces an earlier run's results in its folder: a run with snapshots
+// every 0.1 us and a gauge, then one with the case's own times and the gauge renamed, into the
+// same folder: none of the first run's snapshots, gauges or checkpoints may be left. A folder
+// that no run wrote (no used_parameters.toml of blastsph's) is left alone.
+TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
+    const fs::path d = fresh("replace");
+    const fs::path a = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\nevery = 0.1e-6"}}, "a.toml");
+    const fs::path b = variantCase(d, {{"name = \"x50mm\"", "name = \"at50mm\""}}, "b.toml");
+    const fs::path out = d / "out";
+    ASSERT_EQ(sh(exe + " run " + a.string() + " -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    ASSERT_TRUE(fs::exists(out / "snapshots" / "snap_0010.vtu"));
+    ASSERT_TRUE(fs::exists(out / "checkpoints"));
+    const auto [rc, log] = runLogged(b.string() + " -o " + out.string() + " --threads 1", d / "err.txt");
+    ASSERT_EQ(rc, 0) << log;
+    EXPECT_NE(log.find("replacing the results of an earlier run"), std::string::npos) << log;
+    int snapshots = 0;
+    for (const auto& e : fs::directory_iterator(out / "snapshots")) snapshots += e.path().extension() == ".vtu";
+    EXPECT_EQ(snapshots, 4) << "t = 0, 1, 3 and 4 us";
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0010.vtu"));
+    EXPECT_FALSE(fs::exists(out / "gauges" / "x50mm.csv")) << "the renamed gauge's old history";
+    EXPECT_TRUE(fs::exists(out / "gauges" / "at50mm.csv"));
+    EXPECT_FALSE(fs::exists(out / "checkpoints"));
+    // not a run's folder: its files stay
+    const fs::path mine = d / "mine";
+    fs::create_directories(mine / "snapshots");
+    std::ofstream(mine / "snapshots" / "keep.txt") << "mine\n";
+    ASSERT_EQ(sh(exe + " run " + b.string() + " -o " + mine.string() + " -q --threads 1"), 0);
+    EXPECT_TRUE(fs::exists(mine / "snapshots" / "keep.txt"));
+    fs::remove_all(d);
+}
+
+// A restart refused for a gauge the checkpoint lacks is refused before anything is written, also
+// into the folder of the run it continues (whose used_parameters.toml it used to overwrite), and
+// the message names the case file, the gauge's line and key.
+TEST(Restart, AGaugeTheCheckpointLacksIsRefusedBeforeAnyOutput) {
+    const fs::path d = fresh("gauge");
+    const fs::path out = d / "out";
+    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    fs::path ckpt;
+    for (const auto& e : fs::directory_iterator(out / "checkpoints"))
+        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();
+    const fs::path renamed = variantCase(d, {{"name = \"x50mm\"", "name = \"at50mm\""}});
+    const std::string used = slurp(out / "used_parameters.toml");
+    std::vector<fs::path> before;
+    for (const auto& e : fs::recursive_directory_iterator(out)) before.push_back(e.path());
+    const auto [rc, log] = runLogged(renamed.string() + " -o " + out.string() + " --restart " + ckpt.string(), d / "err.txt");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find(renamed.string() + ":"), std::string::npos) << log;
+    EXPECT_NE(log.find("gauge[0]"), std::string::npos) << log;
+    EXPECT_NE(log.find("at50mm"), std::string::npos) << log;
+    EXPECT_EQ(slurp(out / "used_parameters.toml"), used);
+    std::vector<fs::path> after;
+    for (const auto& e : fs::recursive_directory_iterator(out)) after.push_back(e.path());
+    EXPECT_EQ(after.size(), before.size()) << "a refused restart wrote into " << out;
+    fs::remove_all(d);
+}
+
+// A restart with changed [numerics] runs (a smaller time step is a legitimate continuation) but
+// warns, naming each changed key with both values: the continued run is not the uninterrupted one.
+TEST(Restart, ChangedNumericsAreNamedInAWarning) {
+    const fs::path d = fresh("numerics");
+    const fs::path out = d / "out";
+    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    fs::path ckpt;
+    for (const auto& e : fs::directory_iterator(out / "checkpoints"))
+        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();
+    const fs::path same = variantCase(d, {}, "same.toml");
+    const fs::path smaller = variantCase(d, {{"[output]", "[numerics]\ncfl = 0.15\n\n[output]"}}, "smaller.toml");
+    auto [rc, log] = runLogged(same.string() + " -o " + (d / "o1").string() + " -q --threads 1 --restart " + ckpt.string(), d / "e1.txt");
+    EXPECT_EQ(rc, 0) << log;
+    EXPECT_EQ(log.find("warning"), std::string::npos) << log;
+    std::tie(rc, log) = runLogged(smaller.string() + " -o " + (d / "o2").string() + " -q --threads 1 --restart " + ckpt.string(), d / "e2.txt");
+    EXPECT_EQ(rc, 0) << log;
+    EXPECT_NE(log.find("warning: [numerics] differs from the checkpoint's: cfl = 0.15 (checkpoint: 0.3)"), std::string::npos) << log;
     fs::remove_all(d);
 }
