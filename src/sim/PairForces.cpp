@@ -25,10 +25,14 @@
 //          Energy of a gas-rock pair (numerics.interface_energy = "own_pressure", the default): the
 //          pair's work m_a m_b v_ab.(T_ab grad W) is shared so that the gas particle g gets the work
 //          of its own pressure, m_g de_g/dt = m_g m_r (p_g/(rho_a rho_b)) v_ab.grad W (rho_g^2 in
-//          place of rho_a rho_b with "paper"), and the rock particle the rest, viscous work
-//          included; the sum is Eq. 21's, so energy is still conserved exactly. "even" keeps
-//          Eq. 21's half-and-half split, which hands an expanded product particle half the work of
-//          the rock's stress (docs/design.md).
+//          place of rho_a rho_b with "paper"), the rock particle the pair's viscous work
+//          m_r m_g Pi_ab v_ab.grad W, and the rest goes to the interface-work account
+//          (Conserved::interfaceWork), not to the rock: the rock's own compression is counted by
+//          its rock pairs (its density and strain rates come from rock neighbours only), and the
+//          rest, the mirrored gas pressure acting on the relative motion of the gas, would drive
+//          its internal energy far below zero. The sum is Eq. 21's, so energy is still conserved
+//          exactly. "even" keeps Eq. 21's half-and-half split, which hands an expanded product
+//          particle half the work of the rock's stress (docs/design.md).
 // With numerics.gradient_correction every grad_a W_ab above is (L_a + L_b)/2 grad_a W_ab, L from
 // GradientCorrection.cpp (antisymmetric in a, b: the sums still conserve momentum and energy).
 #include <algorithm>
@@ -290,6 +294,7 @@ void Simulation<D>::pairPass2() {
     const int nR = static_cast<int>(nu.artificialStressN);
     const double betaOverAlpha = nu.betaOverAlpha;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
+    interfaceWorkRate_.resize(n);
 #pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
     for (std::size_t a = 0; a < n; ++a) {
         const Vec va = P_.v[a];
@@ -297,7 +302,7 @@ void Simulation<D>::pairPass2() {
         const bool solidA = isSolid[P_.material[a]];
         const bool ifaceA = !solidA && P_.touchesRock[a];
         Vec acc = Vec::Zero();
-        double dedt = 0;
+        double dedt = 0, toInterface = 0;
         forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
             if (!k.apart(j)) return;  // coincident: no direction, no pair force
             const bool solidB = isSolid[P_.material[b]];
@@ -334,14 +339,25 @@ void Simulation<D>::pairPass2() {
                 const double rhoGas = solidA ? rhob : rhoa;
                 const double pOverRho2 = pGas / (productForm ? rhoa * rhob : rhoGas * rhoGas);
                 const double gasShare = -vab.dot(gradW) * pOverRho2;
-                dedt -= mb * (solidA ? vab.dot(TgradW) - gasShare : gasShare);
+                if (solidA) {
+                    // the rock's: the pair's viscous work; the rest of the stress work to the account
+                    dedt += mb * Pi * vab.dot(gradW);
+                    toInterface -= mb * (vab.dot(T * gradW) - gasShare);
+                } else {
+                    dedt -= mb * gasShare;
+                }
             } else {
                 dedt -= 0.5 * mb * vab.dot(TgradW);
             }
         });
         P_.dvdt[a] = acc;
         P_.dedt[a] = dedt;
+        interfaceWorkRate_[a] = toInterface;
     }
+    // Serial, fixed order: the same sum for any thread count.
+    double total = 0;
+    for (std::size_t a = 0; a < n; ++a) total += P_.mass[a] * interfaceWorkRate_[a];
+    interfaceWorkTotalRate_ = total;
 }
 
 template void Simulation<1>::pairForces();

@@ -67,6 +67,7 @@ static JsonObject conservedJson(const Conserved& c) {
     j.add("momentum_scale", c.momentumScale);
     j.add("kinetic_energy", c.kinetic);
     j.add("internal_energy", c.internal);
+    j.add("interface_work", c.interfaceWork);
     j.add("total_energy", c.total());
     return j;
 }
@@ -143,6 +144,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         CheckpointState s{sim.time(), sim.dt(), sim.steps(), {}, {}};
         exportCounters(k, s);
         exportCaseParameters(spec, s);
+        sim.exportState(s);
         out.exportState(s);
         const fs::path file = checkpointPath(ckptDir, sim.steps());
         writeCheckpoint<D>(file, sim.particles(), sim.flaws(), s);
@@ -158,6 +160,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         if (restart) {
             const CheckpointState& s = restart->state;
             sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
+            sim.importState(s);
             importCounters(k, s);
             // The next output time from the checkpoint's time, not its stored index: a restart may
             // change [output] (the stored index is that of the old list). A time the checkpoint has

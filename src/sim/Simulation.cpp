@@ -185,6 +185,7 @@ void Simulation<D>::kickDrift(double dt) {
         // too (else they see the elastic trial stress, up to 2G eps_dot' dt beyond it).
         applySolidCorrections(SolidStage::Prediction);
     }
+    interfaceWork_ += 0.5 * dt * interfaceWorkTotalRate_;  // kicked like e, so that the total is conserved as e's
 }
 
 template <int D>
@@ -197,6 +198,7 @@ void Simulation<D>::kick(double dt) {
         for (std::size_t a = 0; a < n; ++a) halfKickSolid(a, dt);
         applySolidCorrections(SolidStage::EndOfStep);
     }
+    interfaceWork_ += 0.5 * dt * interfaceWorkTotalRate_;
 }
 
 template <int D>
@@ -256,7 +258,30 @@ Conserved Simulation<D>::conserved() const {
         c.kinetic += 0.5 * m * P_.v[a].squaredNorm();
         c.internal += m * P_.e[a];
     }
+    c.interfaceWork = interfaceWork_;
     return c;
+}
+
+namespace {
+constexpr const char* kInterfaceWorkKey = "sim.interface_work";
+constexpr const char* kInterfaceWorkRateKey = "sim.interface_work_rate";
+constexpr const char* kDtInitialKey = "sim.dt_initial";
+}  // namespace
+
+template <int D>
+void Simulation<D>::exportState(CheckpointState& s) const {
+    s.numbers.emplace_back(kInterfaceWorkKey, interfaceWork_);
+    s.numbers.emplace_back(kInterfaceWorkRateKey, interfaceWorkTotalRate_);
+    s.numbers.emplace_back(kDtInitialKey, dtInitial_);
+}
+
+template <int D>
+void Simulation<D>::importState(const CheckpointState& s) {
+    for (const auto& [key, value] : s.numbers) {
+        if (key == kInterfaceWorkKey) interfaceWork_ = value;
+        if (key == kInterfaceWorkRateKey) interfaceWorkTotalRate_ = value;
+        if (key == kDtInitialKey) dtInitial_ = value;
+    }
 }
 
 template class Simulation<1>;

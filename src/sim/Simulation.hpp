@@ -12,6 +12,7 @@
 #include "material/GradyKipp.hpp"
 #include "physics/SolidStress.hpp"
 #include "sph/NeighborGrid.hpp"
+#include "io/Checkpoint.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
@@ -20,8 +21,11 @@ struct Conserved {
     double mass = 0;
     Vec3 momentum = Vec3::Zero();
     double kinetic = 0, internal = 0;
+    /// The work of gas-rock pair stresses that is neither particle's internal energy (PairForces.cpp,
+    /// numerics.interface_energy = "own_pressure"); part of the total, so that energy is conserved.
+    double interfaceWork = 0;
     double momentumScale = 0;  ///< sum of m|v|, the scale for momentum round-off
-    double total() const { return kinetic + internal; }
+    double total() const { return kinetic + internal + interfaceWork; }
 };
 
 struct MaterialRange {
@@ -54,6 +58,12 @@ public:
     /// Continue from a checkpoint: particles (with their rates), flaws, time, step and dt as they
     /// were after a completed step; the next step() proceeds exactly as the original run did.
     void restore(Particles<D> particles, std::vector<FlawTable> flaws, double time, double dt, long steps);
+    /// The scalar state a checkpoint needs besides time, dt and step: the interface-work account and
+    /// its rate, and the initial time step (the reference of the collapse check).
+    void exportState(CheckpointState& s) const;
+    /// Reads what exportState wrote (after restore; a checkpoint without it, before 2026-12-17,
+    /// leaves the account at zero and the collapse reference at the checkpoint's dt).
+    void importState(const CheckpointState& s);
     /// Index of the particle with the given original id (after reorderings).
     std::size_t indexOf(std::int64_t id) const { return indexOfId_[id]; }
     /// Check the state; returns an empty string if fine, else a description of the first bad particle.
@@ -99,6 +109,10 @@ private:
     std::size_t escaped_ = 0;
     bool hasSolid_ = false;
     double time_ = 0, dt_ = 0, dtInitial_ = 0;
+    /// Per particle, the specific rate of gas-rock pair work that goes to the interface account
+    /// (nonzero only for rock next to gas; pass 2), its mass-weighted sum and the account itself.
+    std::vector<double> interfaceWorkRate_;
+    double interfaceWorkTotalRate_ = 0, interfaceWork_ = 0;
     long steps_ = 0;
 };
 

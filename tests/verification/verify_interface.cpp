@@ -351,14 +351,14 @@ double expandedProducts(bool ownPressureWork) {
         Simulation<1> sim(spec, std::move(P0));
         sim.initialise();
         const Conserved c0 = sim.conserved();
-        e0 = c0.kinetic + c0.internal;
+        e0 = c0.total();
         watch(sim);
         while (sim.time() < T * (1 - 1e-13)) {
             sim.step(T - sim.time());
             watch(sim);
         }
         const Conserved c = sim.conserved();
-        eDrift = std::abs(c.kinetic + c.internal - e0);
+        eDrift = std::abs(c.total() - e0);  // the interface-work account included
         const auto& P = sim.particles();
         const double h = 1.2 * spec.regions[0].spacing;
         double sum = 0;
@@ -476,4 +476,45 @@ TEST(Interface, VolumeGasContinuityGivesEachMaterialItsForm) {
     EXPECT_GT(gas, 0);
     EXPECT_GT(rock, 0);
     EXPECT_GT(differ, 10) << "the two forms must differ on this state, or the test cannot tell them apart";
+}
+
+// (E) The energy of rock next to the products (the reduced blast hole, cases/rock_blast_2d_small.toml,
+// to 8 us). With numerics.interface_energy = "own_pressure" the rock particle of a gas-rock pair
+// gets the pair's viscous work, and the rest of the pair's stress work (the mirrored gas pressure
+// acting on the gas's motion relative to it) goes to the interface-work account instead of its
+// internal energy. The rock within 8 mm of the centre (the hole wall is at 5 mm), compressed and
+// heated, must then have a positive internal energy, the lowest no more negative than a tenth of
+// the mean. Before, that rest drove it to a mean of -1.3e5 J/kg (lowest -6.7e5 J/kg), which the
+// Mie-Grueneisen option turned into a pressure of -1 GPa (found by a review). The total energy,
+// the account included, is conserved within 1%, as the case's summary reports it.
+TEST(Interface, RockNextToProductsKeepsAPositiveInternalEnergy) {
+    CaseSpec spec = verify::loadCase("rock_blast_2d_small.toml");
+    spec.endTime = 8e-6;
+    double e0 = 0, account = 0, total = 0;
+    verify::runTo<2>(spec, {0.0, 8e-6}, [&](const Simulation<2>& sim) {
+        const Conserved c = sim.conserved();
+        if (sim.time() == 0) {
+            e0 = c.total();
+            return;
+        }
+        account = c.interfaceWork;
+        total = c.total();
+        const auto& P = sim.particles();
+        double sum = 0, lowest = 1e300;
+        int n = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            if (!spec.materials[P.material[a]].isSolid() || P.x[a].norm() > 8e-3) continue;
+            sum += P.e[a], ++n;
+            lowest = std::min(lowest, P.e[a]);
+        }
+        const double mean = sum / std::max(n, 1);
+        std::printf("Interface (E): rock within 8 mm at 8 us: %d particles, internal energy mean %.4g J/kg, lowest %.4g "
+                    "J/kg; interface-work account %.4g J/m of %.4g J/m, total energy change %+.3e\n",
+                    n, mean, lowest, account, e0, (total - e0) / e0);
+        EXPECT_GT(n, 20);
+        EXPECT_GT(mean, 0.0) << "rock next to the products lost internal energy";
+        EXPECT_GT(lowest, -0.1 * mean);
+    });
+    EXPECT_LT(account, 0.0) << "the account must hold the rest of the gas-rock pair work";
+    EXPECT_LT(std::abs(total - e0), 0.01 * e0);
 }
