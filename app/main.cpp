@@ -40,6 +40,13 @@ static bool parseCheckpointInterval(const std::string& text, RunOptions& opt) {
     return true;
 }
 
+/// `name` is one of the app's subcommands.
+static bool isSubcommand(CLI::App& app, const std::string& name) {
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        if (sub->get_name() == name) return true;
+    return false;
+}
+
 int main(int argc, char** argv) {
     constexpr int kMaxThreads = 1024;
     const CLI::Validator nonEmpty([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
@@ -68,7 +75,8 @@ int main(int argc, char** argv) {
     run->add_flag("-q,--quiet", quiet, "no progress output");
     std::string checkpointEvery, restart;
     run->add_option("--checkpoint-every", checkpointEvery,
-                    "checkpoint interval: simulated seconds (e.g. 5e-6) or wall-clock minutes (e.g. 10min)");
+                    "checkpoint interval: simulated seconds (e.g. 5e-6) or wall-clock minutes (e.g. 10min)")
+        ->check(nonEmpty);
     run->add_option("--restart", restart, "continue from this checkpoint (checkpoints/checkpoint_*.bsph)")->check(nonEmpty);
 
     auto* check = app.add_subcommand("check", "validate a case; print particle count, steps and memory");
@@ -88,6 +96,12 @@ int main(int argc, char** argv) {
     frag->add_option("--threshold", threshold, "damage below which rock is intact, in (0, 1] (default 0.9)")
         ->check(within(0.0, 1.0, true, "a number in (0, 1]"));
 
+    // CLI11 answers an unknown subcommand with "A subcommand is required": name it instead.
+    if (argc > 1 && argv[1][0] != '-' && !isSubcommand(app, argv[1])) {
+        fmt::print(stderr, "blastsph: error: unknown subcommand '{}' (run, check, exact or fragments)\n"
+                           "Run with --help for more information.\n", argv[1]);
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -60,7 +60,7 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
 /// dimension. Each particle's body (cut by open joints) comes from the initial lattice, as
 /// snapshots do not store it.
 template <int D>
-static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const std::filesystem::path& dir, double thr) {
+static Particles<D> fromSnapshot(const CaseSpec& spec, const VtuData& v) {
     const std::size_t n = v.numPoints();
     const Particles<D> initial = setupParticles<D>(spec);
     if (n != initial.size())
@@ -68,13 +68,19 @@ static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const st
                                              initial.size()));
     Particles<D> P;
     P.resize(n);
-    auto field = [&](const char* name) -> const std::vector<double>& {
+    // A field of the snapshot with the components a particle needs (1, or 3 for the velocity).
+    auto field = [&](const char* name, int components) -> const std::vector<double>& {
         auto it = v.fields.find(name);
-        if (it == v.fields.end() || it->second.size() < n) throw std::runtime_error(std::string("the snapshot lacks field ") + name);
+        if (it == v.fields.end()) throw std::runtime_error(std::string("the snapshot lacks field ") + name);
+        const auto c = v.components.find(name);
+        const int given = c == v.components.end() ? 1 : c->second;
+        if (given != components || it->second.size() != n * static_cast<std::size_t>(components))
+            throw std::runtime_error(fmt::format("field {} has {} components and {} values, not {} and {} ({} particles)",
+                                                 name, given, it->second.size(), components, n * components, n));
         return it->second;
     };
-    const auto &id = field("id"), &mat = field("material"), &mass = field("mass"), &rho = field("density"),
-               &h = field("smoothing_length"), &dmg = field("damage"), &vel = field("velocity");
+    const auto &id = field("id", 1), &mat = field("material", 1), &mass = field("mass", 1), &rho = field("density", 1),
+               &h = field("smoothing_length", 1), &dmg = field("damage", 1), &vel = field("velocity", 3);
     for (std::size_t a = 0; a < n; ++a) {
         P.id[a] = static_cast<std::int64_t>(id[a]);
         P.material[a] = static_cast<int>(mat[a]);
@@ -95,6 +101,22 @@ static std::string fromSnapshot(const CaseSpec& spec, const VtuData& v, const st
         P.damage[a] = dmg[a];
     }
     for (std::size_t a = 0; a < n; ++a) P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
+    return P;
+}
+
+/// The snapshot's particles, analysed into `dir`. An error in the snapshot names it; one of the
+/// output folder (writing the results) names that folder only.
+template <int D>
+static std::string analyseSnapshot(const CaseSpec& spec, const VtuData& v, const std::filesystem::path& vtu,
+                                   const std::filesystem::path& dir, double thr) {
+    Particles<D> P;
+    try {
+        P = fromSnapshot<D>(spec, v);
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(vtu.string() + ": " + e.what());
+    }
     return fmt::format("snapshot at t = {:.6g} s\n", v.time) + writeFragmentAnalysis<D>(P, spec, dir, thr);
 }
 
@@ -102,17 +124,14 @@ std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::p
                                   double thr) {
     if (std::none_of(spec.materials.begin(), spec.materials.end(), [](const Material& m) { return m.isSolid(); }))
         throw InputError(spec.file.string(), 0, "material", "the case has no rock: there are no fragments to find");
+    std::error_code ec;
+    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+        throw std::runtime_error(dir.string() + ": exists and is not a directory (the output folder, -o)");
     const VtuData v = readVtu(vtu);
-    try {
-        switch (spec.dim) {
-            case 1: return fromSnapshot<1>(spec, v, dir, thr);
-            case 2: return fromSnapshot<2>(spec, v, dir, thr);
-            default: return fromSnapshot<3>(spec, v, dir, thr);
-        }
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::runtime_error& e) {
-        throw std::runtime_error(vtu.string() + ": " + e.what());
+    switch (spec.dim) {
+        case 1: return analyseSnapshot<1>(spec, v, vtu, dir, thr);
+        case 2: return analyseSnapshot<2>(spec, v, vtu, dir, thr);
+        default: return analyseSnapshot<3>(spec, v, vtu, dir, thr);
     }
 }
 

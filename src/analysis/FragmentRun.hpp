@@ -17,7 +17,9 @@ template <int D>
 std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::filesystem::path& dir,
                                   double damageThreshold);
 
-/// Read a snapshot written by a run of `spec` and analyse it.
+/// Read a snapshot written by a run of `spec` and analyse it. An error in the snapshot (a field
+/// missing or without the components a particle needs, other particles) names the snapshot; an
+/// output folder `dir` that is not a directory, or cannot be written, is named itself.
 std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu,
                                   const std::filesystem::path& dir, double damageThreshold);
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <fmt/format.h>
 
 #include "io/CaseSpec.hpp"
@@ -11,11 +12,21 @@ namespace blastsph {
 
 namespace fs = std::filesystem;
 
+/// A material's data file: `rel` as given when absolute, else next to the case file, in the source
+/// tree or in its data directory; it must be a regular file (errors name the case's file key).
 static fs::path resolveDataFile(const TomlTable& t, const std::string& rel, const fs::path& caseDir) {
+    if (rel.empty()) t.fail("file", "must name a data file (it is empty)");
     const fs::path p(rel);
-    if (p.is_absolute() && fs::exists(p)) return p;
+    std::error_code ec;
+    auto found = [&](const fs::path& f) {
+        if (!fs::exists(f, ec)) return false;
+        if (!fs::is_regular_file(f, ec))
+            t.fail("file", "data file '" + rel + "' (" + f.string() + ") is not a regular file (a directory?)");
+        return true;
+    };
+    if (p.is_absolute() && found(p)) return p;
     for (const fs::path& base : {caseDir, fs::path(BLASTSPH_SOURCE_DIR), fs::path(BLASTSPH_SOURCE_DIR) / "data"})
-        if (fs::exists(base / p)) return base / p;
+        if (found(base / p)) return base / p;
     t.fail("file", "data file '" + rel + "' not found (looked next to the case file and in the data directory)");
 }
 
@@ -33,7 +44,9 @@ static void readDamageSwitches(const TomlTable& t, SolidModel& s) {
     const long minFlaws = t.integer("min_flaws", s.minFlaws);
     if (minFlaws < 1 || minFlaws > 1000000) t.fail("min_flaws", "must be an integer from 1 to 1000000");
     s.minFlaws = static_cast<int>(minFlaws);
-    s.seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<long>(s.seed)));
+    const long seed = t.integer("seed", static_cast<long>(s.seed));
+    if (seed < 0) t.fail("seed", "must not be negative");
+    s.seed = static_cast<std::uint64_t>(seed);
 }
 
 // Drucker-Prager calibration (physics.md section 4): from the uniaxial strengths sigma_c, sigma_t
@@ -73,6 +86,9 @@ static SolidModel readSolid(const TomlTable& t) {
     s.zhaoA = t.nonNegative("zhao_A", 12.9e6);
     s.zhaoRate0 = t.positive("zhao_rate0", 0.05e6);
     s.weibullM = t.positive("weibull_m", 9.0);
+    if (t.has("weibull_k") && t.has("weibull_vref"))
+        t.fail("weibull_vref", "give weibull_k or weibull_vref, not both: they are alternatives (weibull_k = 1 / "
+                               "(weibull_vref (sigma_t/E)^weibull_m))");
     if (t.has("weibull_k")) {
         s.weibullK = t.positive("weibull_k");
     } else {
@@ -115,9 +131,12 @@ static Material readMaterialBody(const TomlTable& t, Material m) {
         j.rho0 = m.rho0;
         j.A = t.number("A");
         j.B = t.number("B");
+        if (j.A < 0) t.fail("A", "a JWL coefficient must not be negative (Pa)");
+        if (j.B < 0) t.fail("B", "a JWL coefficient must not be negative (Pa)");
         j.R1 = t.positive("R1");
         j.R2 = t.positive("R2");
         j.omega = t.positive("omega");
+        if (j.omega > 3) t.fail("omega", fmt::format("the Gruneisen coefficient must lie in (0, 3] (got {})", j.omega));
         j.E0 = t.positive("E0");
         j.Dcj = t.positive("D_cj");
         j.Pcj = t.positive("P_cj", 0.25 * m.rho0 * j.Dcj * j.Dcj);
@@ -175,6 +194,14 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
     return m;
 }
 
+/// Two numbers with enough significant digits (4 at least) that they read differently, for "x is
+/// more than the limit" messages ({:.3g} printed 1.00002e8 and 1e8 both as "1e+08").
+static std::pair<std::string, std::string> distinctDigits(double x, double limit) {
+    int digits = 4;
+    while (digits < 17 && fmt::format("{:.{}g}", x, digits) == fmt::format("{:.{}g}", limit, digits)) ++digits;
+    return {fmt::format("{:.{}g}", x, digits), fmt::format("{:.{}g}", limit, digits)};
+}
+
 /// A plane's unit normal from `key` (any nonzero length; scaled first so that huge components
 /// cannot overflow the norm).
 static Vec3 unitNormal(const TomlTable& t, std::string_view key, int dim) {
@@ -220,9 +247,11 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
             t.fail("spacing", "the shape reaches more than 1e9 spacings from the lattice origin");
         points *= across;
     }
-    if (points > kMaxLatticePoints)
-        t.fail("spacing", fmt::format("the shape's bounding box holds {:.3g} lattice points at this spacing, more than "
-                                      "blastsph handles ({:.0e}); use a larger spacing", points, kMaxLatticePoints));
+    if (points > kMaxLatticePoints) {
+        const auto [given, limit] = distinctDigits(points, kMaxLatticePoints);
+        t.fail("spacing", fmt::format("the shape's bounding box holds {} lattice points at this spacing, more than "
+                                      "blastsph handles ({}); use a larger spacing", given, limit));
+    }
     t.finish();
     return r;
 }
@@ -398,11 +427,14 @@ CaseSpec readCase(const fs::path& file) {
         for (double x : c.output.times)
             if (x < 0 || x > c.endTime) t.fail("times", fmt::format("output time {} lies outside [0, end_time]", x));
         c.output.every = t.nonNegative("every", 0.0);
-        if (c.output.every > 0 && c.endTime / c.output.every > kMaxSnapshots)
-            t.fail("every", fmt::format("gives {:.3g} snapshots up to end_time, more than {}", c.endTime / c.output.every,
-                                        kMaxSnapshots));
+        if (c.output.every > 0 && c.endTime / c.output.every > kMaxSnapshots) {
+            const auto [given, limit] = distinctDigits(c.endTime / c.output.every, kMaxSnapshots);
+            t.fail("every", fmt::format("gives {} snapshots up to end_time, more than {}", given, limit));
+        }
         c.output.vtu = t.boolean("vtu", true);
-        c.output.profiles = t.boolean("profiles", c.dim == 1);
+        // 1D only: in 2D and 3D accepted (cases share [output] tables) and recorded as false.
+        c.output.profiles = t.boolean("profiles", c.dim == 1) && c.dim == 1;
+        if (auto* echoed = c.used["output"].as_table()) echoed->insert_or_assign("profiles", c.output.profiles);
         c.output.gaugeEvery = t.nonNegative("gauge_every", 0.0);
         t.finish();
     }

@@ -90,7 +90,7 @@ struct NumericsSpec {
     bool artificialStress = true;
     bool interfaceProductForm = true; ///< gas-rock pairs: (sigma_a + sigma~_b)/(rho_a rho_b) (else Eq. 28 as printed)
     bool solidRatesFromSolids = true; ///< a solid's drho/dt and grad v from its solid neighbours only (else from all)
-    bool interfaceOwnPressureWork = true; ///< gas-rock pairs: the gas gets the work of its own pressure, the rock the rest (else the even split of Eq. 21)
+    bool interfaceOwnPressureWork = true; ///< gas-rock pairs: the gas gets the work of its own pressure, the rock the viscous work, the rest the interface-work account (else the even split of Eq. 21)
     bool gradientCorrection = false;  ///< kernel-gradient correction L_a (GradientCorrection.cpp)
     double gradientCorrectionLimit = 1.25; ///< M_a with an eigenvalue outside [1/limit, limit]: no correction
     long reorderEvery = 50;           ///< steps between storage reorderings (0 = never)

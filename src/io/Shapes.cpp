@@ -92,6 +92,7 @@ Shape readShape(const TomlTable& t, int dim) {
         s.radius = t.positive("radius");
         s.lo.z() = t.number("z_min");
         s.hi.z() = t.number("z_max");
+        if (!(s.hi.z() > s.lo.z())) t.fail("z_max", "must be greater than 'z_min'");
     } else if (type == "union" || type == "difference") {
         s.type = type == "union" ? Shape::Type::Union : Shape::Type::Difference;
         for (const auto& c : t.tableArray("of")) s.children.push_back(readShape(c, dim));

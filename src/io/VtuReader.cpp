@@ -1,9 +1,12 @@
 #include "io/VtuReader.hpp"
 
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace blastsph {
 
@@ -42,9 +45,38 @@ std::string attribute(const std::string& tag, const std::string& name) {
     return tag.substr(p + key.size(), q - p - key.size());
 }
 
+/// NumberOfComponents of a data array (1 when absent): a positive integer, else an error naming the file.
+int componentsOf(const std::filesystem::path& path, const std::string& tag, const std::string& name) {
+    const std::string nc = attribute(tag, "NumberOfComponents");
+    if (nc.empty()) return 1;
+    int value = 0;
+    const auto [end, ec] = std::from_chars(nc.data(), nc.data() + nc.size(), value);
+    if (ec != std::errc() || end != nc.data() + nc.size() || value < 1)
+        throw std::runtime_error(path.string() + ": data array '" + name + "' has NumberOfComponents=\"" + nc +
+                                 "\", not a positive integer");
+    return value;
+}
+
+/// Every array fits the points: 3 coordinates a point, NumberOfComponents values a point in each field.
+void checkSizes(const std::filesystem::path& path, const VtuData& d) {
+    if (d.points.empty()) throw std::runtime_error(path.string() + ": no points");
+    if (d.points.size() % 3)
+        throw std::runtime_error(path.string() + fmt::format(": the Points array holds {} values, not 3 a point", d.points.size()));
+    const std::size_t n = d.numPoints();
+    for (const auto& [name, values] : d.fields) {
+        const std::size_t expected = n * static_cast<std::size_t>(d.components.at(name));
+        if (values.size() != expected)
+            throw std::runtime_error(path.string() + fmt::format(": data array '{}' holds {} values, not {} ({} points x {} "
+                                                                 "components)", name, values.size(), expected, n,
+                                                                 d.components.at(name)));
+    }
+}
+
 }  // namespace
 
 VtuData readVtu(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path.string() + ": is a directory, not a VTU file");
     std::ifstream f(path, std::ios::binary);
     if (!f) throw std::runtime_error(path.string() + ": cannot open");
     std::stringstream ss;
@@ -63,23 +95,26 @@ VtuData readVtu(const std::filesystem::path& path) {
         const std::string tag = text.substr(open, close - open);
         pos = end;
         if (attribute(tag, "type") != "Float64") continue;
+        const std::string name = attribute(tag, "Name");
         const std::vector<unsigned char> raw = base64Decode(text.substr(close + 1, end - close - 1));
-        if (raw.size() < 8) throw std::runtime_error(path.string() + ": bad data array " + attribute(tag, "Name"));
-        std::uint64_t bytes;
-        std::memcpy(&bytes, raw.data(), 8);
-        if (bytes + 8 > raw.size() || bytes % 8) throw std::runtime_error(path.string() + ": bad data array " + attribute(tag, "Name"));
+        std::uint64_t bytes = 0;
+        if (raw.size() >= 8) std::memcpy(&bytes, raw.data(), 8);
+        if (raw.size() < 8 || bytes > raw.size() - 8 || bytes % 8)  // (bytes + 8 could overflow)
+            throw std::runtime_error(path.string() + ": bad data array " + name + " (its byte count does not fit its data)");
         std::vector<double> values(bytes / 8);
         std::memcpy(values.data(), raw.data() + 8, bytes);
-        const std::string name = attribute(tag, "Name");
-        const std::string nc = attribute(tag, "NumberOfComponents");
+        const int components = componentsOf(path, tag, name);
         if (name == "TimeValue") d.time = values.empty() ? 0 : values[0];
-        else if (name == "Points") d.points = std::move(values);
+        else if (name == "Points") {
+            if (components != 3) throw std::runtime_error(path.string() + ": the Points array must have 3 components");
+            d.points = std::move(values);
+        }
         else {
-            d.components[name] = nc.empty() ? 1 : std::stoi(nc);
+            d.components[name] = components;
             d.fields[name] = std::move(values);
         }
     }
-    if (d.points.empty()) throw std::runtime_error(path.string() + ": no points");
+    checkSizes(path, d);
     return d;
 }
 

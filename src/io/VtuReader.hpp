@@ -17,7 +17,9 @@ struct VtuData {
     std::size_t numPoints() const { return points.size() / 3; }
 };
 
-/// Throws std::runtime_error naming the file on anything it cannot read.
+/// Throws std::runtime_error naming the file on anything it cannot read: a directory, a data array
+/// whose byte count or NumberOfComponents is not valid, Points not 3 values a point, a field not
+/// NumberOfComponents values a point.
 VtuData readVtu(const std::filesystem::path& path);
 
 }  // namespace blastsph

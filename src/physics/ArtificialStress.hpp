@@ -15,8 +15,11 @@ namespace blastsph {
 /// R_a of Gray, Monaghan & Swift (2001): -eps sigma+/rho^2 (zero for a compressive sigma).
 Mat3 artificialStress(const Mat3& sigma, double rho, double eps = 0.3);
 
-/// (W_ab/W_dd)^n, W_dd = W(initial spacing) > 0, n >= 0.
+/// (W_ab/W_dd)^n, W_dd = W(initial spacing), n >= 0. Zero where W_dd = 0: a kernel compressed
+/// below half the initial spacing (h_factor near its minimum of 0.5 and strong compression) has no
+/// reference value, and the ratio would be infinite.
 inline double artificialStressFactor(double W_ab, double W_dd, int n = 4) {
+    if (!(W_dd > 0)) return 0.0;
     const double f = W_ab / W_dd;
     double r = 1.0;
     for (int i = 0; i < n; ++i) r *= f;

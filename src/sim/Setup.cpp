@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <unistd.h>
 
 namespace blastsph {
 
@@ -15,22 +16,41 @@ double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj) {
     return burn.nb * spacing / (Dcj * std::sqrt(static_cast<double>(dim)));
 }
 
+/// Lattice indices [i0, i1] of a region's bounding box: points at origin + (i + 1/2) spacing.
 template <int D>
-static void latticePoints(const RegionSpec& r, std::vector<Vec3>& out) {
+static void latticeRange(const RegionSpec& r, Eigen::Vector3i& i0, Eigen::Vector3i& i1) {
     Vec3 lo, hi;
     r.shape.bounds(lo, hi);
-    Eigen::Vector3i i0 = Eigen::Vector3i::Zero(), i1 = Eigen::Vector3i::Zero();
+    i0.setZero();
+    i1.setZero();
     for (int k = 0; k < D; ++k) {
         i0[k] = static_cast<int>(std::ceil((lo[k] - r.latticeOrigin[k]) / r.spacing - 0.5 - 1e-9));
         i1[k] = static_cast<int>(std::floor((hi[k] - r.latticeOrigin[k]) / r.spacing - 0.5 + 1e-9));
     }
+}
+
+/// The lattice points of the region's bounding box (an upper bound of its particles).
+template <int D>
+static double boxPoints(const RegionSpec& r) {
+    Eigen::Vector3i i0, i1;
+    latticeRange<D>(r, i0, i1);
+    double n = 1;
+    for (int k = 0; k < D; ++k) n *= std::max(0, i1[k] - i0[k] + 1);
+    return n;
+}
+
+/// Calls f(p) for every lattice point p of the region inside its shape.
+template <int D, class F>
+static void forEachLatticePoint(const RegionSpec& r, F&& f) {
+    Eigen::Vector3i i0, i1;
+    latticeRange<D>(r, i0, i1);
     for (int kz = i0[2]; kz <= i1[2]; ++kz)
         for (int ky = i0[1]; ky <= i1[1]; ++ky)
             for (int kx = i0[0]; kx <= i1[0]; ++kx) {
                 Vec3 p = Vec3::Zero();
                 const Eigen::Vector3i idx(kx, ky, kz);
                 for (int k = 0; k < D; ++k) p[k] = r.latticeOrigin[k] + (idx[k] + 0.5) * r.spacing;
-                if (r.shape.contains(p)) out.push_back(p);
+                if (r.shape.contains(p)) f(p);
             }
 }
 
@@ -61,8 +81,69 @@ static int jointBody(const std::vector<JointSpec>& joints, const Vec3& p) {
     return body;
 }
 
+/// Which of region ri's lattice points (those inside its shape) get a particle: those that no
+/// later region paints over (only the later regions whose bounds overlap its own can) and, in a
+/// rock, those outside every open joint gap.
+class Placement {
+public:
+    Placement(const CaseSpec& spec, std::size_t ri, int dim) {
+        Vec3 lo, hi, l, h;
+        spec.regions[ri].shape.bounds(lo, hi);
+        for (std::size_t rj = ri + 1; rj < spec.regions.size(); ++rj) {
+            spec.regions[rj].shape.bounds(l, h);
+            if ((l.head(dim).array() <= hi.head(dim).array()).all() && (lo.head(dim).array() <= h.head(dim).array()).all())
+                later_.push_back(&spec.regions[rj].shape);
+        }
+        if (spec.materials[spec.regions[ri].material].isSolid()) joints_ = &spec.joints;
+    }
+    bool places(const Vec3& p) const {
+        for (const Shape* s : later_)
+            if (s->contains(p)) return false;
+        return !(joints_ && inJointGap(*joints_, p));
+    }
+
+private:
+    std::vector<const Shape*> later_;
+    const std::vector<JointSpec>* joints_ = nullptr;  ///< null: not a rock
+};
+
+/// The machine's physical memory, bytes (0 if unknown).
+static double physicalMemory() {
+    const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && pageSize > 0 ? static_cast<double>(pages) * static_cast<double>(pageSize) : 0.0;
+}
+
+/// Refuses, before any particle is made, a case whose particles do not fit the machine's physical
+/// memory: n particles need at least n Particles<D>::bytesPerParticle() bytes. The bounding boxes'
+/// lattice points bound n from above; only when that bound does not fit are the particles counted
+/// exactly (placed as setupParticles places them, without being made). The error names the region
+/// with the most particles.
+template <int D>
+static void checkParticleMemory(const CaseSpec& spec) {
+    const double memory = physicalMemory(), perParticle = static_cast<double>(Particles<D>::bytesPerParticle());
+    double bound = 0;
+    for (const RegionSpec& r : spec.regions) bound += boxPoints<D>(r);
+    if (!(memory > 0) || bound * perParticle <= memory) return;
+    std::vector<double> count(spec.regions.size(), 0.0);
+    for (std::size_t ri = 0; ri < spec.regions.size(); ++ri) {
+        const Placement place(spec, ri, D);
+        std::size_t n = 0;
+        forEachLatticePoint<D>(spec.regions[ri], [&](const Vec3& p) { n += place.places(p); });
+        count[ri] = static_cast<double>(n);
+    }
+    double total = 0;
+    for (double n : count) total += n;
+    if (total * perParticle <= memory) return;
+    const auto k = static_cast<std::size_t>(std::max_element(count.begin(), count.end()) - count.begin());
+    throw InputError(spec.file.string(), spec.regions[k].line, fmt::format("region[{}].spacing", k),
+                     fmt::format("the case has {:.0f} particles ({:.0f} in this region), which need at least {:.1f} GB "
+                                 "({:.0f} bytes each), more than this machine's memory ({:.1f} GB): use a larger spacing",
+                                 total, count[k], total * perParticle / 1e9, perParticle, memory / 1e9));
+}
+
 template <int D>
 Particles<D> setupParticles(const CaseSpec& spec) {
+    checkParticleMemory<D>(spec);
     Particles<D> P;
     const std::string file = spec.file.string();
     std::vector<Vec3> pts;
@@ -71,16 +152,14 @@ Particles<D> setupParticles(const CaseSpec& spec) {
         const RegionSpec& r = spec.regions[ri];
         const Material& mat = spec.materials[r.material];
         pts.clear();
-        latticePoints<D>(r, pts);
+        const Placement place(spec, ri, D);
+        forEachLatticePoint<D>(r, [&](const Vec3& p) {
+            if (place.places(p)) pts.push_back(p);
+        });
         const double rho = r.density.value_or(mat.rho0);
         const double e = initialEnergy(r, mat, rho);
         const double vol = std::pow(r.spacing, D);
-        std::size_t added = 0;
         for (const Vec3& p : pts) {
-            bool painted = false;  // a later region claims this point
-            for (std::size_t rj = ri + 1; rj < spec.regions.size() && !painted; ++rj)
-                painted = spec.regions[rj].shape.contains(p);
-            if (painted || (mat.isSolid() && inJointGap(spec.joints, p))) continue;
             const std::size_t a = P.size();
             P.resize(a + 1);
             P.id[a] = static_cast<std::int64_t>(a);
@@ -110,9 +189,8 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             if (const Jwl* j = std::get_if<Jwl>(&mat.eos))
                 P.burnInterval[a] = burnInterval(spec.burn, r.spacing, D, j->Dcj);
             regionOf.push_back(static_cast<int>(ri));
-            ++added;
         }
-        if (added == 0)
+        if (pts.empty())
             throw InputError(file, r.line, fmt::format("region[{}].shape", ri),
                              "the region holds no particles (shape smaller than the spacing, or fully painted over by later regions)");
     }

@@ -3,7 +3,9 @@
 // integrator (sim/Leapfrog). All fields are permuted together by reorder() so that storage can be
 // sorted by (material, cell) for memory locality; `id` keeps each particle's original index.
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/Dim.hpp"
@@ -73,6 +75,15 @@ struct Particles {
         f(h); f(p); f(c); f(burnFraction); f(sigmaOverRho2); f(artificialStress); f(stress);
         f(interfaceSigmaOverRho2); f(touchesRock);
         f(dvdt); f(xsph); f(drhodt); f(dedt); f(dalphadt); f(ddamageRootdt); f(divv); f(gradv); f(dSdt);
+    }
+
+    /// Bytes one particle takes in the arrays above: the sum of their element sizes (resize(n)
+    /// allocates at least n times this).
+    static std::size_t bytesPerParticle() {
+        Particles empty;
+        std::size_t bytes = 0;
+        empty.forEachArray([&bytes](auto& a) { bytes += sizeof(typename std::decay_t<decltype(a)>::value_type); });
+        return bytes;
     }
 
     /// Resize every array to n (new entries value-initialised / zero).

@@ -85,6 +85,7 @@ TEST(ArtificialStress, PairFactor) {
     EXPECT_DOUBLE_EQ(artificialStressFactor(1.3, 1.3), 1.0);
     EXPECT_DOUBLE_EQ(artificialStressFactor(0.5, 1.0), 0.0625);
     EXPECT_DOUBLE_EQ(artificialStressFactor(0.5, 1.0, 2), 0.25);
+    EXPECT_EQ(artificialStressFactor(0.5, 0.0), 0.0) << "a kernel that no longer reaches the spacing: no factor, not inf";
     EXPECT_DOUBLE_EQ(artificialStressFactor(2.0, 1.0, 3), 8.0);
     EXPECT_DOUBLE_EQ(artificialStressFactor(0.0, 1.0), 0.0);
     EXPECT_DOUBLE_EQ(artificialStressFactor(0.3, 0.7, 0), 1.0);

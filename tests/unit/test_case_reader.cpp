@@ -21,6 +21,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -1121,4 +1122,120 @@ TEST_F(CaseReaderTest, DataFileNamingAnotherFile) {
     const std::string text = "[case]\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"g\"\nfile = \"chain.toml\"\n";
     const fs::path f = write("useschain.toml", text);
     expectNames(expectInputError([&] { readCase(f); }), d, lineOf(data, "file ="), "file");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Review fixes: each error names the key it is about.
+
+namespace {
+/// kGasHead with an inline granite ("rock") after the air; `extra` lines go into the rock.
+std::string withRock(const std::string& extra) {
+    return kGasHead + "\n[[material]]\nname = \"rock\"\ntype = \"rock\"\nrho0 = 2261.0\nE = 17.83e9\nnu = 0.271\n"
+                      "sigma_c = 106e6\nsigma_t = 5e6\n" + extra + kGasRegion;
+}
+/// kGasHead's air replaced by an inline JWL explosive (TNT's numbers) with `from` replaced by `to`.
+std::string inlineJwl(const std::string& from, const std::string& to) {
+    const std::string jwl = "[case]\nname = \"jwl\"\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"tnt\"\n"
+                            "type = \"jwl\"\nrho0 = 1630.0\nA = 371.2e9\nB = 3.231e9\nR1 = 4.15\nR2 = 0.95\nomega = 0.30\n"
+                            "E0 = 7.0e9\nD_cj = 6930.0\n\n[[region]]\nmaterial = \"tnt\"\nspacing = 1e-3\n"
+                            "shape = { type = \"segment\", min = 0.0, max = 0.02 }\n\n[[detonator]]\nposition = 0.0\n";
+    return replaced(jwl, from, to);
+}
+}  // namespace
+
+// weibull_k and weibull_vref are two ways to give one number: both is an error that says so, not
+// "unknown key".
+TEST_F(CaseReaderTest, WeibullKAndVrefAreAlternatives) {
+    const std::string text = withRock("weibull_k = 1e30\nweibull_vref = 5e-5\n");
+    const fs::path f = write("weibull.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "weibull_vref"), "material[1].weibull_vref");
+    EXPECT_NE(std::string(e.what()).find("alternatives"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+    EXPECT_NO_THROW(readCase(write("k.toml", withRock("weibull_k = 1e30\n"))));
+    EXPECT_NO_THROW(readCase(write("vref.toml", withRock("weibull_vref = 5e-5\n"))));
+}
+
+// An empty data-file name or a directory: an error naming the case file, the line and the key.
+TEST_F(CaseReaderTest, DataFileThatIsEmptyOrADirectoryNamesTheKey) {
+    fs::create_directories(dir_ / "adir");
+    for (const char* name : {"", "adir"}) {
+        const std::string text = replaced(kGasHead, "type = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.2\n",
+                                          fmt::format("file = \"{}\"\n", name)) + kGasRegion;
+        const fs::path f = write("dirdata.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "file ="), "material[0].file");
+    }
+}
+
+// A cylinder with z_min >= z_max holds no particle: named as such, at its z_max key.
+TEST_F(CaseReaderTest, CylinderWithZMaxNotAboveZMin) {
+    for (const char* range : {"z_min = 1.0, z_max = 0.0", "z_min = 0.5, z_max = 0.5"}) {
+        const std::string text = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
+                                              "shape = { type = \"cylinder\", center = [0.0, 0.0], radius = 1.0, " +
+                                 std::string(range) + " }\n";
+        const fs::path f = write("cylinder.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "cylinder"), "region[0].shape.z_max");
+    }
+}
+
+// A negative seed used to wrap to 2^64 - 5.
+TEST_F(CaseReaderTest, NegativeSeed) {
+    const std::string text = withRock("seed = -5\n");
+    const fs::path f = write("seed.toml", text);
+    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "seed"), "material[1].seed");
+    EXPECT_EQ(readCase(write("seed0.toml", withRock("seed = 0\n"))).materials[1].solid->seed, 0u);
+    EXPECT_EQ(readCase(write("seed_default.toml", withRock(""))).materials[1].solid->seed, 1u);  // README's default
+}
+
+// Profiles are 1D only: `profiles = true` in 2D or 3D is accepted (cases share [output] tables)
+// and recorded as false in used_parameters.toml, as the run writes none.
+TEST_F(CaseReaderTest, ProfilesAreRecordedFalseOutside1D) {
+    const std::string text = gasHead(2) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
+                                          "shape = { type = \"box\", min = [0.0, 0.0], max = [1.0, 1.0] }\n"
+                                          "\n[output]\nprofiles = true\n";
+    const CaseSpec c = readCase(write("profiles2d.toml", text));
+    EXPECT_FALSE(c.output.profiles);
+    EXPECT_EQ(c.used["output"]["profiles"].value<bool>(), false);
+    const CaseSpec one = readCase(write("profiles1d.toml", kGasHead + kGasRegion + "\n[output]\nprofiles = true\n"));
+    EXPECT_TRUE(one.output.profiles);
+    EXPECT_EQ(one.used["output"]["profiles"].value<bool>(), true);
+}
+
+// JWL parameters outside their physical ranges: A, B >= 0, 0 < omega <= 3; in a data file the
+// error names the data file.
+TEST_F(CaseReaderTest, JwlParametersOutsideTheirRanges) {
+    EXPECT_NO_THROW(readCase(write("jwl_ok.toml", inlineJwl("", ""))));
+    for (const auto& [from, to, key] : {std::tuple{"A = 371.2e9", "A = -1e9", "A"}, {"B = 3.231e9", "B = -1.0", "B"},
+                                        {"omega = 0.30", "omega = 50.0", "omega"}, {"omega = 0.30", "omega = 0.0", "omega"}}) {
+        const std::string text = inlineJwl(from, to);
+        const fs::path f = write("jwl.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, to), std::string("material[0].") + key);
+    }
+    const std::string data = "name = \"x\"\ntype = \"jwl\"\nrho0 = 1630.0\nA = 371.2e9\nB = 3.231e9\nR1 = 4.15\n"
+                             "R2 = 0.95\nomega = 50.0\nE0 = 7.0e9\nD_cj = 6930.0\n";
+    const fs::path d = write("bad_jwl.toml", data);
+    const fs::path f = write("usesjwl.toml", replaced(inlineJwl("", ""), "type = \"jwl\"\nrho0 = 1630.0\nA = 371.2e9\n"
+                                                      "B = 3.231e9\nR1 = 4.15\nR2 = 0.95\nomega = 0.30\nE0 = 7.0e9\n"
+                                                      "D_cj = 6930.0\n", "file = \"bad_jwl.toml\"\n"));
+    expectNames(expectInputError([&] { readCase(f); }), d, lineOf(data, "omega"), "omega");
+}
+
+// Just over the lattice limit: the message's two numbers read differently (both were "1e+08").
+TEST_F(CaseReaderTest, LatticeLimitMessageShowsTheDifference) {
+    const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01", "spacing = 1e-8");  // 1e8 + 1 points
+    const fs::path f = write("limit.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "spacing"), "region[0].spacing");
+    EXPECT_NE(std::string(e.what()).find("holds 100000001 lattice points"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(100000000)"), std::string::npos) << e.what();
+}
+
+// The memory check counts the particles, not the bounding boxes' lattice points: a thin slab left
+// of a 460^3-point box (more than most machines hold as particles) is set up.
+TEST_F(CaseReaderTest, MemoryCheckCountsParticlesNotBoundingBoxes) {
+    const std::string text = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 1e-3\nshape = { type = \"difference\", of = ["
+                                          "{ type = \"box\", min = [0.0, 0.0, 0.0], max = [0.46, 0.46, 0.46] }, "
+                                          "{ type = \"box\", min = [-1.0, -1.0, -1.0], max = [1.0, 1.0, 0.459] }] }\n";
+    const Particles<3> P = setupParticles<3>(readCase(write("slab.toml", text)));
+    EXPECT_EQ(P.size(), 460u * 460u);
 }

@@ -1,8 +1,12 @@
 // Tests of the fragment analysis (analysis/Fragments.hpp) on constructed damage fields with known
 // answers: lattice blocks cut by lines/planes of damaged particles (1D, 2D, 3D), thresholds,
 // non-rock particles, storage-order independence, and the crushed zone and radial cracks round a
-// hole (a crushed disc plus straight radial damage lines of known lengths).
+// hole (a crushed disc plus straight radial damage lines of known lengths); and the analysis of a
+// snapshot file (analysis/FragmentRun.hpp), whose errors name the file at fault.
 #include "analysis/Fragments.hpp"
+#include "analysis/FragmentRun.hpp"
+#include "io/Vtu.hpp"
+#include "sim/Setup.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +14,8 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -509,4 +515,83 @@ TEST(Fragments, RejectsInconsistentInput) {
     EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
     P.damage.pop_back();
     EXPECT_THROW(findFragments(P, {kRock}), std::invalid_argument);
+}
+
+namespace {
+
+/// A 1D granite bar (50 particles) and a snapshot of it: `velocityComponents` values a particle
+/// in its velocity field (a run writes 3).
+struct SnapshotOfABar {
+    std::filesystem::path dir, vtu;
+    CaseSpec spec;
+    explicit SnapshotOfABar(int velocityComponents) {
+        dir = std::filesystem::temp_directory_path() / ("blastsph_fragment_run_" + std::to_string(::getpid()));
+        std::filesystem::remove_all(dir);
+        std::filesystem::create_directories(dir);
+        std::ofstream(dir / "bar.toml")
+            << "[case]\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+               "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\n"
+               "material = \"granite\"\nspacing = 0.02\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+        spec = readCase(dir / "bar.toml");
+        const Particles<1> P = setupParticles<1>(spec);
+        const std::size_t n = P.size();
+        std::vector<std::array<double, 3>> pts(n);
+        VtuField id{"id", 1, {}}, mat{"material", 1, {}}, mass{"mass", 1, P.mass}, rho{"density", 1, P.rho},
+            h{"smoothing_length", 1, P.h}, damage{"damage", 1, P.damage},
+            vel{"velocity", velocityComponents, std::vector<double>(n * velocityComponents, 0.0)};
+        for (std::size_t a = 0; a < n; ++a) {
+            pts[a] = {P.x[a][0], 0, 0};
+            id.data.push_back(static_cast<double>(P.id[a]));
+            mat.data.push_back(P.material[a]);
+        }
+        vtu = dir / "snap.vtu";
+        writeVtu(vtu, pts, {id, mat, mass, rho, h, damage, vel}, 0.0);
+    }
+    ~SnapshotOfABar() { std::filesystem::remove_all(dir); }
+};
+
+/// The message of the std::runtime_error that f throws ("" if none).
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no exception";
+    return "";
+}
+
+}  // namespace
+
+TEST(FragmentRun, AnalysesASnapshotOfTheCase) {
+    const SnapshotOfABar s(3);
+    const std::string summary = fragmentsFromSnapshot(s.spec, s.vtu, s.dir / "out", 0.9);
+    EXPECT_NE(summary.find("fragments: 1 "), std::string::npos) << summary;
+    EXPECT_TRUE(std::filesystem::exists(s.dir / "out" / "fragments.csv"));
+}
+
+// A velocity of one component (n values where 3n are needed) is an error naming the snapshot and
+// the field; the analysis used to read past the end of the array.
+TEST(FragmentRun, VelocityWithOneComponentIsAnError) {
+    const SnapshotOfABar s(1);
+    const std::string what = errorOf([&] { fragmentsFromSnapshot(s.spec, s.vtu, s.dir / "out", 0.9); });
+    EXPECT_EQ(what.rfind(s.vtu.string() + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find("field velocity has 1 components"), std::string::npos) << what;
+    EXPECT_FALSE(std::filesystem::exists(s.dir / "out"));
+}
+
+// An output folder (-o) that is a regular file: the error names it, not the snapshot, and the
+// file is left as it was.
+TEST(FragmentRun, OutputFolderThatIsAFileIsNamed) {
+    const SnapshotOfABar s(3);
+    const auto out = s.dir / "plainfile";
+    std::ofstream(out) << "keep\n";
+    const std::string what = errorOf([&] { fragmentsFromSnapshot(s.spec, s.vtu, out, 0.9); });
+    EXPECT_EQ(what.rfind(out.string() + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find("not a directory"), std::string::npos) << what;
+    EXPECT_EQ(what.find(s.vtu.string()), std::string::npos) << what;
+    std::ifstream in(out);
+    std::string text;
+    std::getline(in, text);
+    EXPECT_EQ(text, "keep");
 }

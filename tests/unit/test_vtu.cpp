@@ -1,12 +1,15 @@
-// Tests of the ParaView writers (io/Vtu) and atomic file output (io/AtomicFile).
+// Tests of the ParaView writers (io/Vtu), their reader (io/VtuReader) and atomic file output (io/AtomicFile).
 // The .vtu files are checked with an independent reader (Python meshio, VTK XML file formats)
 // that compares every value read with the values written, bit for bit.
 #include "io/AtomicFile.hpp"
 #include "io/Vtu.hpp"
+#include "io/VtuReader.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
@@ -236,4 +239,89 @@ TEST_F(VtuTest, EnsureWritableDirectoryCreatesIt) {
     EXPECT_TRUE(fs::is_directory(out));
     EXPECT_TRUE(fs::is_empty(out));  // probe removed
     ensureWritableDirectory(out);    // existing directory is fine
+}
+
+namespace {
+
+/// A two-point snapshot: density (1 component) and velocity (3), as writeVtu writes them.
+fs::path writeSmallVtu(const fs::path& p) {
+    writeVtu(p, {{0, 0, 0}, {1, 0, 0}}, {{"density", 1, {1.0, 2.0}}, {"velocity", 3, {1, 2, 3, 4, 5, 6}}}, 0.5);
+    return p;
+}
+
+/// `text` with its first `from` replaced by `to` (which must be there).
+std::string replacedOnce(std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+std::string base64(const std::string& raw) {
+    const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < raw.size(); i += 3) {
+        unsigned v = static_cast<unsigned char>(raw[i]) << 16;
+        if (i + 1 < raw.size()) v |= static_cast<unsigned char>(raw[i + 1]) << 8;
+        if (i + 2 < raw.size()) v |= static_cast<unsigned char>(raw[i + 2]);
+        const std::size_t used = std::min<std::size_t>(3, raw.size() - i);  // bytes in this group: used + 1 characters
+        for (std::size_t k = 0; k < 4; ++k) out += k <= used ? a[(v >> (18 - 6 * k)) & 63] : '=';
+    }
+    return out;
+}
+
+/// readVtu(p) throws std::runtime_error whose message names p and contains `part`.
+void expectReadError(const fs::path& p, const std::string& part) {
+    try {
+        readVtu(p);
+        ADD_FAILURE() << "no exception for " << part;
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind(p.string() + ": ", 0), 0u) << what;
+        EXPECT_NE(what.find(part), std::string::npos) << what;
+    }
+}
+
+}  // namespace
+
+TEST_F(VtuTest, ReaderReadsBackWhatWasWritten) {
+    const VtuData d = readVtu(writeSmallVtu(dir_ / "a.vtu"));
+    EXPECT_EQ(d.time, 0.5);
+    EXPECT_EQ(d.numPoints(), 2u);
+    EXPECT_EQ(d.fields.at("velocity"), (std::vector<double>{1, 2, 3, 4, 5, 6}));
+    EXPECT_EQ(d.components.at("velocity"), 3);
+    EXPECT_EQ(d.components.at("density"), 1);
+}
+
+// A byte count near 2^64 (bytes + 8 used to overflow and pass the size check).
+TEST_F(VtuTest, ReaderRejectsAByteCountLargerThanItsData) {
+    const fs::path p = writeSmallVtu(dir_ / "a.vtu");
+    std::string raw(16, '\0');
+    const std::uint64_t huge = ~std::uint64_t(7);  // a multiple of 8
+    std::memcpy(raw.data(), &huge, 8);
+    const std::string text = readFile(p);
+    const auto open = text.find('>', text.find("Name=\"density\"")) + 1, close = text.find("</DataArray>", open);
+    writeText(p, text.substr(0, open) + base64(raw) + text.substr(close));
+    expectReadError(p, "bad data array density");
+}
+
+TEST_F(VtuTest, ReaderRejectsANonNumericComponentCount) {
+    const fs::path p = writeSmallVtu(dir_ / "a.vtu");
+    writeText(p, replacedOnce(readFile(p), "Name=\"velocity\" NumberOfComponents=\"3\"", "Name=\"velocity\" NumberOfComponents=\"three\""));
+    expectReadError(p, "'velocity' has NumberOfComponents=\"three\"");
+}
+
+// A field must hold NumberOfPoints x components values: a velocity of n values (not 3n) used to be
+// accepted, and `blastsph fragments` read past its end.
+TEST_F(VtuTest, ReaderRejectsAFieldOfTheWrongLength) {
+    const fs::path p = writeSmallVtu(dir_ / "a.vtu");
+    const std::string text = readFile(p);
+    writeText(p, replacedOnce(text, "Name=\"density\" NumberOfComponents=\"1\"", "Name=\"density\" NumberOfComponents=\"3\""));
+    expectReadError(p, "'density' holds 2 values, not 6");
+    writeText(p, replacedOnce(text, "Name=\"velocity\" NumberOfComponents=\"3\"", "Name=\"velocity\" NumberOfComponents=\"1\""));
+    expectReadError(p, "'velocity' holds 6 values, not 2");
+}
+
+TEST_F(VtuTest, ReaderSaysADirectoryIsOne) {
+    fs::create_directories(dir_ / "snap.vtu");
+    expectReadError(dir_ / "snap.vtu", "is a directory");
 }

@@ -4,6 +4,8 @@
 // (exit 0, OUTDIR created), so that the checks can tell the two apart.
 #include <gtest/gtest.h>
 
+#include "sph/Particles.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -314,8 +316,9 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
     std::vector<std::string> usages = {"", "run", "run " + f + " --no-such-flag", "run " + f + " --threads two",
                                              "frobnicate " + f, "run " + f + " --checkpoint-every soon"};
     // --checkpoint-every takes simulated seconds or "<n>min", nothing else: a unit typo is not
-    // read as a number of simulated seconds (a "10m" would otherwise never checkpoint)
-    for (const char* bad : {"10m", "5x", "0.05s", "-1", "0", "nan", "inf", "0min", "min", "1e-6 min"})
+    // read as a number of simulated seconds (a "10m" would otherwise never checkpoint); an empty
+    // one is not "no checkpoints"
+    for (const char* bad : {"10m", "5x", "0.05s", "-1", "0", "nan", "inf", "0min", "min", "1e-6 min", ""})
         usages.push_back("run " + f + " --checkpoint-every '" + bad + "'");
     for (const std::string& args : usages) {
         const CliResult r = runCli(dir, args + " -o " + quote((dir / "out").string()));
@@ -338,6 +341,10 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
         EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
     }
     EXPECT_FALSE(fs::exists(dir / "out"));
+    // an unknown subcommand is named (CLI11 alone says "A subcommand is required")
+    const CliResult unknown = runCli(dir, "frobnicate " + f);
+    EXPECT_EQ(unknown.exitCode, 2) << unknown.err;
+    EXPECT_NE(unknown.err.find("unknown subcommand 'frobnicate'"), std::string::npos) << unknown.err;
     EXPECT_EQ(runCli(dir, "--help").exitCode, 0);
     EXPECT_EQ(runCli(dir, "run --help").exitCode, 0);
     fs::remove_all(dir);
@@ -371,5 +378,50 @@ TEST(BadFragmentsInput, SnapshotOfAnotherCaseOrNoRock) {
     EXPECT_NE(noRock.err.find(gas.string()), std::string::npos) << noRock.err;
     EXPECT_NE(noRock.err.find("no rock"), std::string::npos) << noRock.err;
     EXPECT_FALSE(fs::exists(out));
+    // a directory as the snapshot says so; an -o that is a regular file is named, not the snapshot
+    const CliResult folder = runCli(dir, fmt::format("fragments {} {} -o {}", quote(rock.string()), quote(run.string()), quote(out.string())));
+    EXPECT_EQ(folder.exitCode, 1) << folder.err;
+    EXPECT_NE(folder.err.find(run.string() + ": is a directory"), std::string::npos) << folder.err;
+    const fs::path plain = dir / "plainfile";
+    std::ofstream(plain) << "keep\n";
+    const CliResult file = runCli(dir, fmt::format("fragments {} {} -o {}", quote(rock.string()), quote(snap.string()), quote(plain.string())));
+    EXPECT_EQ(file.exitCode, 1) << file.err;
+    EXPECT_NE(file.err.find(plain.string() + ": exists and is not a directory"), std::string::npos) << file.err;
+    EXPECT_EQ(file.err.find(snap.string()), std::string::npos) << file.err;
+    EXPECT_EQ(readFile(plain), "keep\n");
+    EXPECT_FALSE(fs::exists(out));
+    fs::remove_all(dir);
+}
+
+// More particles than the machine's memory holds (3D gas boxes of about 1e8 lattice points each,
+// within the reader's per-region limit, as many as it takes): an error naming the region with the
+// most particles and its spacing, with the count and the bytes, before any particle is made. The
+// run is limited to 4 GB of address space, so that making them would fail (std::bad_alloc) rather
+// than exhaust the machine.
+TEST(BadInputCliMemory, MoreParticlesThanTheMachineHoldsIsAnErrorBeforeAnyIsMade) {
+    const fs::path dir = freshDir("memory");
+    const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    const double perBox = 450.0 * 450 * 450 * static_cast<double>(blastsph::Particles<3>::bytesPerParticle());
+    const int boxes = static_cast<int>(memory / perBox) + 2;  // two at least: the error names the larger
+    std::string text = "[case]\nname = \"big\"\ndimension = 3\nend_time = 1e-3\n\n"
+                       "[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.2\n";
+    for (int k = 0; k < boxes; ++k)  // side 0.45 m at 1 mm: 450^3 points; the last one, the largest, 460^3
+        text += fmt::format("\n[[region]]{}\nmaterial = \"air\"\nspacing = 1e-3\npressure = 1e5\n"
+                            "shape = {{ type = \"box\", min = [{}, 0.0, 0.0], max = [{}, {}, {}] }}\n",
+                            k + 1 == boxes ? "  # largest" : "", 0.5 * k, 0.5 * k + (k + 1 == boxes ? 0.46 : 0.45),
+                            k + 1 == boxes ? 0.46 : 0.45, k + 1 == boxes ? 0.46 : 0.45);
+    const fs::path file = dir / "big.toml";
+    std::ofstream(file, std::ios::binary) << text;
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {}", quote(file.string()), quote(outDir.string())), 120,
+                               "sh -c 'ulimit -v 4000000; exec \"$0\" \"$@\"'");
+    std::cout << "[Memory, " << boxes << " boxes] exit " << r.exitCode << ", stderr: " << r.err;
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find(fmt::format("{}:{}: key 'region[{}].spacing'", file.string(), lineOf(text, "# largest"), boxes - 1)),
+              std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(fmt::format("{} in this region", 460 * 460 * 460)), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("GB"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(outDir));
     fs::remove_all(dir);
 }
