@@ -112,6 +112,16 @@ std::pair<int, std::string> runLogged(const std::string& args, const fs::path& l
     return {rc, slurp(log)};
 }
 
+/// Runs tnt_1d_short.toml into `out` with a checkpoint every 2 us; returns the first (at 2 us).
+fs::path firstCheckpointOfAShortRun(const fs::path& out) {
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    fs::path ckpt;
+    for (const auto& e : fs::directory_iterator(out / "checkpoints"))
+        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();
+    EXPECT_FALSE(ckpt.empty());
+    return ckpt;
+}
+
 /// The single checkpoint file of a folder.
 fs::path onlyCheckpoint(const fs::path& dir) {
     fs::path ckpt;
@@ -227,11 +237,7 @@ TEST(Restart, CorruptCheckpointIsRefused) {
 // the case's end_time. A longer end_time is accepted: a run may be continued further.
 TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
     const fs::path d = fresh("other_case");
-    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + d.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
-    fs::path ckpt;
-    for (const auto& e : fs::directory_iterator(d / "checkpoints"))
-        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();  // the first, at 2 us
-    ASSERT_FALSE(ckpt.empty());
+    const fs::path ckpt = firstCheckpointOfAShortRun(d);
     auto variant = [&](Edits edits) { return variantCase(d, std::move(edits)); };
     struct Probe { Edits edits; std::string message; };
     const Probe probes[] = {{{{"h_factor = 2.0", "h_factor = 1.5"}}, "differs from the case's"},
@@ -351,10 +357,7 @@ TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
 TEST(Restart, AGaugeTheCheckpointLacksIsRefusedBeforeAnyOutput) {
     const fs::path d = fresh("gauge");
     const fs::path out = d / "out";
-    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
-    fs::path ckpt;
-    for (const auto& e : fs::directory_iterator(out / "checkpoints"))
-        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();
+    const fs::path ckpt = firstCheckpointOfAShortRun(out);
     const fs::path renamed = variantCase(d, {{"name = \"x50mm\"", "name = \"at50mm\""}});
     const std::string used = slurp(out / "used_parameters.toml");
     std::vector<fs::path> before;
@@ -376,10 +379,7 @@ TEST(Restart, AGaugeTheCheckpointLacksIsRefusedBeforeAnyOutput) {
 TEST(Restart, ChangedNumericsAreNamedInAWarning) {
     const fs::path d = fresh("numerics");
     const fs::path out = d / "out";
-    ASSERT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
-    fs::path ckpt;
-    for (const auto& e : fs::directory_iterator(out / "checkpoints"))
-        if (ckpt.empty() || e.path() < ckpt) ckpt = e.path();
+    const fs::path ckpt = firstCheckpointOfAShortRun(out);
     const fs::path same = variantCase(d, {}, "same.toml");
     const fs::path smaller = variantCase(d, {{"[output]", "[numerics]\ncfl = 0.15\n\n[output]"}}, "smaller.toml");
     auto [rc, log] = runLogged(same.string() + " -o " + (d / "o1").string() + " -q --threads 1 --restart " + ckpt.string(), d / "e1.txt");
