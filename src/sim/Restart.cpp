@@ -63,7 +63,6 @@ void pruneCheckpoints(const fs::path& dir, long step) {
 }
 
 void exportCounters(const RunCounters& c, CheckpointState& s) {
-    s.numbers.emplace_back("run.next", static_cast<double>(c.next));
     s.numbers.emplace_back("run.particle_steps", c.particleSteps);
     s.numbers.emplace_back("run.pair_steps", c.pairSteps);
     const double v[] = {c.start.mass, c.start.momentum[0], c.start.momentum[1], c.start.momentum[2],
@@ -71,13 +70,14 @@ void exportCounters(const RunCounters& c, CheckpointState& s) {
     for (int k = 0; k < 7; ++k) s.numbers.emplace_back(fmt::format("run.start.{}", k), v[k]);
 }
 
-void importCounters(RunCounters& c, const CheckpointState& s) {
+/// The counters exportCounters wrote (a checkpoint before 2026-12-17 also holds a "run.next",
+/// no longer read).
+static void importCounters(RunCounters& c, const CheckpointState& s) {
     auto get = [&](const std::string& key) {
         for (const auto& [k, v] : s.numbers)
             if (k == key) return v;
         throw std::runtime_error("checkpoint lacks '" + key + "'");
     };
-    c.next = static_cast<std::size_t>(get("run.next"));
     c.particleSteps = get("run.particle_steps");
     c.pairSteps = get("run.pair_steps");
     double v[7];
@@ -151,9 +151,8 @@ RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const
     }
     checkMaterials(spec, r.state, name);
     // Every record the run and its outputs continue from, before anything is written.
-    RunCounters counters;
     try {
-        importCounters(counters, r.state);
+        importCounters(r.counters, r.state);
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(name + ": " + e.what());
     }

@@ -15,15 +15,14 @@
 
 namespace blastsph {
 
-/// A run's progress through its output times and its work and conservation counters.
+/// A run's work and conservation counters. (Its next output time is not stored: a restart finds
+/// it from the checkpoint's time, as the output times may have changed.)
 struct RunCounters {
-    std::size_t next = 0;  ///< next output time
     double particleSteps = 0, pairSteps = 0;
     Conserved start;       ///< mass, momentum and energy at t = 0
 };
 
 void exportCounters(const RunCounters& c, CheckpointState& s);
-void importCounters(RunCounters& c, const CheckpointState& s);
 
 /// Each material's parameters and the [numerics] used, recorded so that a restart can check them.
 void exportCaseParameters(const CaseSpec& spec, CheckpointState& s);
@@ -48,6 +47,7 @@ struct RestartState {
     Particles<D> particles;
     std::vector<FlawTable> flaws;
     CheckpointState state;
+    RunCounters counters;  ///< read from `state`
 };
 
 /// Reads `file` and checks it against the case (`set`: the case's particles as set up): the same

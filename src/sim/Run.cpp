@@ -134,7 +134,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     Progress progress(spec.endTime, opt.quiet);
     const std::vector<double> times = snapshotTimes(spec);
     RunCounters k;
-    std::size_t& next = k.next;
+    std::size_t next = 0;  // index of the next output time
     double& particleSteps = k.particleSteps;
     double& pairSteps = k.pairSteps;
     Conserved& start = k.start;
@@ -161,10 +161,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             const CheckpointState& s = restart->state;
             sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
             sim.importState(s);
-            importCounters(k, s);
-            // The next output time from the checkpoint's time, not its stored index: a restart may
-            // change [output] (the stored index is that of the old list). A time the checkpoint has
-            // passed is not written.
+            k = restart->counters;
+            // The next output time from the checkpoint's time: a restart may change [output]. A
+            // time the checkpoint has passed is not written.
             next = firstTimeAfter(times, sim.time());
             out.importState(s, s.time);
             while (opt.checkpointEvery > 0 && nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
