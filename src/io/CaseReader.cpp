@@ -343,7 +343,7 @@ CaseSpec readCase(const fs::path& file) {
             if (stem.empty() || stem[0] == '.') stem.insert(0, "case");
             c.name = t.string("name", stem.substr(0, 200));
         }
-        if (!t.has("dimension")) t.fail("dimension", "missing required key (1, 2 or 3)");
+        if (!t.has("dimension")) t.failMissing("dimension", "missing required key (1, 2 or 3)");
         c.dim = static_cast<int>(t.integer("dimension", 0));
         if (c.dim < 1 || c.dim > 3) t.fail("dimension", "must be 1, 2 or 3");
         c.endTime = t.positive("end_time");
@@ -356,9 +356,9 @@ CaseSpec readCase(const fs::path& file) {
         c.materials.push_back(std::move(m));
         c.minFlawsLines.push_back(t.line("min_flaws"));
     }
-    if (c.materials.empty()) top.fail("material", "at least one [[material]] is required");
+    if (c.materials.empty()) top.failMissing("material", "at least one [[material]] is required");
     for (const auto& t : top.tables("region")) c.regions.push_back(readRegion(t, c));
-    if (c.regions.empty()) top.fail("region", "at least one [[region]] is required");
+    if (c.regions.empty()) top.failMissing("region", "at least one [[region]] is required");
     for (const auto& t : top.tables("detonator")) {
         DetonatorSpec d;
         d.line = t.line();

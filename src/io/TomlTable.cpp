@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -31,9 +32,46 @@ const toml::node* TomlTable::node(std::string_view key) const {
     return table_->get(key);
 }
 
+// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions: "centre" and
+// "center" are 1 apart).
+static std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        }
+    }
+    return d[a.size()][b.size()];
+}
+
+// Close enough to be a misspelling: one edit for short keys, two for keys of 5 or more letters
+// ("min" and "max" are two apart and both legitimate).
+static bool looksLikeMisspelling(std::string_view a, std::string_view b) {
+    if (a == b) return false;
+    const std::size_t allowed = std::min(a.size(), b.size()) >= 5 ? 2 : 1;
+    return editDistance(a, b) <= allowed;
+}
+
+void TomlTable::failMissing(std::string_view key, const std::string& message) const {
+    // A misspelt key is never read, so without this the user hears only of the key it should have
+    // been: name the unread key that looks like it.
+    for (auto&& [k, v] : *table_) {
+        const std::string given(k.str());
+        if (used_->count(given) || !looksLikeMisspelling(given, key)) continue;
+        throw InputError(file_, static_cast<long>(v.source().begin.line), qualified(key),
+                         fmt::format("{}; is '{}' on this line a misspelling of it?", message, given));
+    }
+    fail(key, message);
+}
+
 const toml::node& TomlTable::required(std::string_view key) const {
     const toml::node* n = node(key);
-    if (!n) fail(key, "missing required key");
+    if (!n) failMissing(key, "missing required key");
     return *n;
 }
 
@@ -183,9 +221,9 @@ std::vector<double> TomlTable::numbers(std::string_view key, std::vector<double>
 }
 
 TomlTable TomlTable::table(std::string_view key) const {
-    if (!has(key)) fail(key, "missing required table");
+    if (!has(key)) failMissing(key, "missing required table");
     auto t = optionalTable(key);
-    if (!t) fail(key, "missing required table");
+    if (!t) failMissing(key, "missing required table");
     return *t;
 }
 
@@ -235,10 +273,13 @@ std::vector<TomlTable> TomlTable::tableArray(std::string_view key) const {
 
 void TomlTable::finish() const {
     for (auto&& [k, v] : *table_) {
-        if (!used_->count(std::string(k.str()))) {
-            throw InputError(file_, static_cast<long>(v.source().begin.line), qualified(k.str()),
-                             "unknown key (check its spelling; see README's case-file reference)");
-        }
+        const std::string given(k.str());
+        if (used_->count(given)) continue;
+        std::string hint = "check its spelling; see README's case-file reference";
+        for (const std::string& known : *used_)
+            if (looksLikeMisspelling(given, known)) hint = fmt::format("did you mean '{}'?", known);
+        throw InputError(file_, static_cast<long>(v.source().begin.line), qualified(given),
+                         fmt::format("unknown key ({})", hint));
     }
 }
 

@@ -52,6 +52,9 @@ public:
     /// Throw for any key that no accessor has read.
     void finish() const;
     [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+    /// fail() for a required key that is absent, naming an unread key of this table that looks
+    /// like a misspelling of it (at that key's line).
+    [[noreturn]] void failMissing(std::string_view key, const std::string& message) const;
     long line(std::string_view key) const;  ///< line of the key (or of the table if absent)
     long line() const;
     const std::string& file() const { return file_; }

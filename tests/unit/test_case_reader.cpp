@@ -556,6 +556,46 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
     EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
 }
 
+TEST_F(CaseReaderTest, MisspeltRequiredKeyIsNamed) {
+    // A misspelt required key is never read: the message names it and its line, not only the key
+    // it should have been.
+    struct Case { std::string from, to, key; };
+    const std::vector<Case> cases = {
+        {"spacing = 0.01", "spacng = 0.01", "region[0].spacing"},
+        {"rho0 = 1.2", "rho = 1.2", "material[0].rho0"},
+        {"end_time = 1e-3", "endtime = 1e-3", "case.end_time"},
+        {"[[material]]", "[[materal]]", "material"},
+    };
+    for (const Case& c : cases) {
+        std::string text = kGasHead + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
+                                      "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+        text.replace(text.find(c.from), c.from.size(), c.to);
+        const fs::path f = write("misspelt.toml", text);
+        const InputError e = expectInputError([&] { readCase(f); });
+        expectNames(e, f, lineOf(text, c.to), c.key);
+        const std::string given = c.to.substr(0, c.to.find(' ') == std::string::npos ? c.to.size() : c.to.find(' '));
+        const std::string bare = given.front() == '[' ? given.substr(2, given.size() - 4) : given;
+        EXPECT_NE(std::string(e.what()).find("'" + bare + "'"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(CaseReaderTest, UnknownKeySuggestsTheKnownOne) {
+    const std::string text = kGasHead + R"(
+[[region]]
+material = "air"
+spacing = 0.01
+shape = { type = "segment", min = 0.0, max = 1.0 }
+
+[numerics]
+cfl = 0.3
+xsph_epsilom = 0.5
+)";
+    const fs::path f = write("suggest.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "xsph_epsilom"), "numerics.xsph_epsilom");
+    EXPECT_NE(std::string(e.what()).find("did you mean 'xsph_epsilon'"), std::string::npos) << e.what();
+}
+
 TEST_F(CaseReaderTest, MissingEndTime) {
     const std::string text = "[case]\ndimension = 1\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.0\n";
     const fs::path f = write("missing_end.toml", text);
