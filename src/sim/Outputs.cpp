@@ -160,6 +160,9 @@ static const char* const kSnapshotIndexKey = "outputs.snapshot_index";
 static const char* const kLastGaugeTimeKey = "outputs.last_gauge_time";
 static std::string gaugeParticleKey(const GaugeSpec& g) { return "gauge." + g.name + ".particle"; }
 static std::string gaugeRowsKey(const GaugeSpec& g) { return "gauge." + g.name + ".rows"; }
+// The gauge's definition (mode, position), which a restart must not change: its rows continue.
+static std::string gaugeFollowKey(const GaugeSpec& g) { return "gauge." + g.name + ".follow"; }
+static std::string gaugePositionKey(const GaugeSpec& g, int i) { return fmt::format("gauge.{}.position{}", g.name, i); }
 
 template <class List>
 static const typename List::value_type::second_type* findRecord(const List& list, const std::string& key) {
@@ -178,6 +181,25 @@ void checkOutputsState(const CaseSpec& spec, const CheckpointState& s, const std
             throw InputError(spec.file.string(), g.line, fmt::format("gauge[{}]", k),
                              fmt::format("the checkpoint {} has no gauge '{}': a restart continues the case's gauges, "
                                          "so the checkpoint's must be the same", file, g.name));
+        // Checkpoints before the definition was recorded carry only the followed particle (-1 for a
+        // fixed-point gauge), which still tells the mode.
+        const double* follow = findRecord(s.numbers, gaugeFollowKey(g));
+        const bool followed = follow ? *follow != 0 : *findRecord(s.numbers, gaugeParticleKey(g)) >= 0;
+        auto refuse = [&](const std::string& what) {
+            throw InputError(spec.file.string(), g.line, fmt::format("gauge[{}]", k),
+                             fmt::format("gauge '{}' {} since the checkpoint {}: a restart continues the gauge's "
+                                         "record, so its definition must stay the same (rename the gauge to start "
+                                         "a new one in a fresh run)", g.name, what, file));
+        };
+        if (followed != g.follow)
+            refuse(fmt::format("changed mode from \"{}\" to \"{}\"", followed ? "material" : "fixed",
+                               g.follow ? "material" : "fixed"));
+        Vec3 was = g.position;
+        for (int i = 0; i < 3; ++i)
+            if (const double* xi = findRecord(s.numbers, gaugePositionKey(g, i))) was[i] = *xi;
+        if (was != g.position)
+            refuse(fmt::format("moved from ({}, {}, {}) to ({}, {}, {})", was[0], was[1], was[2], g.position[0],
+                               g.position[1], g.position[2]));
     }
 }
 
@@ -187,6 +209,8 @@ void Outputs<D>::exportState(CheckpointState& s) const {
     s.numbers.emplace_back(kLastGaugeTimeKey, lastGaugeTime_);
     for (const auto& g : gauges_) {
         s.numbers.emplace_back(gaugeParticleKey(g.spec), static_cast<double>(g.particleId));
+        s.numbers.emplace_back(gaugeFollowKey(g.spec), g.spec.follow ? 1.0 : 0.0);
+        for (int i = 0; i < 3; ++i) s.numbers.emplace_back(gaugePositionKey(g.spec, i), g.spec.position[i]);
         s.texts.emplace_back(gaugeRowsKey(g.spec), g.rows);
     }
 }

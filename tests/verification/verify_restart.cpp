@@ -374,6 +374,36 @@ TEST(Restart, AGaugeTheCheckpointLacksIsRefusedBeforeAnyOutput) {
     fs::remove_all(d);
 }
 
+// A gauge whose mode or position changed is refused as well: its record continues the
+// checkpoint's rows (a fixed-point gauge turned material used to follow particle -1 and crash, a
+// moved one mixed two positions in one file).
+TEST(Restart, AChangedGaugeIsRefused) {
+    const fs::path d = fresh("gauge_changed");
+    const fs::path out = d / "out";
+    const fs::path ckpt = firstCheckpointOfAShortRun(out);
+    const fs::path fixed = variantCase(d, {{"position = 0.05", "position = 0.05\nmode = \"fixed\""}}, "fixed.toml");
+    const fs::path moved = variantCase(d, {{"position = 0.05", "position = 0.051"}}, "moved.toml");
+    for (const auto& [variant, words] : {std::pair{fixed, std::string("changed mode")}, std::pair{moved, std::string("moved")}}) {
+        const auto [rc, log] = runLogged(variant.string() + " -o " + out.string() + " --restart " + ckpt.string(), d / "err.txt");
+        EXPECT_EQ(rc, 1) << variant << ": " << log;
+        EXPECT_NE(log.find(variant.string() + ":"), std::string::npos) << log;
+        EXPECT_NE(log.find("gauge[0]"), std::string::npos) << log;
+        EXPECT_NE(log.find(words), std::string::npos) << log;
+    }
+    // and the other way round: a checkpoint of a fixed-point gauge, restarted as a material one
+    const fs::path fixedOut = d / "fixed_out";
+    ASSERT_EQ(sh(exe + " run " + fixed.string() + " -o " + fixedOut.string() + " -q --threads 1 --checkpoint-every 1e-6"), 0);
+    std::vector<fs::path> ckpts;
+    for (const auto& e : fs::directory_iterator(fixedOut / "checkpoints")) ckpts.push_back(e.path());
+    ASSERT_FALSE(ckpts.empty());
+    std::sort(ckpts.begin(), ckpts.end());
+    const auto [rc, log] = runLogged(variantCase(d, {}).string() + " -o " + fixedOut.string() + " --restart " + ckpts.front().string(),
+                                     d / "err.txt");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find("from \"fixed\" to \"material\""), std::string::npos) << log;
+    fs::remove_all(d);
+}
+
 // A restart with changed [numerics] runs (a smaller time step is a legitimate continuation) but
 // warns, naming each changed key with both values: the continued run is not the uninterrupted one.
 TEST(Restart, ChangedNumericsAreNamedInAWarning) {
