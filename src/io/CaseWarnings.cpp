@@ -30,16 +30,22 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
     std::vector<std::string> out;
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const Vec3& n = spec.detonators[k].normal;
-        const bool alongAxis = n.cwiseAbs().maxCoeff() > 1.0 - 1e-9;  // unit normal on a lattice axis
-        if (!alongAxis || spec.numerics.gradientCorrection) continue;
+        // In 1D every front is a plane one along the lattice; in 2D and 3D a plane detonator's is
+        // when its unit normal lies on a lattice axis.
+        const bool plane = n.cwiseAbs().maxCoeff() > 1.0 - 1e-9;
+        if (!(plane || spec.dim == 1) || spec.numerics.gradientCorrection) continue;
         const double hFactor = litHFactor(spec, spec.detonators[k].position);
         if (hFactor < 2.0)
             out.push_back(fmt::format(
-                "{}:{}: key 'detonator[{}].normal': a plane front along a lattice axis is unstable with "
+                "{}:{}: key 'detonator[{}].{}': {} is unstable with "
                 "h_factor {:g} (the explosive region the detonator sits in; its peak pressure overshoots and "
-                "grows with distance, from the kernel's lattice error); set gradient_correction = true in "
-                "[numerics], or h_factor = 2.0 for the charge it lights (docs/validation.md, 2D TNT slab)",
-                spec.file.string(), spec.detonators[k].line, k, hFactor));
+                "grows with distance, from the kernel's lattice error, and the time step may collapse); set "
+                "gradient_correction = true in [numerics], or h_factor = 2.0 for the charge it lights "
+                "(docs/validation.md, 2D TNT slab)",
+                spec.file.string(), spec.detonators[k].line, k, plane ? "normal" : "position",
+                spec.dim == 1 ? "a 1D detonation front (a plane front on the particle lattice)"
+                              : "a plane front along a lattice axis",
+                hFactor));
     }
     bool rock = false;
     for (const auto& r : spec.regions) rock |= spec.materials[r.material].isSolid();

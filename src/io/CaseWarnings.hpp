@@ -8,8 +8,9 @@
 
 namespace blastsph {
 
-/// One line per warning, naming the case file, line and key. Currently: a plane detonator whose
-/// front runs along a lattice axis while the explosive region it sits in has h_factor < 2 and
+/// One line per warning, naming the case file, line and key. Currently: a detonator whose front is
+/// a plane one along a lattice axis (any detonator in 1D, a plane detonator with its normal on an
+/// axis in 2D and 3D) while the explosive region it sits in has h_factor < 2 and
 /// the gradient correction is off (that front is unstable at h = 1.2 dx from the kernel's lattice error; the
 /// correction, or h = 2 dx, is measured stable).
 std::vector<std::string> caseWarnings(const CaseSpec& spec);

@@ -102,6 +102,12 @@ shape = { type = "segment", min = 0.0, max = 0.02 }
 position = 0.0
 )";
 
+/// `text` with the first `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+}
+
 /// A minimal valid gas case head for the error classes: one inline ideal-gas material, "air", in
 /// `dimension` dimensions; tests append regions.
 std::string gasHead(int dimension) {
@@ -750,7 +756,21 @@ TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
     std::string tilted = kPlaneDetonator;
     tilted.replace(tilted.find("normal = [0.0, 2.0]"), 19, "normal = [1.0, 2.0]");
     EXPECT_TRUE(caseWarnings(readCase(write("plane_tilted.toml", tilted))).empty());
-    EXPECT_TRUE(caseWarnings(readCase(write("point.toml", kTnt))).empty());
+    std::string point = kPlaneDetonator;
+    point.replace(point.find("normal = [0.0, 2.0]\n"), 20, "");
+    EXPECT_TRUE(caseWarnings(readCase(write("point.toml", point))).empty());
+}
+
+TEST_F(CaseReaderTest, AnyDetonatorIn1DWarnsBelowHFactor2) {
+    // In 1D every front is a plane one on the lattice: the paper's 1D case at h = 1.2 dx collapses
+    // its time step (docs/validation.md), and a point detonator there used to pass silently.
+    const fs::path f = write("point_1d.toml", kTnt);
+    const std::vector<std::string> w = caseWarnings(readCase(f));
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find(fmt::format("{}:{}: key 'detonator[0].position'", f.string(), lineOf(kTnt, "[[detonator]]"))),
+              std::string::npos) << w[0];
+    EXPECT_TRUE(caseWarnings(readCase(write("point_1d_h2.toml", replaced(kTnt, "spacing = 1e-3", "spacing = 1e-3\nh_factor = 2.0")))).empty());
+    EXPECT_TRUE(caseWarnings(readCase(write("point_1d_corrected.toml", kTnt + "\n[numerics]\ngradient_correction = true\n"))).empty());
 }
 
 TEST_F(CaseReaderTest, PlaneFrontWarningReadsTheRegionTheDetonatorSitsIn) {
@@ -945,11 +965,6 @@ TEST_F(CaseReaderTest, ExplosiveWithoutDetonator) {
 namespace {
 const std::string kGasRegion = "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
                                "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-    text.replace(text.find(from), from.size(), to);
-    return text;
-}
 }  // namespace
 
 // Names become file names: the case's output folder, a gauge's CSV. A name with a path in it
@@ -1027,12 +1042,13 @@ TEST_F(CaseReaderTest, JointWithoutRockAndLateDetonatorWarn) {
     const std::vector<std::string> w = caseWarnings(readCase(f));
     ASSERT_EQ(w.size(), 1u);
     EXPECT_NE(w[0].find(fmt::format("{}:{}: key 'joint[0]'", f.string(), lineOf(text, "[[joint]]"))), std::string::npos) << w[0];
-    const std::string late = replaced(kTnt, "position = 0.0", "position = 0.0\ntime = 2e-6");  // end_time 1e-6
+    const std::string wide = replaced(kTnt, "spacing = 1e-3", "spacing = 1e-3\nh_factor = 2.0");  // no 1D front warning
+    const std::string late = replaced(wide, "position = 0.0", "position = 0.0\ntime = 2e-6");  // end_time 1e-6
     const fs::path l = write("late.toml", late);
     const std::vector<std::string> v = caseWarnings(readCase(l));
     ASSERT_EQ(v.size(), 1u);
     EXPECT_NE(v[0].find(fmt::format("{}:{}: key 'detonator[0].time'", l.string(), lineOf(late, "[[detonator]]"))), std::string::npos) << v[0];
-    EXPECT_TRUE(caseWarnings(readCase(write("ontime.toml", kTnt))).empty());
+    EXPECT_TRUE(caseWarnings(readCase(write("ontime.toml", wide))).empty());
 }
 
 // A material file that is a directory is not read as an empty file.
