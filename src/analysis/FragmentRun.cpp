@@ -1,6 +1,7 @@
 #include "analysis/FragmentRun.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 
 #include "analysis/Fragments.hpp"
@@ -20,7 +21,9 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         if (spec.materials[k].isSolid()) solids.push_back(static_cast<int>(k));
     FragmentOptions opt;
     opt.damageThreshold = damageThreshold;
-    for (const auto& d : spec.detonators) opt.holeCentres.push_back(d.position);
+    // One hole per charge, centred on the charge's initial centre of mass (not on its detonators:
+    // a charge primed at one end, or by two detonators, is still one hole).
+    opt.holeCentres = chargeCentres<D>(spec, setupParticles<D>(spec));
     const FragmentReport report = findFragments<D>(P, solids, opt);
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, report);
@@ -40,7 +43,10 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         s += fmt::format("hole {}: wall {:.2f} mm, crushed radius {:.2f} mm, {} radial cracks (longest {:.1f} mm)\n", k,
                          h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crackCount, h.maxCrackLength * 1e3);
     }
-    if (report.fragments.size() >= 2) {
+    if (report.fragments.size() < 2) {
+        // no distribution: an earlier analysis's in the same folder must not stand for this one
+        for (const char* stale : {"passing.csv", "size_distribution.json"}) std::filesystem::remove(dir / stale);
+    } else {
         const SizeDistribution sd = sizeDistribution(report);
         writeFileAtomically(dir / "passing.csv", passingCurveCsv(sd));
         writeFileAtomically(dir / "size_distribution.json", sizeDistributionJson(sd).str() + "\n");
@@ -49,7 +55,10 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         if (sd.rosinRammler.ok)
             s += fmt::format("Rosin-Rammler: x50 {:.3g} mm, n {:.3g}, R^2 {:.4f}\n", sd.rosinRammler.x50 * 1e3,
                              sd.rosinRammler.n, sd.rosinRammler.r2);
-        if (sd.swebrec.ok)
+        if (sd.swebrec.ok && !sd.swebrec.bounded)
+            s += fmt::format("Swebrec: no bounded fit (xmax runs away to {:.3g} mm: the sizes show no maximum below the "
+                             "largest fragment)\n", sd.swebrec.xmax * 1e3);
+        else if (sd.swebrec.ok)
             s += fmt::format("Swebrec: x50 {:.3g} mm, xmax {:.3g} mm, b {:.3g}, R^2 {:.4f}\n", sd.swebrec.x50 * 1e3,
                              sd.swebrec.xmax * 1e3, sd.swebrec.b, sd.swebrec.r2);
     }
@@ -99,6 +108,13 @@ static Particles<D> fromSnapshot(const CaseSpec& spec, const VtuData& v) {
         P.rho[a] = rho[a];
         P.h[a] = h[a];
         P.damage[a] = dmg[a];
+        // A blow-up's last state may hold NaN or infinite values: the analysis's grids and radii
+        // need finite positions and volumes (an infinite one made it loop for ever).
+        if (!P.x[a].allFinite() || !(std::isfinite(mass[a]) && mass[a] > 0) || !(std::isfinite(rho[a]) && rho[a] > 0) ||
+            !(std::isfinite(h[a]) && h[a] > 0) || !std::isfinite(dmg[a]))
+            throw std::runtime_error(fmt::format("particle {} (id {}) has a non-finite position or a non-positive or "
+                                                 "non-finite mass, density or smoothing length (the last state of a "
+                                                 "blow-up?): the fragment analysis needs a sound state", a, id[a]));
     }
     for (std::size_t a = 0; a < n; ++a) P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
     return P;

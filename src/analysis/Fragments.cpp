@@ -354,6 +354,7 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
         intact[a] = solid[a] && P.damage[a] < opt.damageThreshold;
         if (!solid[a]) continue;
         if (!(P.h[a] > 0.0)) throw std::invalid_argument("findFragments: rock particle with h <= 0");
+        if (!P.x[a].allFinite()) throw std::invalid_argument("findFragments: rock particle with a non-finite position");
         rockH.push_back(P.h[a]);
         ++report.solidParticles;
         report.solidMass += P.mass[a];
@@ -370,6 +371,11 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
     const typename NeighborGrid<D>::Bodies bodies{P.body, spacing};
     grid.build(P.x, P.h, cut ? &bodies : nullptr);
     // Non-intact neighbours of every intact particle (CSR): the candidates that may cut its bonds.
+    // They come from all kernel neighbours, across open joints too: a damaged particle of the
+    // other body can lie inside a bond that spans the joint where its faces touch.
+    NeighborGrid<D> allNeighbours;
+    if (cut) allNeighbours.build(P.x, P.h, nullptr);
+    const NeighborGrid<D>& candidates = cut ? allNeighbours : grid;
     std::vector<std::size_t> brokenStart(n + 1, 0);
     std::vector<std::uint32_t> broken;
     std::vector<double> blockRadius2(n, 0.0);
@@ -378,7 +384,7 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
             const double r = opt.bondBlockRadius * spacingOf(P, a);
             blockRadius2[a] = r * r;
         } else if (opt.bondBlockRadius > 0.0) {
-            for (const std::uint32_t* b = grid.begin(a); b != grid.end(a); ++b)
+            for (const std::uint32_t* b = candidates.begin(a); b != candidates.end(a); ++b)
                 if (!intact[*b]) broken.push_back(*b);
         }
         brokenStart[a + 1] = broken.size();

@@ -227,6 +227,7 @@ SwebrecFit fitSwebrec(const std::vector<double>& xIn, const std::vector<double>&
     fit.b = best.p[2];
     fit.iterations = best.iterations;
     fit.ok = true;
+    fit.bounded = fit.xmax <= 10.0 * xl;
     goodness(pts, best.sse, fit.r2, fit.rms);
     return fit;
 }
@@ -290,7 +291,7 @@ JsonObject sizeDistributionJson(const SizeDistribution& d) {
     JsonObject rr, sw, j;
     rr.add("ok", d.rosinRammler.ok).add("x50", d.rosinRammler.x50).add("n", d.rosinRammler.n)
         .add("r2", d.rosinRammler.r2).add("rms", d.rosinRammler.rms);
-    sw.add("ok", d.swebrec.ok).add("x50", d.swebrec.x50).add("xmax", d.swebrec.xmax).add("b", d.swebrec.b)
+    sw.add("ok", d.swebrec.ok).add("bounded", d.swebrec.bounded).add("x50", d.swebrec.x50).add("xmax", d.swebrec.xmax).add("b", d.swebrec.b)
         .add("r2", d.swebrec.r2).add("rms", d.swebrec.rms);
     j.add("fragments", d.fragments)
         .add("distinct_sizes", static_cast<long>(d.size.size()))

@@ -50,6 +50,10 @@ struct SwebrecFit {
     double rms = std::numeric_limits<double>::quiet_NaN();
     int iterations = 0;
     bool ok = false;
+    /// xmax within 10 times the largest size: a maximum size that means something. A fit whose xmax
+    /// runs away (1e60 m and b ~ 300 on samples with no upper bound below the largest fragment)
+    /// tends to a curve without a maximum: reported, but flagged unbounded.
+    bool bounded = false;
 };
 
 struct SizeDistribution {

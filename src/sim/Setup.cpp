@@ -141,6 +141,20 @@ static void checkParticleMemory(const CaseSpec& spec) {
                                  total, count[k], total * perParticle / 1e9, perParticle, memory / 1e9));
 }
 
+/// The charge of each particle (-1: not explosive), with the positions and explosive flags it was
+/// found from.
+template <int D>
+static std::vector<int> chargesOf(const CaseSpec& spec, const Particles<D>& P, std::vector<Vec3>& x,
+                                  std::vector<bool>& explosive) {
+    x.resize(P.size());
+    explosive.resize(P.size());
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        x[a] = embed<D>(P.x[a]);
+        explosive[a] = spec.materials[P.material[a]].kind() == MaterialKind::Explosive;
+    }
+    return explosiveCharges(x, P.spacing, explosive);
+}
+
 template <int D>
 Particles<D> setupParticles(const CaseSpec& spec) {
     checkParticleMemory<D>(spec);
@@ -148,6 +162,8 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     const std::string file = spec.file.string();
     std::vector<Vec3> pts;
     std::vector<int> regionOf;  // region of each particle
+    std::vector<bool> jointTouchesRock(spec.joints.size(), false);
+    bool rock = false;
     for (std::size_t ri = 0; ri < spec.regions.size(); ++ri) {
         const RegionSpec& r = spec.regions[ri];
         const Material& mat = spec.materials[r.material];
@@ -177,9 +193,14 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             P.flawStrength[a] = 1.0;
             if (mat.isSolid()) P.body[a] = jointBody(spec.joints, p);
             if (mat.isSolid())
-                for (const auto& jt : spec.joints) {
+                for (std::size_t k = 0; k < spec.joints.size(); ++k) {
+                    const JointSpec& jt = spec.joints[k];
                     const double w = jt.width > 0 ? jt.width : r.spacing;
-                    if (std::abs((p - jt.point).dot(jt.normal)) <= 0.5 * w * (1.0 + 1e-9)) {
+                    const double d = std::abs((p - jt.point).dot(jt.normal));
+                    // an open joint's faces: the particles next to its gap
+                    if (jt.aperture > 0 && d <= 0.5 * jt.aperture + r.spacing * (1.0 + 1e-9)) jointTouchesRock[k] = true;
+                    if (d <= 0.5 * w * (1.0 + 1e-9)) {
+                        jointTouchesRock[k] = true;
                         P.flawStrength[a] = std::min(P.flawStrength[a], jt.strengthFactor);
                         P.damage[a] = std::max(P.damage[a], jt.initialDamage);  // never decreases later
                         P.damageRoot[a] = std::cbrt(P.damage[a]);
@@ -193,7 +214,15 @@ Particles<D> setupParticles(const CaseSpec& spec) {
         if (pts.empty())
             throw InputError(file, r.line, fmt::format("region[{}].shape", ri),
                              "the region holds no particles (shape smaller than the spacing, or fully painted over by later regions)");
+        rock |= mat.isSolid();
     }
+    // A joint whose plane misses every rock particle has no effect: its point or normal is wrong.
+    // (A case without rock only warns of its joints: io/CaseWarnings.)
+    for (std::size_t k = 0; k < spec.joints.size() && rock; ++k)
+        if (!jointTouchesRock[k])
+            throw InputError(file, spec.joints[k].line, fmt::format("joint[{}]", k),
+                             "the joint's plane, within half its width (or next to its gap), crosses no rock particle: "
+                             "it would have no effect; check its point and normal");
     if (P.size() == 0) throw InputError(file, 0, "region", "the case has zero particles");
     // Flaws of a damaging rock: at least min_flaws per particle, within what a table may hold.
     for (std::size_t k = 0; k < spec.materials.size(); ++k) {
@@ -222,13 +251,9 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     // t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators of that charge, so separate holes fire
     // at their own times. d_k = |x - x_k| for a point detonator, |(x - x_k) . n_k| for a plane
     // one; D_CJ is the particle's own explosive's (a decked charge of two explosives).
-    std::vector<Vec3> x(P.size());
-    std::vector<bool> explosive(P.size());
-    for (std::size_t a = 0; a < P.size(); ++a) {
-        x[a] = embed<D>(P.x[a]);
-        explosive[a] = spec.materials[P.material[a]].kind() == MaterialKind::Explosive;
-    }
-    const std::vector<int> chargeOf = explosiveCharges(x, P.spacing, explosive);
+    std::vector<Vec3> x;
+    std::vector<bool> explosive;
+    const std::vector<int> chargeOf = chargesOf(spec, P, x, explosive);
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const auto& d = spec.detonators[k];
         std::size_t nearest = P.size();
@@ -265,6 +290,30 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     return P;
 }
 
+template <int D>
+std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initial) {
+    std::vector<Vec3> x;
+    std::vector<bool> explosive;
+    const std::vector<int> chargeOf = chargesOf(spec, initial, x, explosive);
+    std::vector<Vec3> moment;
+    std::vector<double> mass;
+    for (std::size_t a = 0; a < initial.size(); ++a) {
+        if (chargeOf[a] < 0) continue;
+        const auto c = static_cast<std::size_t>(chargeOf[a]);
+        if (c >= mass.size()) {
+            moment.resize(c + 1, Vec3::Zero());
+            mass.resize(c + 1, 0.0);
+        }
+        moment[c] += initial.mass[a] * x[a];
+        mass[c] += initial.mass[a];
+    }
+    for (std::size_t c = 0; c < mass.size(); ++c) moment[c] /= mass[c];
+    return moment;
+}
+
+template std::vector<Vec3> chargeCentres<1>(const CaseSpec&, const Particles<1>&);
+template std::vector<Vec3> chargeCentres<2>(const CaseSpec&, const Particles<2>&);
+template std::vector<Vec3> chargeCentres<3>(const CaseSpec&, const Particles<3>&);
 template Particles<1> setupParticles<1>(const CaseSpec&);
 template Particles<2> setupParticles<2>(const CaseSpec&);
 template Particles<3> setupParticles<3>(const CaseSpec&);

@@ -14,6 +14,11 @@ namespace blastsph {
 template <int D>
 Particles<D> setupParticles(const CaseSpec& spec);
 
+/// Centre of mass of each explosive charge (sim/Charges.hpp) of the initial particle set, in
+/// charge order: the blast holes of the fragment analysis.
+template <int D>
+std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initial);
+
 /// Burn interval Delta t_b of Eq. 2 (n_b form, generalised: n_b / (D_cj sqrt(sum 1/dx_i^2))) or w/D_cj.
 double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj);
 

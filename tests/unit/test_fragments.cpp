@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -524,7 +526,8 @@ namespace {
 struct SnapshotOfABar {
     std::filesystem::path dir, vtu;
     CaseSpec spec;
-    explicit SnapshotOfABar(int velocityComponents) {
+    /// `edit` changes the particles before they are written (damage, a NaN position).
+    explicit SnapshotOfABar(int velocityComponents, const std::function<void(Particles<1>&)>& edit = {}) {
         dir = std::filesystem::temp_directory_path() / ("blastsph_fragment_run_" + std::to_string(::getpid()));
         std::filesystem::remove_all(dir);
         std::filesystem::create_directories(dir);
@@ -533,7 +536,8 @@ struct SnapshotOfABar {
                "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\n"
                "material = \"granite\"\nspacing = 0.02\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
         spec = readCase(dir / "bar.toml");
-        const Particles<1> P = setupParticles<1>(spec);
+        Particles<1> P = setupParticles<1>(spec);
+        if (edit) edit(P);
         const std::size_t n = P.size();
         std::vector<std::array<double, 3>> pts(n);
         VtuField id{"id", 1, {}}, mat{"material", 1, {}}, mass{"mass", 1, P.mass}, rho{"density", 1, P.rho},
@@ -594,4 +598,67 @@ TEST(FragmentRun, OutputFolderThatIsAFileIsNamed) {
     std::string text;
     std::getline(in, text);
     EXPECT_EQ(text, "keep");
+}
+
+// A snapshot with a non-finite position (a blow-up's last state) is refused, naming the particle;
+// an infinite one used to make the analysis loop for ever.
+TEST(FragmentRun, NonFinitePositionIsAnError) {
+    for (double bad : {std::nan(""), HUGE_VAL}) {
+        const SnapshotOfABar s(3, [&](Particles<1>& P) { P.x[7][0] = bad; });
+        const std::string what = errorOf([&] { fragmentsFromSnapshot(s.spec, s.vtu, s.dir / "out", 0.9); });
+        EXPECT_EQ(what.rfind(s.vtu.string() + ": ", 0), 0u) << what;
+        EXPECT_NE(what.find("particle 7"), std::string::npos) << what;
+        EXPECT_NE(what.find("non-finite position"), std::string::npos) << what;
+    }
+}
+
+// The size distribution of an earlier analysis into the same folder does not outlive one that
+// finds fewer than two fragments (it used to stay beside a fragments.json of 1 fragment).
+TEST(FragmentRun, FewerThanTwoFragmentsRemoveAnEarlierDistribution) {
+    // damage 0.5 everywhere but particle 0, and 1 at particle 25: two fragments below damage 0.9
+    // (the bar cut at 25), one (particle 0) below 0.4
+    const SnapshotOfABar cut(3, [](Particles<1>& P) {
+        for (std::size_t a = 1; a < P.size(); ++a) P.damage[a] = 0.5;
+        P.damage[25] = 1.0;
+    });
+    const auto out = cut.dir / "out";
+    const std::string two = fragmentsFromSnapshot(cut.spec, cut.vtu, out, 0.9);
+    EXPECT_NE(two.find("fragments: 2 "), std::string::npos) << two;
+    ASSERT_TRUE(std::filesystem::exists(out / "passing.csv"));
+    ASSERT_TRUE(std::filesystem::exists(out / "size_distribution.json"));
+    const std::string one = fragmentsFromSnapshot(cut.spec, cut.vtu, out, 0.4);
+    EXPECT_NE(one.find("fragments: 1 "), std::string::npos) << one;
+    EXPECT_FALSE(std::filesystem::exists(out / "passing.csv"));
+    EXPECT_FALSE(std::filesystem::exists(out / "size_distribution.json"));
+}
+
+// One hole per charge, centred on the charge: a disc charge lit by two detonators either side of
+// its centre is one hole at the disc's centre (every detonator used to be a hole, on itself).
+TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
+    const auto dir = std::filesystem::temp_directory_path() / ("blastsph_holes_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "hole.toml")
+        << "[case]\ndimension = 2\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+           "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n"
+           "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n"
+           "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.02, 0.02] }\n\n"
+           "[[region]]\nmaterial = \"emulsion\"\nspacing = 1e-3\nshape = { type = \"disc\", center = [0.01, 0.01], radius = 0.003 }\n\n"
+           "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n";
+    const CaseSpec spec = readCase(dir / "hole.toml");
+    const Particles<2> P = setupParticles<2>(spec);
+    const std::string summary = writeFragmentAnalysis<2>(P, spec, dir / "out", 0.9);
+    EXPECT_NE(summary.find("hole 0:"), std::string::npos) << summary;
+    EXPECT_EQ(summary.find("hole 1:"), std::string::npos) << summary;
+    std::ifstream in(dir / "out" / "fragments.json");
+    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = json.find("\"centre\"");
+    ASSERT_NE(at, std::string::npos) << json;
+    double cx = 0, cy = 0;
+    ASSERT_EQ(std::sscanf(json.c_str() + json.find('[', at), "[%lf, %lf", &cx, &cy), 2) << json.substr(at, 80);
+    EXPECT_NEAR(cx, 0.01, 1e-12);
+    EXPECT_NEAR(cy, 0.01, 1e-12);
+    // the hole wall is the charge's radius, within a particle
+    EXPECT_NE(summary.find("wall "), std::string::npos);
+    std::filesystem::remove_all(dir);
 }

@@ -125,6 +125,7 @@ TEST(SizeDistribution, SwebrecExactCurveIsRecovered) {
     }
     const SwebrecFit f = fitSwebrec(x, P);
     ASSERT_TRUE(f.ok);
+    EXPECT_TRUE(f.bounded);
     expectRelative(f.x50, x50, 1e-6, "x50");
     expectRelative(f.xmax, xmax, 1e-5, "xmax");
     expectRelative(f.b, b, 1e-5, "b");
@@ -132,6 +133,23 @@ TEST(SizeDistribution, SwebrecExactCurveIsRecovered) {
     EXPECT_NEAR(swebrecPassing(x50, x50, xmax, b), 0.5, 1e-15);
     EXPECT_EQ(swebrecPassing(xmax, x50, xmax, b), 1.0);
     EXPECT_NEAR(rosinRammlerPassing(x50, x50, 2.0), 0.5, 1e-15);
+}
+
+// A log-logistic curve, P = 1 / (1 + (x50 / x)^c), has no largest size: the Swebrec fit's xmax
+// runs away (to about 1e63 m, with b about 200) and the fit is flagged unbounded, which the
+// summary reports as "no bounded fit" instead of quoting a meaningless xmax.
+TEST(SizeDistribution, SwebrecOfACurveWithoutAMaximumIsUnbounded) {
+    const double x50 = 0.05, c = 1.5;
+    std::vector<double> x, P;
+    for (int i = 0; i < 400; ++i) {
+        const double p = (i + 0.5) / 400.0;
+        x.push_back(x50 * std::pow(p / (1 - p), 1.0 / c));
+        P.push_back(p);
+    }
+    const SwebrecFit f = fitSwebrec(x, P);
+    ASSERT_TRUE(f.ok);
+    EXPECT_GT(f.xmax, 10.0 * x.back());
+    EXPECT_FALSE(f.bounded);
 }
 
 TEST(SizeDistribution, RosinRammlerRandomSampleEqualMasses) {

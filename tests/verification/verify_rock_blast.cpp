@@ -84,6 +84,27 @@ TEST(BlastDesign, JointBandDamagesNoLessThanIntactRock) {
     EXPECT_GT(jointed.back(), intact.back()) << "at 17.7 us";
 }
 
+TEST(BlastDesign, AJointCrossingNoRockIsAnError) {
+    // A joint line beyond the rock (x = 0.2 m; the rock ends at 0.05 m), closed or open, would
+    // change nothing: the set-up refuses it, naming the joint's table.
+    for (const double aperture : {0.0, 2e-3}) {
+        CaseSpec spec = verify::loadCase("rock_joint_2d.toml");
+        spec.joints[0].point = Vec3(0.2, 0.0, 0.0);
+        spec.joints[0].aperture = aperture;
+        try {
+            setupParticles<2>(spec);
+            ADD_FAILURE() << "no error for a joint outside the rock, aperture " << aperture;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.key(), "joint[0]") << e.what();
+            EXPECT_EQ(e.line(), spec.joints[0].line) << e.what();
+            EXPECT_NE(std::string(e.what()).find("crosses no rock particle"), std::string::npos) << e.what();
+        }
+    }
+    CaseSpec edge = verify::loadCase("rock_joint_2d.toml");
+    edge.joints[0].point = Vec3(0.0499, 0.0, 0.0);  // within half a spacing of the last column
+    EXPECT_NO_THROW(setupParticles<2>(edge));
+}
+
 TEST(BlastDesign, JointApertureLeavesAnOpenGap) {
     const CaseSpec spec = verify::loadCase("rock_open_joint_2d.toml");
     const Particles<2> P = setupParticles<2>(spec);
