@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     auto* exact = app.add_subcommand("exact", "exact 1D solution of the case's [exact] section as CSV");
     exact->add_option("case", caseFile, "case file (TOML)")->required();
     exact->add_option("--time", time, "time, s")->required()->check(within(0.0, 1e300, false, "a finite time >= 0"));
-    exact->add_option("-n,--points", points, "number of sample points")->check(CLI::Range(2, 10000000));
+    exact->add_option("-n,--points", points, "number of sample points (default 2001)")->check(CLI::Range(2, 10000000));
 
     auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot: sizes, crushed zone, cracks");
     std::string snapshot;
@@ -110,8 +110,6 @@ int main(int argc, char** argv) {
     }
     try {
         const CaseSpec spec = readCase(caseFile);
-        if (*run || *check)
-            for (const std::string& w : caseWarnings(spec)) fmt::print(stderr, "blastsph: warning: {}\n", w);
         if (*run) {
             RunOptions opt;
             opt.outDir = outDir.empty() ? std::filesystem::path("out") / spec.name : std::filesystem::path(outDir);
@@ -129,6 +127,7 @@ int main(int argc, char** argv) {
             if (!quiet) fmt::print(stderr, "blastsph: finished {} steps in {:.1f} s; results in {}\n", r.steps, r.wallSeconds, opt.outDir.string());
         } else if (*check) {
             fmt::print("{}", checkCase(spec));
+            printCaseWarnings(spec);  // after the set-up: a case it refuses gets its error alone
             fmt::print("case is valid\n");
         } else if (*exact) {
             fmt::print("{}", exactSolutionCsv(spec, time, points));

@@ -954,6 +954,8 @@ def main(argv=None):
                          "the 99th percentile of |sigma|)")
     ap.add_argument("--line-y", type=float, help="rock_2d Fig. 16: y of the gauge line (m; default the hole centre)")
     args = ap.parse_args(argv)
+    if not Path(args.run_dir).is_dir():
+        raise SystemExit(f"{args.run_dir}: no such run folder (the -o of blastsph run)")
     if args.out is None:
         args.out = str(Path(args.run_dir) / "plots")
     KINDS[args.kind](args)

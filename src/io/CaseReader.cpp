@@ -179,8 +179,8 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
         for (auto&& [key, value] : dataUsed)
             if (t.has(key.str()) && !t.read(key.str()))
                 t.fail(key.str(), "a parameter of a material taken from a data file: set it in the data file, or give the "
-                                  "material inline (a case may set only plasticity, the damage switches and "
-                                  "unreacted_bulk_modulus on it)");
+                                  "material inline (a case may set only plasticity, the damage switches damage, damage_growth, "
+                                  "damage_cap, min_flaws and seed, and unreacted_bulk_modulus on it)");
         m.source = path.string() + " (" + m.source + ")";
         // used_parameters.toml records the material inline: every parameter it ran with, and a
         // case that re-reads to the same material without the data file.
@@ -294,6 +294,8 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.hMaxFactor = t.positive("h_max_factor", n.hMaxFactor);
     if (n.hMaxFactor < 1.0) t.fail("h_max_factor", "must be at least 1");
     n.maxVelocity = t.positive("max_velocity", n.maxVelocity);
+    n.maxDensityRatio = t.positive("max_density_ratio", n.maxDensityRatio);
+    if (n.maxDensityRatio <= 1) t.fail("max_density_ratio", "must be above 1");
     n.minDensityRatio = t.nonNegative("min_density_ratio", n.minDensityRatio);
     if (n.minDensityRatio >= 1) t.fail("min_density_ratio", "must be below 1");
     n.artificialStress = t.boolean("artificial_stress", n.artificialStress);
@@ -436,6 +438,7 @@ CaseSpec readCase(const fs::path& file) {
         c.output.profiles = t.boolean("profiles", c.dim == 1) && c.dim == 1;
         if (auto* echoed = c.used["output"].as_table()) echoed->insert_or_assign("profiles", c.output.profiles);
         c.output.gaugeEvery = t.nonNegative("gauge_every", 0.0);
+        c.output.gaugeEveryLine = t.line("gauge_every");
         t.finish();
     }
     if (top.has("exact")) {

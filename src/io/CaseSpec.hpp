@@ -84,6 +84,7 @@ struct NumericsSpec {
     double betaOverAlpha = 2.0;
     double hMaxFactor = 4.0;          ///< h <= hMaxFactor * h0
     double maxVelocity = 1.0e5;       ///< runaway-velocity limit, m/s
+    double maxDensityRatio = 100.0;   ///< runaway-compression limit, times the initial density
     double minDensityRatio = 1e-3;    ///< density cut-off: rho >= ratio * initial density (gas escaping to vacuum)
     double artificialStressEpsilon = 0.3;
     long artificialStressN = 4;       ///< exponent n of f_ab^n (Eq. 28-29), an integer
@@ -103,6 +104,7 @@ struct OutputSpec {
     bool vtu = true;
     bool profiles = true;       ///< 1D CSV profiles at snapshot times
     double gaugeEvery = 0;      ///< gauge sampling interval (0 = every step)
+    long gaugeEveryLine = 0;    ///< of the gauge_every key, for messages
 };
 
 struct ExactSpec {

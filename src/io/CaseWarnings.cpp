@@ -58,7 +58,15 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
             out.push_back(fmt::format("{}:{}: key 'detonator[{}].time': {:g} s is not before end_time ({:g} s): "
                                       "it fires after the run ends", spec.file.string(), spec.detonators[k].line, k,
                                       spec.detonators[k].time, spec.endTime));
+    if (!spec.gauges.empty() && spec.output.gaugeEvery >= spec.endTime)
+        out.push_back(fmt::format("{}:{}: key 'output.gauge_every': {:g} s is not below end_time ({:g} s): the gauges "
+                                  "record t = 0 only", spec.file.string(), spec.output.gaugeEveryLine,
+                                  spec.output.gaugeEvery, spec.endTime));
     return out;
+}
+
+void printCaseWarnings(const CaseSpec& spec) {
+    for (const std::string& w : caseWarnings(spec)) fmt::print(stderr, "blastsph: warning: {}\n", w);
 }
 
 }  // namespace blastsph

@@ -12,7 +12,12 @@ namespace blastsph {
 /// a plane one along a lattice axis (any detonator in 1D, a plane detonator with its normal on an
 /// axis in 2D and 3D) while the explosive region it sits in has h_factor < 2 and
 /// the gradient correction is off (that front is unstable at h = 1.2 dx from the kernel's lattice error; the
-/// correction, or h = 2 dx, is measured stable).
+/// correction, or h = 2 dx, is measured stable); joints in a case without rock; a detonator that
+/// fires after end_time; gauges sampled less often than once before end_time.
 std::vector<std::string> caseWarnings(const CaseSpec& spec);
+
+/// Print caseWarnings to stderr as "blastsph: warning: ..." lines (`run` and `check` call it
+/// once the case has been set up, so that a case the set-up refuses gets its error alone).
+void printCaseWarnings(const CaseSpec& spec);
 
 }  // namespace blastsph

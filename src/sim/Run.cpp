@@ -13,6 +13,7 @@
 
 #include "analysis/FragmentRun.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/CaseWarnings.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/Json.hpp"
 #include "sim/Outputs.hpp"
@@ -118,6 +119,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     std::optional<RestartState<D>> restart;
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     ensureWritableDirectory(opt.outDir);
+    printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
     if (restart) {
         removeLastStates(opt.outDir);  // of the run being continued: superseded
         for (const std::string& change : numericsChanges(spec, restart->state))
@@ -156,6 +158,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     std::signal(SIGTERM, onStopSignal);
     double nextCheckpoint = opt.checkpointEvery > 0 ? opt.checkpointEvery : 1e300;
     double lastCheckpointWall = 0;
+    constexpr double kFallingDtRatio = 1e-3;  // of the initial time step: warn once
+    bool warnedFallingDt = false;
     try {
         if (restart) {
             const CheckpointState& s = restart->state;
@@ -187,6 +191,14 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 ++next;
             }
             progress.update(sim.time(), sim.steps(), particleSteps, wall());
+            if (!warnedFallingDt && sim.dt() < kFallingDtRatio * sim.dtInitial()) {
+                // Between here and the collapse (1e-6 of the initial step) a run can crawl for a long time.
+                warnedFallingDt = true;
+                fmt::print(stderr, "\nblastsph: warning: at t = {:.6e} s (step {}) the time step has fallen to {:.3e} s, "
+                               "below {:g} of the initial {:.3e} s, {}; the run stops as a blow-up if it falls to 1e-6 "
+                               "of the initial\n", sim.time(), sim.steps(), sim.dt(), kFallingDtRatio, sim.dtInitial(),
+                           sim.timeStepLimiter());
+            }
             const bool stopFile = sim.steps() % 20 == 0 && fs::exists(opt.outDir / "STOP");
             if ((stopSignal || stopFile) && next < times.size()) {
                 const fs::path file = writeCheckpointNow();

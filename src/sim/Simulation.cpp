@@ -117,29 +117,43 @@ void Simulation<D>::initialise() {
 }
 
 template <int D>
-double Simulation<D>::stableTimeStep() const {
+typename Simulation<D>::ParticleTimeStep Simulation<D>::particleTimeStep(std::size_t a) const {
     const auto& nu = spec_.numerics;
-    const std::size_t n = P_.size();
-    double dtCourant = 1e300, dtAccel = 1e300;
-#pragma omp parallel for schedule(static) reduction(min : dtCourant, dtAccel)
-    for (std::size_t a = 0; a < n; ++a) {
-        if (escaped(a)) continue;  // ballistic: no rates, no limit
-        const double h = P_.h[a], c = P_.c[a];
-        double dta;
-        if (spec_.materials[P_.material[a]].isSolid()) {
-            dta = h / c;  // Eq. 32
-        } else {
-            const double beta = nu.betaOverAlpha * P_.alpha[a];
-            dta = h / (c + 1.2 * (P_.alpha[a] * c + beta * h * std::abs(P_.divv[a])));  // Eq. 31
-        }
-        // Density-change bound: |div v| dt <= 1 (times xi below), so an expanding particle
-        // cannot overshoot to a negative density in one step (docs/design.md).
-        if (P_.divv[a] != 0) dta = std::min(dta, 1.0 / std::abs(P_.divv[a]));
-        dtCourant = std::min(dtCourant, dta);
-        const double acc = P_.dvdt[a].norm();
-        if (acc > 0) dtAccel = std::min(dtAccel, nu.accelerationFactor * std::sqrt(h / acc));
+    ParticleTimeStep out;
+    if (escaped(a)) return out;  // ballistic: no rates, no limit
+    const double h = P_.h[a], c = P_.c[a];
+    double dta;
+    if (spec_.materials[P_.material[a]].isSolid()) {
+        dta = h / c;  // Eq. 32
+        out.limit = "sound speed (Eq. 32)";
+    } else {
+        const double beta = nu.betaOverAlpha * P_.alpha[a];
+        dta = h / (c + 1.2 * (P_.alpha[a] * c + beta * h * std::abs(P_.divv[a])));  // Eq. 31
+        out.limit = "sound speed and viscosity (Eq. 31)";
     }
-    return std::min(nu.cfl * dtCourant, dtAccel);  // Eq. 30
+    // Density-change bound: |div v| dt <= 1 (times xi below), so an expanding particle
+    // cannot overshoot to a negative density in one step (docs/design.md).
+    if (P_.divv[a] != 0 && 1.0 / std::abs(P_.divv[a]) < dta) {
+        dta = 1.0 / std::abs(P_.divv[a]);
+        out.limit = "density change, |div v| dt <= cfl";
+    }
+    out.dt = nu.cfl * dta;
+    const double acc = P_.dvdt[a].norm();
+    if (acc > 0 && nu.accelerationFactor * std::sqrt(h / acc) < out.dt) {
+        out.dt = nu.accelerationFactor * std::sqrt(h / acc);
+        out.limit = "acceleration, acceleration_factor sqrt(h / |dv/dt|)";
+    }
+    return out;
+}
+
+template <int D>
+double Simulation<D>::stableTimeStep() const {
+    // Eq. 30: the smallest particle limit (cfl times the Courant bound, or the acceleration bound).
+    const std::size_t n = P_.size();
+    double dt = 1e300;
+#pragma omp parallel for schedule(static) reduction(min : dt)
+    for (std::size_t a = 0; a < n; ++a) dt = std::min(dt, particleTimeStep(a).dt);
+    return dt;
 }
 
 template <int D>
@@ -212,20 +226,47 @@ void Simulation<D>::step(double maxDt) {
     updateState();
     dt_ = stableTimeStep();
     if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
-    if (dt_ < 1e-6 * dtInitial_)
+    if (dt_ < 1e-6 * dtInitial_) {
         throw BlowUpError(fmt::format("blow-up at t = {:.6e} s (step {}): the time step collapsed to {:.3e} s "
-                                      "(initial {:.3e} s)", time_, steps_, dt_, dtInitial_));
+                                      "(initial {:.3e} s), {}", time_, steps_, dt_, dtInitial_, timeStepLimiter()));
+    }
+}
+
+template <int D>
+std::string Simulation<D>::timeStepLimiter() const {
+    const std::size_t a = limitingParticle();
+    return fmt::format("limited by {}: {}", particleTimeStep(a).limit, describe(a));
+}
+
+template <int D>
+std::size_t Simulation<D>::limitingParticle() const {
+    std::size_t best = 0;
+    for (std::size_t a = 1; a < P_.size(); ++a)
+        if (particleTimeStep(a).dt < particleTimeStep(best).dt) best = a;
+    return best;
+}
+
+template <int D>
+std::string Simulation<D>::describe(std::size_t a, const std::string& what) const {
+    const Vec3 x = embed<D>(P_.x[a]);
+    return fmt::format("particle {} (material '{}') at x = ({:.6g}, {:.6g}, {:.6g}) m{}"
+                       " [rho {:.4g}, p {:.4g}, c {:.4g}, h {:.4g}, alpha {:.4g}, div v {:.4g}, |dv/dt| {:.4g}, de/dt {:.4g}, "
+                       "{} neighbours, dt {:.4g}]",
+                       P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what.empty() ? "" : " has " + what,
+                       P_.rho[a], P_.p[a], P_.c[a],
+                       P_.h[a], P_.alpha[a], P_.divv[a], P_.dvdt[a].norm(), P_.dedt[a], grid_.count(a), dt_);
 }
 
 template <int D>
 std::string Simulation<D>::findBlowUp() const {
     const std::size_t n = P_.size();
-    const double vmax = spec_.numerics.maxVelocity;
+    const double vmax = spec_.numerics.maxVelocity, rhoMax = spec_.numerics.maxDensityRatio;
     std::size_t first = n;
 #pragma omp parallel for schedule(static) reduction(min : first)
     for (std::size_t a = 0; a < n; ++a) {
         const bool bad = !P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) ||
-                         !std::isfinite(P_.e[a]) || !(P_.rho[a] > 0) || P_.v[a].norm() > vmax;
+                         !std::isfinite(P_.e[a]) || !(P_.rho[a] > 0) || P_.v[a].norm() > vmax ||
+                         P_.rho[a] > rhoMax * P_.rho0[a];
         if (bad) first = std::min(first, a);
     }
     if (first == n) return {};
@@ -235,15 +276,12 @@ std::string Simulation<D>::findBlowUp() const {
         what = "a NaN or infinite value";
     else if (!(P_.rho[a] > 0))
         what = fmt::format("non-positive density {:.6g} kg/m^3", P_.rho[a]);
-    else
+    else if (P_.v[a].norm() > vmax)
         what = fmt::format("runaway velocity {:.6g} m/s (limit numerics.max_velocity = {:.6g})", P_.v[a].norm(), vmax);
-    const Vec3 x = embed<D>(P_.x[a]);
-    return fmt::format("blow-up at t = {:.6e} s (step {}): particle {} (material '{}') at x = ({:.6g}, {:.6g}, {:.6g}) m has {}"
-                       " [rho {:.4g}, p {:.4g}, c {:.4g}, h {:.4g}, alpha {:.4g}, div v {:.4g}, |dv/dt| {:.4g}, de/dt {:.4g}, "
-                       "{} neighbours, dt {:.4g}]",
-                       time_, steps_, P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what, P_.rho[a],
-                       P_.p[a], P_.c[a], P_.h[a], P_.alpha[a], P_.divv[a], P_.dvdt[a].norm(), P_.dedt[a],
-                       grid_.count(a), dt_);
+    else
+        what = fmt::format("runaway compression: density {:.6g} kg/m^3, {:.4g} times its initial {:.6g} (limit "
+                           "numerics.max_density_ratio = {:.6g})", P_.rho[a], P_.rho[a] / P_.rho0[a], P_.rho0[a], rhoMax);
+    return fmt::format("blow-up at t = {:.6e} s (step {}): {}", time_, steps_, describe(a, what));
 }
 
 template <int D>

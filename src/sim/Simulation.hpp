@@ -66,6 +66,9 @@ public:
     void importState(const CheckpointState& s);
     /// Index of the particle with the given original id (after reorderings).
     std::size_t indexOf(std::int64_t id) const { return indexOfId_[id]; }
+    /// "limited by <which bound>: <the particle with the smallest time-step limit>", for messages.
+    std::string timeStepLimiter() const;
+    double dtInitial() const { return dtInitial_; }
     /// Check the state; returns an empty string if fine, else a description of the first bad particle.
     std::string findBlowUp() const;
 
@@ -83,7 +86,17 @@ private:
     void pairPassGas();  ///< without solids: both passes in one neighbour loop
     void gradientCorrection();  ///< the matrices L_a of numerics.gradient_correction (GradientCorrection.cpp)
     void localRates();
+    /// Particle a's time-step limit (Eqs. 30-32 and the density and acceleration bounds) and which
+    /// of them sets it; infinite for an escaped particle.
+    struct ParticleTimeStep {
+        double dt = 1e300;
+        const char* limit = "none (escaped)";
+    };
+    ParticleTimeStep particleTimeStep(std::size_t a) const;
     double stableTimeStep() const;
+    std::size_t limitingParticle() const;  ///< the particle with the smallest limit (the first of equals)
+    /// Id, material, position (then " has `what`" when given) and state of particle a, for messages.
+    std::string describe(std::size_t a, const std::string& what = "") const;
     void kickDrift(double dt);
     void kick(double dt);
     /// Second half kick of particle a's fluid fields (v, rho, e, alpha) from their half-step values:

@@ -216,6 +216,20 @@ TEST_F(CaseReaderTest, ContinuityForms) {
     EXPECT_THROW(read("summation"), InputError);
 }
 
+TEST_F(CaseReaderTest, MaxDensityRatioAboveOne) {
+    auto read = [&](const std::string& value) {
+        const std::string text = kTnt + "\n[numerics]\nmax_density_ratio = " + value + "\n";
+        return readCase(write("rho_max.toml", text)).numerics.maxDensityRatio;
+    };
+    EXPECT_DOUBLE_EQ(readCase(write("rho_default.toml", kTnt)).numerics.maxDensityRatio, 100.0);
+    EXPECT_DOUBLE_EQ(read("5.0"), 5.0);
+    for (const char* bad : {"1.0", "0.5", "-2.0"}) {
+        const std::string text = kTnt + "\n[numerics]\nmax_density_ratio = " + bad + "\n";
+        const fs::path f = write("rho_bad.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "max_density_ratio"), "numerics.max_density_ratio");
+    }
+}
+
 // The burn interval is given by n_b or by a reaction-zone length, not both (the zone would win
 // silently), and used_parameters.toml records only the one in use, so that it reads back as a case.
 TEST_F(CaseReaderTest, BurnIntervalIsNbOrReactionZone) {
@@ -1036,7 +1050,7 @@ TEST_F(CaseReaderTest, SnapshotIntervalTooSmall) {
 }
 
 // Valid but without effect: a warning naming the key (as `run` and `check` print them).
-TEST_F(CaseReaderTest, JointWithoutRockAndLateDetonatorWarn) {
+TEST_F(CaseReaderTest, JointWithoutRockLateDetonatorAndSparseGaugesWarn) {
     const std::string text = kGasHead + kGasRegion + "\n[[joint]]\npoint = 0.5\nnormal = 1.0\n";
     const fs::path f = write("joint_gas.toml", text);
     const std::vector<std::string> w = caseWarnings(readCase(f));
@@ -1049,6 +1063,13 @@ TEST_F(CaseReaderTest, JointWithoutRockAndLateDetonatorWarn) {
     ASSERT_EQ(v.size(), 1u);
     EXPECT_NE(v[0].find(fmt::format("{}:{}: key 'detonator[0].time'", l.string(), lineOf(late, "[[detonator]]"))), std::string::npos) << v[0];
     EXPECT_TRUE(caseWarnings(readCase(write("ontime.toml", wide))).empty());
+    // gauges sampled once only
+    const std::string sparse = wide + "\n[[gauge]]\nname = \"g\"\nposition = 0.01\n\n[output]\ngauge_every = 1e-6\n";
+    const fs::path g = write("sparse_gauges.toml", sparse);
+    const std::vector<std::string> u = caseWarnings(readCase(g));
+    ASSERT_EQ(u.size(), 1u);
+    EXPECT_NE(u[0].find(fmt::format("{}:{}: key 'output.gauge_every'", g.string(), lineOf(sparse, "gauge_every"))), std::string::npos) << u[0];
+    EXPECT_TRUE(caseWarnings(readCase(write("dense_gauges.toml", replaced(sparse, "gauge_every = 1e-6", "gauge_every = 1e-7")))).empty());
 }
 
 // A material file that is a directory is not read as an empty file.

@@ -216,6 +216,25 @@ TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
     fs::remove_all(dir);
 }
 
+// A valid case with a warning (a joint in a case without rock) runs, and both `check` and `run`
+// print the warning, naming file, line and key; it comes after the set-up, so a case that the
+// set-up refuses prints its error alone (BadInputCli above counts one line).
+TEST(BadInputCliControl, WarningsOfAValidCaseArePrintedByCheckAndRun) {
+    const fs::path dir = freshDir("bad_input_warning");
+    const fs::path file = dir / "joint.toml";
+    const std::string text = GAS_HEAD GAS_REGION "\n[[joint]]\npoint = 0.5\nnormal = 1.0\n";
+    std::ofstream(file, std::ios::binary) << text;
+    const std::string warning = fmt::format("blastsph: warning: {}:{}: key 'joint[0]'", file.string(), lineOf(text, "[[joint]]"));
+    const CliResult c = runCli(dir, "check " + quote(file.string()));
+    EXPECT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_NE(c.err.find(warning), std::string::npos) << c.err;
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 1", quote(file.string()), quote(outDir.string())));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find(warning), std::string::npos) << r.err;
+    fs::remove_all(dir);
+}
+
 // An output directory that cannot be created (its parent is a regular file) is an error before
 // the run starts: exit 1, a message naming the path, nothing written.
 TEST(BadOutputDirectory, UncreatableDirectoryIsAnErrorBeforeTheRun) {
@@ -282,6 +301,27 @@ TEST(BlowUp, StopsNamingTheParticleAndWritesTheLastState) {
     EXPECT_FALSE(fs::exists(outDir / "snapshots" / "snap_0000.vtu"));  // snapshots stay off
     const std::string summary = readFile(outDir / "summary.json");
     EXPECT_NE(summary.find("\"blow-up\""), std::string::npos) << summary;
+    fs::remove_all(dir);
+}
+
+// A runaway compression is a blow-up too (a 1D charge at h = 1.2 dx pairs particles to 1e10 kg/m^3
+// while its time step crawls to the collapse): the same jump, with the compression limit set to
+// 1.01 times the initial density, which its shock exceeds.
+TEST(BlowUp, RunawayCompressionNamesTheParticle) {
+    const fs::path dir = freshDir("compression");
+    const fs::path file = dir / "jump.toml";
+    std::ofstream(file, std::ios::binary)
+        << GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n"
+                    "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n\n"
+                    "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e4\n"
+                    "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n\n"
+                    "[numerics]\nmax_density_ratio = 1.01\n\n[output]\nvtu = false\n";
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --threads 1", quote(file.string()), quote(outDir.string())));
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    for (const char* part : {"blow-up at t = ", "(material 'air')", "at x = (", "runaway compression", "max_density_ratio = 1.01"})
+        EXPECT_NE(r.err.find(part), std::string::npos) << "'" << part << "' missing from: " << r.err;
+    EXPECT_TRUE(fs::exists(outDir / "snapshots" / "blowup_last_state.vtu"));
     fs::remove_all(dir);
 }
 
