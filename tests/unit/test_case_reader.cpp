@@ -124,6 +124,8 @@ rho0 = 1.2
 )", dimension);
 }
 const std::string kGasHead = gasHead(1);
+const std::string kGasRegion = "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
+                               "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
 
 }  // namespace
 
@@ -600,16 +602,7 @@ TEST_F(CaseReaderTest, MisspeltRequiredKeyIsNamed) {
 }
 
 TEST_F(CaseReaderTest, UnknownKeySuggestsTheKnownOne) {
-    const std::string text = kGasHead + R"(
-[[region]]
-material = "air"
-spacing = 0.01
-shape = { type = "segment", min = 0.0, max = 1.0 }
-
-[numerics]
-cfl = 0.3
-xsph_epsilom = 0.5
-)";
+    const std::string text = kGasHead + kGasRegion + "\n[numerics]\ncfl = 0.3\nxsph_epsilom = 0.5\n";
     const fs::path f = write("suggest.toml", text);
     const InputError e = expectInputError([&] { readCase(f); });
     expectNames(e, f, lineOf(text, "xsph_epsilom"), "numerics.xsph_epsilom");
@@ -977,8 +970,6 @@ TEST_F(CaseReaderTest, ExplosiveWithoutDetonator) {
 // Input that used to pass the reader and fail later, or not at all: each is now an error naming
 // the key, before any particle is made.
 namespace {
-const std::string kGasRegion = "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
-                               "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
 }  // namespace
 
 // Names become file names: the case's output folder, a gauge's CSV. A name with a path in it

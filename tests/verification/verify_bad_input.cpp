@@ -279,6 +279,13 @@ TEST(BadOutputDirectory, FullDiskDuringTheRunIsAClearError) {
     fs::remove_all(dir);
 }
 
+// A 1D air column with a tenfold pressure jump at its middle, for the blow-up tests.
+#define PRESSURE_JUMP                                                      \
+    GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n" \
+             "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n\n"         \
+             "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e4\n" \
+             "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n\n"
+
 // A run that blows up (here: a pressure jump whose gas soon exceeds a runaway-velocity limit set
 // to 1 m/s) stops with exit 3 and one message that names the particle, its material, its position
 // and the time, and writes the last state for inspection, even with VTU snapshots off.
@@ -286,11 +293,7 @@ TEST(BlowUp, StopsNamingTheParticleAndWritesTheLastState) {
     const fs::path dir = freshDir("blow_up");
     const fs::path file = dir / "jump.toml";
     std::ofstream(file, std::ios::binary)
-        << GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n"
-                    "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n\n"
-                    "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e4\n"
-                    "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n\n"
-                    "[numerics]\nmax_velocity = 1.0\n\n[output]\nvtu = false\n";
+        << PRESSURE_JUMP "[numerics]\nmax_velocity = 1.0\n\n[output]\nvtu = false\n";
     const fs::path outDir = dir / "out";
     const CliResult r = runCli(dir, fmt::format("run {} -o {} --threads 1", quote(file.string()), quote(outDir.string())));
     std::cout << "[BlowUp] exit " << r.exitCode << ", stderr: " << r.err;
@@ -311,11 +314,7 @@ TEST(BlowUp, RunawayCompressionNamesTheParticle) {
     const fs::path dir = freshDir("compression");
     const fs::path file = dir / "jump.toml";
     std::ofstream(file, std::ios::binary)
-        << GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n"
-                    "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n\n"
-                    "[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e4\n"
-                    "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n\n"
-                    "[numerics]\nmax_density_ratio = 1.01\n\n[output]\nvtu = false\n";
+        << PRESSURE_JUMP "[numerics]\nmax_density_ratio = 1.01\n\n[output]\nvtu = false\n";
     const fs::path outDir = dir / "out";
     const CliResult r = runCli(dir, fmt::format("run {} -o {} --threads 1", quote(file.string()), quote(outDir.string())));
     EXPECT_EQ(r.exitCode, 3) << r.err;
