@@ -6,6 +6,8 @@
 //   blastsph run ... [--checkpoint-every 5e-6|10min] [--restart CHECKPOINT]
 // Exit codes: 0 success, 1 input or I/O error, 2 usage error, 3 simulation blew up,
 // 4 stopped on request (SIGINT/SIGTERM or a STOP file; resumable from the checkpoint it names).
+#include <algorithm>
+#include <cctype>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <fmt/format.h>
@@ -40,6 +42,16 @@ static bool parseCheckpointInterval(const std::string& text, RunOptions& opt) {
     return true;
 }
 
+constexpr int kMaxThreads = 1024;
+
+/// --threads: a whole number from 1 to kMaxThreads ("" when it is one, else the usage message).
+static std::string threadCount(const std::string& text) {
+    const bool digits = !text.empty() && text.size() <= 4 &&
+                        std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
+    if (digits && std::stoi(text) >= 1 && std::stoi(text) <= kMaxThreads) return "";
+    return fmt::format("expected a whole number of threads from 1 to {}, got '{}'", kMaxThreads, text);
+}
+
 /// `name` is one of the app's subcommands.
 static bool isSubcommand(CLI::App& app, const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
@@ -48,7 +60,6 @@ static bool isSubcommand(CLI::App& app, const std::string& name) {
 }
 
 int main(int argc, char** argv) {
-    constexpr int kMaxThreads = 1024;
     const CLI::Validator nonEmpty([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
                                   "NONEMPTY");
     // A number in [lo, hi] (lo excluded when openLow); NaN is never in it.
@@ -71,7 +82,7 @@ int main(int argc, char** argv) {
     auto* run = app.add_subcommand("run", "run a case");
     run->add_option("case", caseFile, "case file (TOML)")->required();
     run->add_option("-o,--output", outDir, "output directory (default: out/<case name>)")->check(nonEmpty);
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, kMaxThreads));
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(threadCount, "1-1024");
     run->add_flag("-q,--quiet", quiet, "no progress output");
     std::string checkpointEvery, restart;
     run->add_option("--checkpoint-every", checkpointEvery,

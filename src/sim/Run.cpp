@@ -82,7 +82,10 @@ public:
         const double frac = t / end_;
         const bool due = tty_ ? wall - lastWall_ > 0.5 : frac >= nextFrac_;
         if (!due && !force) return;
+        // the closing (forced) line of a log repeats none already written for the same step
+        if (force && !tty_ && steps == lastSteps_) return;
         lastWall_ = wall;
+        lastSteps_ = steps;
         while (nextFrac_ <= frac) nextFrac_ += 0.1;
         const double rate = wall > 0 ? particleSteps / wall : 0;
         const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
@@ -96,6 +99,7 @@ private:
     double end_;
     bool quiet_, tty_;
     double lastWall_ = -1, nextFrac_ = 0;
+    long lastSteps_ = -1;
 };
 
 namespace {

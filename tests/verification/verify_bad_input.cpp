@@ -367,10 +367,14 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
         EXPECT_FALSE(fs::exists(dir / "out")) << args;
     }
     // out-of-range and empty values, for run and for the other subcommands (no -o appended)
-    for (const char* bad : {"--threads 0", "--threads -1", "--threads 100000", "-o ''", "--restart ''"}) {
+    for (const char* bad : {"--threads 0", "--threads -1", "--threads 100000", "--threads 2.5", "--threads 1e0",
+                            "--threads two", "-o ''", "--restart ''"}) {
         const CliResult r = runCli(dir, "run " + f + " " + bad);
         std::cout << "[Usage 'run " << bad << "'] exit " << r.exitCode << ", stderr: " << r.err;
         EXPECT_EQ(r.exitCode, 2) << bad << ": " << r.err;
+        if (std::string(bad).rfind("--threads", 0) == 0)  // one message for every bad count, naming it
+            EXPECT_NE(r.err.find("expected a whole number of threads from 1 to 1024, got '" + std::string(bad).substr(10) + "'"),
+                      std::string::npos) << r.err;
     }
     for (const std::string& args : {"exact " + f + " --time nan", "exact " + f + " --time -1", "exact " + f + " --time inf",
                                     "exact " + f + " --time 1e-4 -n 1", "fragments " + f + " x.vtu --threshold 2",
