@@ -60,7 +60,7 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
                                       spec.detonators[k].time, spec.endTime));
     if (!spec.gauges.empty() && spec.output.gaugeEvery >= spec.endTime)
         out.push_back(fmt::format("{}:{}: key 'output.gauge_every': {:g} s is not below end_time ({:g} s): the gauges "
-                                  "record t = 0 only", spec.file.string(), spec.output.gaugeEveryLine,
+                                  "record t = 0 and end_time only", spec.file.string(), spec.output.gaugeEveryLine,
                                   spec.output.gaugeEvery, spec.endTime));
     return out;
 }

@@ -105,10 +105,11 @@ void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
 }
 
 template <int D>
-void Outputs<D>::sampleGauges(const Simulation<D>& sim) {
+void Outputs<D>::sampleGauges(const Simulation<D>& sim, bool endTime) {
     if (gauges_.empty()) return;
     const double every = sim.spec().output.gaugeEvery;
-    if (every > 0 && sim.time() < lastGaugeTime_ + every * (1 - 1e-9)) return;
+    if (every > 0 && !endTime && sim.time() < lastGaugeTime_ + every * (1 - 1e-9)) return;
+    if (sim.time() == lastGaugeTime_) return;  // a row per time
     lastGaugeTime_ = sim.time();
     const auto& P = sim.particles();
     const auto& mats = sim.spec().materials;

@@ -20,8 +20,9 @@ public:
 
     /// Write a snapshot of the current state (VTU + PVD entry, and a CSV profile in 1D).
     void snapshot(const Simulation<D>& sim, const std::string& tag = "");
-    /// Record one gauge row (called every step, or every output.gauge_every).
-    void sampleGauges(const Simulation<D>& sim);
+    /// Record one gauge row (called every step; rows are output.gauge_every apart, and the step
+    /// that reaches end_time always records one).
+    void sampleGauges(const Simulation<D>& sim, bool endTime = false);
     /// Rewrite the gauge CSV files with everything recorded so far.
     void flushGauges() const;
     const std::filesystem::path& dir() const { return dir_; }

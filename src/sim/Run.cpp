@@ -189,8 +189,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             sim.step(times[next] - sim.time());
             particleSteps += static_cast<double>(sim.particles().size());
             pairSteps += static_cast<double>(sim.pairCount());
-            out.sampleGauges(sim);
-            if (std::abs(sim.time() - times[next]) <= 1e-12 * std::max(times[next], 1e-30)) {
+            const bool atOutputTime = std::abs(sim.time() - times[next]) <= 1e-12 * std::max(times[next], 1e-30);
+            out.sampleGauges(sim, atOutputTime && next + 1 == times.size());  // end_time always gets a row
+            if (atOutputTime) {
                 out.snapshot(sim);
                 ++next;
             }

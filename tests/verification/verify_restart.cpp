@@ -420,3 +420,23 @@ TEST(Restart, ChangedNumericsAreNamedInAWarning) {
     EXPECT_NE(log.find("warning: [numerics] differs from the checkpoint's: cfl = 0.15 (checkpoint: 0.3)"), std::string::npos) << log;
     fs::remove_all(d);
 }
+
+// Gauges sampled every gauge_every still record the end time: the run's last step has a row
+// (here every 1.5 us to 4 us: rows at 0, 1.5, 3 and, within a step, 4 us; the end time used to be
+// missing whenever it fell between two samples).
+TEST(Gauges, SparseSamplesStillRecordTheEndTime) {
+    const fs::path dir = fresh("gauge_end");
+    const fs::path f = variantCase(dir, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\ngauge_every = 1.5e-6"}});
+    ASSERT_EQ(sh(exe + " run " + f.string() + " -o " + (dir / "out").string() + " -q --threads 1"), 0);
+    std::istringstream csv(slurp(dir / "out" / "gauges" / "x50mm.csv"));
+    std::string line;
+    std::vector<double> t;
+    std::getline(csv, line);  // header
+    while (std::getline(csv, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+    ASSERT_EQ(t.size(), 4u);
+    EXPECT_EQ(t[0], 0.0);
+    EXPECT_GE(t[1], 1.5e-6);
+    EXPECT_GE(t[2], t[1] + 1.5e-6 * (1 - 1e-9));
+    EXPECT_DOUBLE_EQ(t[3], 4e-6);
+    fs::remove_all(dir);
+}
