@@ -59,8 +59,9 @@ TEST(ChapmanJouguet, RayleighLineTangentToHugoniot) {
 
 TEST(ChapmanJouguet, EmulsionSelfConsistent) {
     const CjState cj = chapmanJouguet(emulsion());
-    EXPECT_REL(cj.D, 5500.0, 0.01);
-    EXPECT_REL(cj.p, 9.9e9, 0.03);
+    // the set's nominal D_CJ (4 digits) and P_CJ (2 digits: half the last digit is 0.5%)
+    EXPECT_REL(cj.D, 5500.0, 1e-3);
+    EXPECT_REL(cj.p, 9.9e9, 5e-3);
 }
 
 TEST(ChapmanJouguet, HugoniotStartsAtConstantVolumeBurn) {
@@ -149,14 +150,31 @@ TEST(TaylorWave, EscapeVelocityIsLimitOfFan) {
 
 TEST(TaylorWave, EscapeVelocitySpecValue) {
     // physics.md section 3 says "about -5.5 km/s for TNT". The integral to V = inf of its own
-    // formula converges slowly (c ~ V^(-omega/2)) and gives -7467 m/s (see
-    // EscapeVelocityIsLimitOfFan and VelocityMatchesIndependentQuadrature). The -5.5 km/s is the
-    // velocity where the products have thinned to ~1e-3 of rho0 (V ~ 1e3), which is where a
+    // formula converges slowly (c ~ V^(-omega/2)) and gives about -7.47 km/s. The -5.5 km/s is
+    // the velocity where the products have thinned to ~1e-3 of rho0 (V ~ 1e3), which is where a
     // particle method sees the gas front; docs/validation.md records the decision.
     const TaylorWave w(tnt(), DetonationEnd::FreeSurface);
     EXPECT_REL(w.velocity(1.0e3), -5500.0, 0.05);
     EXPECT_LT(w.escapeVelocity(), w.velocity(1.0e4));
-    EXPECT_REL(w.escapeVelocity(), -7467.0, 0.01);
+    // The escape velocity from the JWL isentrope through the CJ point written out here, without
+    // TaylorWave: p_s(V) = A e^(-R1 V) + B e^(-R2 V) + C V^-(1+omega), c^2 = -V^2/rho0 dp_s/dV,
+    // u_esc = u_CJ - int_{V_CJ}^inf c dV/V (composite Simpson in ln V to 1e8, then the tail
+    // 2 c / omega of c ~ V^(-omega/2)).
+    const Jwl j = tnt();
+    const CjState cj = chapmanJouguet(j);
+    const double C = (cj.p - j.A * std::exp(-j.R1 * cj.V) - j.B * std::exp(-j.R2 * cj.V)) * std::pow(cj.V, 1 + j.omega);
+    auto c = [&](double V) {
+        const double dp = -j.A * j.R1 * std::exp(-j.R1 * V) - j.B * j.R2 * std::exp(-j.R2 * V) -
+                          (1 + j.omega) * C * std::pow(V, -(2 + j.omega));
+        return std::sqrt(-V * V / j.rho0 * dp);
+    };
+    const int n = 200000;
+    const double ya = std::log(cj.V), yb = std::log(1e8), h = (yb - ya) / n;
+    double sum = c(cj.V) + c(1e8);
+    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * c(std::exp(ya + i * h));
+    const double escape = cj.u - sum * h / 3.0 - 2.0 * c(1e8) / j.omega;
+    EXPECT_REL(w.escapeVelocity(), escape, 1e-4);
+    EXPECT_REL(escape, -7467.0, 0.01);  // the figure quoted in docs/validation.md
 }
 
 TEST(TaylorWave, SampleFreeSurface) {

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iterator>
 #include <filesystem>
 #include <fstream>
@@ -398,7 +399,7 @@ TEST(Fragments, CrushedRadiusAndRadialCracks) {
     ASSERT_EQ(R.holes.size(), 1u);
     const HoleReport& h = R.holes[0];
     EXPECT_NEAR(h.holeRadius, f.holeRadius, 1.0 * dx);
-    EXPECT_NEAR(h.crushedRadius, f.R0, 2.0 * dx);
+    EXPECT_NEAR(h.crushedRadius, f.R0, 1.0 * dx);  // measured 15.12 dx against 15 (docs/validation.md)
     ASSERT_EQ(h.crackCount, 6);
     std::string list;
     for (const RadialCrack& c : h.cracks)
@@ -418,7 +419,7 @@ TEST(Fragments, CrushedRadiusAndRadialCracks) {
         const int expected = (k + 3) % 6;
         EXPECT_NEAR(c.angle, f.angles[expected], 1.5 * dx / c.rInner) << "crack " << k;  // 1.5 dx of arc
         EXPECT_NEAR(c.tipAngle, f.angles[expected], 1.5 * dx / c.rOuter) << "crack " << k;
-        EXPECT_NEAR(c.length, f.tips[expected] - f.holeRadius, 2.0 * dx) << "crack " << k;
+        EXPECT_NEAR(c.length, f.tips[expected] - f.holeRadius, 1.0 * dx) << "crack " << k;
         EXPECT_NEAR(c.rOuter, f.tips[expected], 1.5 * dx) << "crack " << k;
         ++k;
     }
@@ -659,6 +660,9 @@ TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
     EXPECT_NEAR(cx, 0.01, 1e-12);
     EXPECT_NEAR(cy, 0.01, 1e-12);
     // the hole wall is the charge's radius, within a particle
-    EXPECT_NE(summary.find("wall "), std::string::npos);
+    const auto wallAt = json.find("\"hole_radius\"");
+    ASSERT_NE(wallAt, std::string::npos) << json;
+    const double wall = std::strtod(json.c_str() + json.find(':', wallAt) + 1, nullptr);
+    EXPECT_NEAR(wall, 0.003, 1e-3) << json.substr(wallAt, 40);
     std::filesystem::remove_all(dir);
 }

@@ -165,7 +165,9 @@ TEST_F(VtuTest, PvdListsEntriesAndReloads) {
     EXPECT_TRUE(noTemporaries(dir_));
 
     // Independent check: Python's XML parser sees the same entries, times exact.
-    if (std::system(fmt::format("{} -c '' >/dev/null 2>&1", kPython).c_str()) == 0) {
+    ASSERT_EQ(std::system(fmt::format("{} -c '' >/dev/null 2>&1", kPython).c_str()), 0)
+        << kPython << " is missing (tools/install_deps.sh, run by make test, installs it)";
+    {
         writeText(dir_ / "dump.py", kDumpPvd);
         const std::string cmd = fmt::format("{} '{}' '{}' '{}'", kPython, (dir_ / "dump.py").string(),
                                             pvd.string(), (dir_ / "dump.txt").string());

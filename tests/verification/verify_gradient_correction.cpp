@@ -81,8 +81,13 @@ double divergenceError(bool corrected, const Eigen::Matrix2d& F, bool jitter) {
     sim.initialise();
     const auto& P = sim.particles();
     double worst = 0;
+    int inside = 0;
     for (std::size_t a = 0; a < P.size(); ++a)
-        if (interior(F.inverse() * P.x[a])) worst = std::max(worst, std::abs(P.divv[a] - G.trace()) / G.trace());
+        if (interior(F.inverse() * P.x[a])) {
+            worst = std::max(worst, std::abs(P.divv[a] - G.trace()) / G.trace());
+            ++inside;
+        }
+    EXPECT_GT(inside, 50) << "interior particles measured";
     return worst;
 }
 

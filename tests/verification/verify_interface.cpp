@@ -55,10 +55,11 @@
 // are asserted for both).
 // Findings at the time of writing: density_product meets every target (dense gas: rock +1.6 %,
 // gas +1.2 % vs acoustic, +0.2 % vs exact; light gas -0.3 %, -0.0 %; weak pulse factor 1.574 vs
-// 1.614, reflection 0.603 vs 0.614; equilibrium kept to 1e-13 p0). "paper" misses the light-gas
-// Riemann problem (gas plateau 157 MPa against p* = 98 MPa: the gas next to the rock is
-// over-compressed) and the equilibrium (spurious 44 MPa = 8.7 % of p0 near the contact, 0.43 m/s),
-// although its linearised transmission (pulse run minus still run) is within 4 %.
+// 1.614, reflection 0.603 vs 0.614; equilibrium kept to 1e-13 p0; both Riemann plateaus within
+// 0.2 % of the exact contact pressure). "paper" (2026-12-17, since the rock-only strain rates,
+// docs/design.md) meets the Riemann targets (light gas: plateau 97.9 MPa against p* = 98.4 MPa;
+// it used to be 157 MPa) and the weak pulse (-2.8 %), and misses the equilibrium (spurious
+// 2.6 MPa = 0.52 % of p0 near the contact, 0.06 m/s; it used to be 8.7 %).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -191,6 +192,7 @@ void run(const CaseSpec& spec, Particles<1> P, const std::vector<double>& times,
 
 struct RiemannResult {
     double rock = 0, gas = 0;  ///< plateau -sigma_xx of the rock and p of the gas, over p* (acoustic)
+    double rockExact = 0, gasExact = 0;  ///< the same over the exact contact pressure
 };
 
 /// (A) for one gas and one interface form.
@@ -225,7 +227,7 @@ RiemannResult riemann(const Gas& g, bool productForm, const char* label) {
                 what.c_str(), Zg, Zr, pAc / 1e6, pEx / 1e6, rockPlateau / 1e6, 100 * (rockPlateau / pAc - 1),
                 100 * (rockPlateau / pEx - 1), gasPlateau / 1e6, seconds(t0));
     watch.check(what.c_str());
-    return {rockPlateau / pAc, gasPlateau / pAc};
+    return {rockPlateau / pAc, gasPlateau / pAc, rockPlateau / pEx, gasPlateau / pEx};
 }
 
 struct PulseResult {
@@ -408,6 +410,12 @@ void expectRiemann(const Gas& g, bool productForm, const char* label) {
            std::string(label) + ": rock stress behind the contact / (Z_r/(Z_r+Z_g) p_g) = " + std::to_string(r.rock));
     target(productForm, std::abs(r.gas - 1) <= 0.10,
            std::string(label) + ": gas pressure behind the contact / (Z_r/(Z_r+Z_g) p_g) = " + std::to_string(r.gas));
+    // The 10% band above is the issue's, around the acoustic estimate; for the light gas it also
+    // holds a rigid wall (p_g, +1.6%). Against the exact contact pressure the default form is
+    // within 0.3% (docs/validation.md): 2% tells transmission from reflection.
+    target(productForm, std::abs(r.rockExact - 1) <= 0.02 && std::abs(r.gasExact - 1) <= 0.02,
+           std::string(label) + ": rock / gas plateau over the exact contact pressure = " + std::to_string(r.rockExact) +
+               " / " + std::to_string(r.gasExact));
 }
 
 void expectPulse(bool productForm) {
@@ -424,16 +432,18 @@ void expectEquilibrium(bool productForm) {
 
 }  // namespace
 
+// The "...PaperFormReported" tests assert only momentum and no interpenetration (Watch::check);
+// their targets are printed, met or missed (the file's header lists the misses).
 TEST(Interface, RiemannDenseGasDensityProduct) { expectRiemann(kDense, true, "dense gas"); }
-TEST(Interface, RiemannDenseGasPaperForm) { expectRiemann(kDense, false, "dense gas"); }
+TEST(Interface, RiemannDenseGasPaperFormReported) { expectRiemann(kDense, false, "dense gas"); }
 TEST(Interface, RiemannLightGasDensityProduct) { expectRiemann(kLight, true, "light gas"); }
-TEST(Interface, RiemannLightGasPaperForm) { expectRiemann(kLight, false, "light gas"); }
+TEST(Interface, RiemannLightGasPaperFormReported) { expectRiemann(kLight, false, "light gas"); }
 TEST(Interface, WeakPulseTransmissionDensityProduct) { expectPulse(true); }
-TEST(Interface, WeakPulseTransmissionPaperForm) { expectPulse(false); }
+TEST(Interface, WeakPulseTransmissionPaperFormReported) { expectPulse(false); }
 // Gas at p0 against rock at sigma_xx = -p0 must stay at rest: spurious stress within 5 mm of the
 // contact below 1e-3 p0 (a tenth of the weak pulse, so that it cannot bias the check above).
 TEST(Interface, EquilibriumAtRestDensityProduct) { expectEquilibrium(true); }
-TEST(Interface, EquilibriumAtRestPaperForm) { expectEquilibrium(false); }
+TEST(Interface, EquilibriumAtRestPaperFormReported) { expectEquilibrium(false); }
 // Expanded products next to compressed rock get the work of their own pressure: the gas shocked
 // by the releasing rock has the exact shock pressure within 10 %.
 TEST(Interface, ExpandedProductsOwnPressureWork) {

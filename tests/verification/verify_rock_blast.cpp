@@ -45,10 +45,13 @@ TEST(BlastDesign, OpenJointStartsFullyDamaged) {
     CaseSpec spec = verify::loadCase("rock_joint_2d.toml");
     spec.joints[0].initialDamage = 1.0;
     const Particles<2> P = setupParticles<2>(spec);
+    int band = 0;
     for (std::size_t a = 0; a < P.size(); ++a) {
         const bool inBand = std::abs(P.x[a][0] - 0.02) <= 0.5e-3 * (1 + 1e-9) && P.material[a] == 0;
         EXPECT_EQ(P.damage[a], inBand ? 1.0 : 0.0) << "particle at x = " << P.x[a][0];
+        band += inBand;
     }
+    EXPECT_EQ(band, 200) << "two lattice columns of 100 particles straddle the joint line";
 }
 
 TEST(BlastDesign, JointBandDamagesNoLessThanIntactRock) {

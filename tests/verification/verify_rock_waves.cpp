@@ -114,6 +114,7 @@ TEST(RockWaves, ReferenceSpeedsOfThePapersRock) {
     double sum = 0;
     for (int k = 1; k <= 3; ++k) sum += 2.0 * dx * (k * dx) * -CubicSpline<1>::derivative(k * dx, h);
     std::printf("RockWaves: 1D lattice gradient sum at h = %.2f dx: %.4f\n", h / dx, sum);
+    EXPECT_NEAR(sum, 1.0224, 1e-4) << "the lattice factor that docs/validation.md quotes";
 }
 
 /// Fitted speed (m/s) of a right-going Gaussian P pulse in the 1D bar; v0 > 0 compressive,

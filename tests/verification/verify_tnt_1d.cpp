@@ -55,6 +55,7 @@ TEST(Tnt1d, AgainstExactSolution) {
 
     Conserved c0;
     bool first = true;
+    int frontChecks = 0, l1Checks = 0, conservationChecks = 0, peakChecks = 0;  // each block must run
     std::vector<double> ft, fx;  // front history for the arrival time at x = 0.1 m
     verify::runTo<1>(spec, times, [&](const Simulation<1>& sim) {
         const double t = sim.time();
@@ -65,12 +66,14 @@ TEST(Tnt1d, AgainstExactSolution) {
             std::printf("TNT 1D: t = %.1f us  front %.5f m  D t = %.5f m  (%.2f%%)\n", t * 1e6, xf, cj.D * t,
                         100 * (xf / (cj.D * t) - 1));
             EXPECT_NEAR(xf, cj.D * t, 0.01 * cj.D * t) << "front position at t = " << t;
+            ++frontChecks;
         }
         if (xf > 0.05 && xf < 0.0995) {
             const double pk = peakPressure(sim);
             std::printf("TNT 1D: t = %.1f us  front %.4f m  peak p = %.3f GPa (P_CJ %.3f)\n", t * 1e6, xf, pk / 1e9, cj.p / 1e9);
             EXPECT_NEAR(pk, cj.p, 0.05 * cj.p) << "peak pressure at t = " << t;
             EXPECT_NEAR(pk, ends.pWeak, 0.01 * ends.pWeak) << "peak pressure against the weak point at t = " << t;
+            ++peakChecks;
         }
         if (std::abs(t - 12e-6) < 1e-12) {
             const auto& P = sim.particles();
@@ -92,6 +95,7 @@ TEST(Tnt1d, AgainstExactSolution) {
             EXPECT_LT(ep, 0.05);
             EXPECT_LT(er, 0.05);
             EXPECT_LT(ev, 0.05);
+            ++l1Checks;
         }
         if (t > 14.4e-6) {
             const Conserved c = sim.conserved();
@@ -100,8 +104,13 @@ TEST(Tnt1d, AgainstExactSolution) {
             const double drift = (c.total() - c0.total()) / c0.total();
             std::printf("TNT 1D: energy drift %.3e, momentum %.3e of sum m|v|\n", drift, std::abs(c.momentum[0]) / c.momentumScale);
             EXPECT_LT(std::abs(drift), 0.005);
+            ++conservationChecks;
         }
     });
+    EXPECT_EQ(frontChecks, 2) << "the run passes 6 and 12 us exactly";
+    EXPECT_EQ(l1Checks, 1);
+    EXPECT_EQ(conservationChecks, 1);
+    EXPECT_GE(peakChecks, 5);
     // Least-squares line through the front positions between 0.05 and 0.099 m (the free end at
     // 0.1 m releases the pressure of the last particles), solved for x = 0.1 m.
     ASSERT_GE(ft.size(), 5u);
