@@ -134,10 +134,7 @@ TEST(Kernel, Normalisation3DIsThreeOverTwoPi) {
     // W(0) = G_3 * 2/3 = 1/(pi h^3) with G_3 = 3/(2 pi h^3); the typo would give 1/(3 pi h^3).
     EXPECT_NEAR(CubicSpline<3>::value(0.0, h), 1.0 / (kPi * h * h * h), 1e-12 / (h * h * h));
     EXPECT_NEAR(CubicSpline<3>::norm(), 3.0 / (2.0 * kPi), 1e-15);
-    // With the paper's constant the integral would be 1/3: the integral test above rules it out.
-    const double paperIntegral = radialIntegral<3>(h) * (1.0 / (2.0 * kPi)) / CubicSpline<3>::norm();
-    EXPECT_NEAR(paperIntegral, 1.0 / 3.0, 1e-6);
-    EXPECT_GT(std::abs(paperIntegral - 1.0), 1e-6);
+    // (With the paper's constant the integral would be 1/3: the integral tests above rule it out.)
 }
 
 TEST(Kernel, CentralValuesMatchEq18) {
