@@ -1,6 +1,6 @@
 // Fragment analysis of a run's particles (at the end of a run) or of a snapshot file
 // (`blastsph fragments CASE SNAPSHOT.vtu`): fragments (Fragments.hpp), crushed zone and radial
-// cracks round each charge (the detonator positions), size distribution with Rosin-Rammler and
+// cracks round each charge (centred on its initial centre of mass), size distribution with Rosin-Rammler and
 // Swebrec fits (SizeDistribution.hpp). Writes fragments.csv, fragments.json, passing.csv and
 // size_distribution.json into the given directory.
 #pragma once
