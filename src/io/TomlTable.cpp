@@ -181,7 +181,8 @@ static Vec3 readVector(const TomlTable& t, std::string_view key, const toml::nod
     }
     const toml::array* a = n.as_array();
     if (!a || static_cast<int>(a->size()) != dim)
-        t.fail(key, fmt::format("must be an array of {} numbers (the case's dimension)", dim));
+        t.fail(key, dim == 1 ? std::string("must be a number (or an array of 1 number)")
+                             : fmt::format("must be an array of {} numbers", dim));
     for (int k = 0; k < dim; ++k) r[k] = asNumber(t, key, *a->get(k));
     return r;
 }
@@ -293,6 +294,10 @@ toml::table parseTomlFile(const std::string& file) {
     } catch (const toml::parse_error& err) {
         const auto& src = err.source();
         std::string msg = "TOML syntax error: " + std::string(err.description());
+        // a second [gauge] (or [material], ...) header: those tables repeat with double brackets
+        if (msg.find("redefine existing table") != std::string::npos)
+            msg += " (a table that may appear several times, such as [[material]], [[region]], [[detonator]], "
+                   "[[gauge]] or [[joint]], takes double brackets)";
         if (src.begin.line == 0) msg = "cannot read file: " + std::string(err.description());
         throw InputError(file, static_cast<long>(src.begin.line), "", msg);
     }

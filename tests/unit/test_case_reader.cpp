@@ -533,6 +533,20 @@ TEST_F(CaseReaderTest, UnterminatedArrayIsASyntaxError) {
     EXPECT_LE(e.line(), lineOf(text, "[[material]]"));
 }
 
+// A repeated table written with single brackets is a TOML error; the message says how to repeat one.
+TEST_F(CaseReaderTest, RepeatedSingleBracketTableSaysDoubleBrackets) {
+    const std::string text = kGasHead + kGasRegion + "\n[gauge]\nname = \"a\"\nposition = 0.2\n\n[gauge]\nname = \"b\"\nposition = 0.4\n";
+    const fs::path f = write("single_bracket.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    EXPECT_NE(std::string(e.what()).find("takes double brackets"), std::string::npos) << e.what();
+    // a vector of the wrong length names the length it needs
+    const std::string disc = gasHead(2) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
+                             "shape = { type = \"disc\", center = [0.5, 0.5, 0.5], radius = 0.2 }\n";
+    const fs::path g = write("disc_centre.toml", disc);
+    const InputError d = expectInputError([&] { readCase(g); });
+    EXPECT_NE(std::string(d.what()).find("must be an array of 2 numbers"), std::string::npos) << d.what();
+}
+
 TEST_F(CaseReaderTest, UnknownKey) {
     const std::string text = kGasHead + R"(
 [[region]]
