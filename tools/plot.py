@@ -928,6 +928,9 @@ def plot_fragments(args):
 
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
          "rock_2d": plot_rock_2d, "fragments": plot_fragments}
+# The dimension each kind draws (gauges: any). A 3D run's maps would project every layer onto
+# the x-y plane and merge its holes: refused rather than drawn wrong.
+KIND_DIMENSION = {"tnt_1d": 1, "sod": 1, "slab_2d": 2, "rock_2d": 2, "fragments": 2}
 
 
 def main(argv=None):
@@ -956,6 +959,11 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if not Path(args.run_dir).is_dir():
         raise SystemExit(f"{args.run_dir}: no such run folder (the -o of blastsph run)")
+    if args.kind in KIND_DIMENSION and Path(args.case).is_file():
+        dim = load_case(Path(args.case)).get("case", {}).get("dimension")
+        if dim is not None and dim != KIND_DIMENSION[args.kind]:
+            raise SystemExit(f"{args.case}: a {dim}D case; plot kind '{args.kind}' draws {KIND_DIMENSION[args.kind]}D runs "
+                             "only (use 'gauges', or ParaView on the snapshots)")
     if args.out is None:
         args.out = str(Path(args.run_dir) / "plots")
     KINDS[args.kind](args)

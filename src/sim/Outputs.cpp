@@ -8,6 +8,7 @@
 #include "core/Error.hpp"
 #include "io/AtomicFile.hpp"
 #include "physics/StressSplit.hpp"
+#include "sim/Setup.hpp"
 #include "sph/Kernel.hpp"
 
 namespace blastsph {
@@ -65,13 +66,7 @@ Outputs<D>::Outputs(fs::path dir, const Simulation<D>& sim) : dir_(std::move(dir
     const auto& P = sim.particles();
     for (const auto& g : sim.spec().gauges) {
         Gauge gauge{g, -1, ""};
-        if (g.follow) {
-            double best = 1e300;
-            for (std::size_t a = 0; a < P.size(); ++a) {
-                const double d = (embed<D>(P.x[a]) - g.position).squaredNorm();
-                if (d < best) { best = d; gauge.particleId = P.id[a]; }
-            }
-        }
+        if (g.follow) gauge.particleId = P.id[nearestParticle<D>(P, g.position)];
         gauges_.push_back(std::move(gauge));
     }
 }

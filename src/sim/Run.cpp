@@ -124,6 +124,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     ensureWritableDirectory(opt.outDir);
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
+    std::vector<std::string> placementWarnings;
+    gaugePlacement<D>(spec, sim.particles(), placementWarnings);
+    for (const std::string& w : placementWarnings) fmt::print(stderr, "blastsph: warning: {}\n", w);
     if (restart) {
         removeLastStates(opt.outDir);  // of the run being continued: superseded
         for (const std::string& change : numericsChanges(spec, restart->state))
@@ -279,6 +282,8 @@ RunResult runCase(const CaseSpec& spec, const RunOptions& opt) {
 template <int D>
 static std::string checkDim(const CaseSpec& spec) {
     Simulation<D> sim(spec, setupParticles<D>(spec));
+    std::vector<std::string> placementWarnings;  // the particles the run's gauges would follow
+    const std::vector<std::string> gauges = gaugePlacement<D>(spec, sim.particles(), placementWarnings);
     sim.initialise();
     const std::size_t n = sim.particles().size();
     const double pairs = static_cast<double>(sim.pairCount());
@@ -287,11 +292,17 @@ static std::string checkDim(const CaseSpec& spec) {
     const double estSteps = spec.endTime / sim.dt();
     std::string s = fmt::format("case '{}' ({}), dimension {}\n", spec.name, spec.file.string(), D);
     s += fmt::format("particles: {}\n", n);
+    const char* massUnit = D == 1 ? "kg/m^2" : D == 2 ? "kg/m" : "kg";  // per unit area, thickness
     for (std::size_t k = 0; k < spec.materials.size(); ++k) {
         std::size_t cnt = 0;
-        for (std::size_t a = 0; a < n; ++a) cnt += sim.particles().material[a] == static_cast<int>(k);
-        s += fmt::format("  material '{}': {} particles  [{}]\n", spec.materials[k].name, cnt, spec.materials[k].source);
+        double mass = 0;
+        for (std::size_t a = 0; a < n; ++a)
+            if (sim.particles().material[a] == static_cast<int>(k)) ++cnt, mass += sim.particles().mass[a];
+        s += fmt::format("  material {} '{}': {} particles, mass {:.4g} {}  [{}]\n", k, spec.materials[k].name, cnt, mass,
+                         massUnit, spec.materials[k].source);
     }
+    for (const std::string& g : gauges) s += g + "\n";
+    for (const std::string& w : placementWarnings) s += "warning: " + w + "\n";
     s += fmt::format("neighbours per particle: {:.1f}\n", pairs / std::max<std::size_t>(n, 1));
     s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {:.0f} (more if the time step falls)\n",
                      sim.dt(), spec.endTime, estSteps);

@@ -291,6 +291,44 @@ Particles<D> setupParticles(const CaseSpec& spec) {
 }
 
 template <int D>
+std::size_t nearestParticle(const Particles<D>& P, const Vec3& x) {
+    std::size_t nearest = 0;
+    double best = 1e300;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const double d = (embed<D>(P.x[a]) - x).squaredNorm();
+        if (d < best) { best = d; nearest = a; }
+    }
+    return nearest;
+}
+
+template <int D>
+std::vector<std::string> gaugePlacement(const CaseSpec& spec, const Particles<D>& initial, std::vector<std::string>& warnings) {
+    std::vector<std::string> lines;
+    for (std::size_t k = 0; k < spec.gauges.size(); ++k) {
+        const GaugeSpec& g = spec.gauges[k];
+        if (!g.follow) {
+            lines.push_back(fmt::format("gauge '{}': fixed point ({:.6g}, {:.6g}, {:.6g}) m, SPH-interpolated", g.name,
+                                        g.position[0], g.position[1], g.position[2]));
+            continue;
+        }
+        const std::size_t a = nearestParticle<D>(initial, g.position);
+        const Vec3 x = embed<D>(initial.x[a]);
+        const double d = (x - g.position).norm();
+        const std::string& material = spec.materials[initial.material[a]].name;
+        lines.push_back(fmt::format("gauge '{}': follows particle {} (material '{}') at ({:.6g}, {:.6g}, {:.6g}) m, "
+                                    "{:.3g} mm from its position", g.name, initial.id[a], material, x[0], x[1], x[2], d * 1e3));
+        // half the diagonal of a lattice cell: the farthest a point among the particles can be from one
+        if (d > 0.5 * std::sqrt(static_cast<double>(D)) * initial.spacing[a] * (1.0 + 1e-6))
+            warnings.push_back(fmt::format("{}:{}: key 'gauge[{}].position': the gauge's nearest particle, which it "
+                                           "follows, is {:.3g} mm away (material '{}' at ({:.6g}, {:.6g}, {:.6g}) m), "
+                                           "more than half a lattice cell: the position is in a gap, an empty hole or "
+                                           "beside the particles", spec.file.string(), g.line, k, d * 1e3, material,
+                                           x[0], x[1], x[2]));
+    }
+    return lines;
+}
+
+template <int D>
 std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initial) {
     std::vector<Vec3> x;
     std::vector<bool> explosive;
@@ -311,6 +349,12 @@ std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initia
     return moment;
 }
 
+template std::size_t nearestParticle<1>(const Particles<1>&, const Vec3&);
+template std::size_t nearestParticle<2>(const Particles<2>&, const Vec3&);
+template std::size_t nearestParticle<3>(const Particles<3>&, const Vec3&);
+template std::vector<std::string> gaugePlacement<1>(const CaseSpec&, const Particles<1>&, std::vector<std::string>&);
+template std::vector<std::string> gaugePlacement<2>(const CaseSpec&, const Particles<2>&, std::vector<std::string>&);
+template std::vector<std::string> gaugePlacement<3>(const CaseSpec&, const Particles<3>&, std::vector<std::string>&);
 template std::vector<Vec3> chargeCentres<1>(const CaseSpec&, const Particles<1>&);
 template std::vector<Vec3> chargeCentres<2>(const CaseSpec&, const Particles<2>&);
 template std::vector<Vec3> chargeCentres<3>(const CaseSpec&, const Particles<3>&);

@@ -1181,6 +1181,26 @@ TEST_F(CaseReaderTest, GaugeOutsideTheParticles) {
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("gauge_edge.toml", replaced(text, "position = 5.0", "position = 1.0")))));
 }
 
+// A material gauge between the particles follows the nearest one quietly; one more than half a
+// lattice cell from every particle (beside the column, within 2 h0 so not an error) is a warning
+// naming its key and the particle it follows. `check` lists where every gauge sits.
+TEST_F(CaseReaderTest, GaugeFarFromItsParticleWarns) {
+    const std::string text = kGasHead + kGasRegion + "\n[[gauge]]\nname = \"mid\"\nposition = 0.5\n\n"
+                             "[[gauge]]\nname = \"beside\"\nposition = 1.015\n";
+    const fs::path f = write("gauge_beside.toml", text);
+    const CaseSpec c = readCase(f);
+    std::vector<std::string> warnings;
+    const std::vector<std::string> lines = gaugePlacement<1>(c, setupParticles<1>(c), warnings);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_NE(lines[0].find("gauge 'mid': follows particle"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find(", 5 mm from its position"), std::string::npos) << lines[0];  // half a spacing
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find(fmt::format("{}:{}: key 'gauge[1].position'", f.string(), lineOf(text, "position = 1.015"))),
+              std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("20 mm away"), std::string::npos) << warnings[0];
+    EXPECT_NE(checkCase(c).find("warning: " + warnings[0]), std::string::npos);
+}
+
 // The exact detonation is that of one detonator at the charge's left end: another is an error.
 TEST_F(CaseReaderTest, ExactDetonationNeedsTheDetonatorAtTheLeftEnd) {
     const std::string ok = kTnt + "\n[exact]\ntype = \"detonation\"\n";
