@@ -13,6 +13,9 @@
 
 namespace blastsph {
 
+/// Fewer fragments than this: the size statistics are flagged as indicative.
+constexpr std::size_t kFewFragments = 10;
+
 template <int D>
 std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::filesystem::path& dir,
                                   double damageThreshold) {
@@ -43,6 +46,15 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         s += fmt::format("hole {}: wall {:.2f} mm, crushed radius {:.2f} mm, {} radial cracks (longest {:.1f} mm)\n", k,
                          h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crackCount, h.maxCrackLength * 1e3);
     }
+    // What the resolution limits: one-particle fragments are the lattice, not the rock; a fit to a
+    // handful of sizes says little.
+    long singles = 0;
+    for (const Fragment& f : report.fragments) singles += f.particles == 1;
+    if (singles > 0)
+        s += fmt::format("{} of the {} fragments are single particles: sizes near the particle spacing are set by the "
+                         "resolution\n", singles, report.fragments.size());
+    if (report.fragments.size() >= 2 && report.fragments.size() < kFewFragments)
+        s += fmt::format("only {} fragments: the percentiles and fits below are indicative\n", report.fragments.size());
     if (report.fragments.size() < 2) {
         // no distribution: an earlier analysis's in the same folder must not stand for this one
         for (const char* stale : {"passing.csv", "size_distribution.json"}) std::filesystem::remove(dir / stale);

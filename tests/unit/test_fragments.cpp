@@ -627,8 +627,11 @@ TEST(FragmentRun, FewerThanTwoFragmentsRemoveAnEarlierDistribution) {
     EXPECT_NE(two.find("fragments: 2 "), std::string::npos) << two;
     ASSERT_TRUE(std::filesystem::exists(out / "passing.csv"));
     ASSERT_TRUE(std::filesystem::exists(out / "size_distribution.json"));
+    EXPECT_NE(two.find("only 2 fragments: the percentiles and fits below are indicative"), std::string::npos) << two;
+    EXPECT_EQ(two.find("single particles"), std::string::npos) << two;
     const std::string one = fragmentsFromSnapshot(cut.spec, cut.vtu, out, 0.4);
     EXPECT_NE(one.find("fragments: 1 "), std::string::npos) << one;
+    EXPECT_NE(one.find("1 of the 1 fragments are single particles"), std::string::npos) << one;
     EXPECT_FALSE(std::filesystem::exists(out / "passing.csv"));
     EXPECT_FALSE(std::filesystem::exists(out / "size_distribution.json"));
 }
