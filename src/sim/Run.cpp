@@ -126,6 +126,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
     std::vector<std::string> placementWarnings;
     gaugePlacement<D>(spec, sim.particles(), placementWarnings);
+    chargeWarnings<D>(spec, sim.particles(), placementWarnings);
     for (const std::string& w : placementWarnings) fmt::print(stderr, "blastsph: warning: {}\n", w);
     if (restart) {
         removeLastStates(opt.outDir);  // of the run being continued: superseded
@@ -284,6 +285,7 @@ static std::string checkDim(const CaseSpec& spec) {
     Simulation<D> sim(spec, setupParticles<D>(spec));
     std::vector<std::string> placementWarnings;  // the particles the run's gauges would follow
     const std::vector<std::string> gauges = gaugePlacement<D>(spec, sim.particles(), placementWarnings);
+    chargeWarnings<D>(spec, sim.particles(), placementWarnings);
     sim.initialise();
     const std::size_t n = sim.particles().size();
     const double pairs = static_cast<double>(sim.pairCount());

@@ -329,6 +329,37 @@ std::vector<std::string> gaugePlacement(const CaseSpec& spec, const Particles<D>
 }
 
 template <int D>
+void chargeWarnings(const CaseSpec& spec, const Particles<D>& initial, std::vector<std::string>& warnings) {
+    std::vector<Vec3> x;
+    std::vector<bool> explosive;
+    const std::vector<int> chargeOf = chargesOf(spec, initial, x, explosive);
+    const int charges = chargeOf.empty() ? 0 : *std::max_element(chargeOf.begin(), chargeOf.end()) + 1;
+    std::vector<Vec3> lo(charges, Vec3::Constant(1e300)), hi(charges, Vec3::Constant(-1e300));
+    bool rock = false;
+    for (std::size_t a = 0; a < initial.size(); ++a) {
+        rock |= spec.materials[initial.material[a]].isSolid();
+        if (chargeOf[a] < 0) continue;
+        const auto c = static_cast<std::size_t>(chargeOf[a]);
+        const Vec3 margin = Vec3::Constant(1.5 * initial.spacing[a]);
+        lo[c] = lo[c].cwiseMin(x[a] - margin);
+        hi[c] = hi[c].cwiseMax(x[a] + margin);
+    }
+    if (!rock) return;
+    std::vector<bool> touches(charges, false);
+    for (std::size_t a = 0; a < initial.size(); ++a)
+        if (spec.materials[initial.material[a]].isSolid())
+            for (int c = 0; c < charges; ++c)
+                touches[c] = touches[c] || ((x[a].array() >= lo[c].array()).all() && (x[a].array() <= hi[c].array()).all());
+    for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
+        const std::size_t a = nearestParticle<D>(initial, spec.detonators[k].position);
+        if (chargeOf[a] >= 0 && !touches[static_cast<std::size_t>(chargeOf[a])])
+            warnings.push_back(fmt::format("{}:{}: key 'detonator[{}].position': the charge it lights touches no rock "
+                                           "(none within 1.5 spacings of it): a hole beside the block?",
+                                           spec.file.string(), spec.detonators[k].line, k));
+    }
+}
+
+template <int D>
 std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initial) {
     std::vector<Vec3> x;
     std::vector<bool> explosive;
@@ -352,6 +383,9 @@ std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initia
 template std::size_t nearestParticle<1>(const Particles<1>&, const Vec3&);
 template std::size_t nearestParticle<2>(const Particles<2>&, const Vec3&);
 template std::size_t nearestParticle<3>(const Particles<3>&, const Vec3&);
+template void chargeWarnings<1>(const CaseSpec&, const Particles<1>&, std::vector<std::string>&);
+template void chargeWarnings<2>(const CaseSpec&, const Particles<2>&, std::vector<std::string>&);
+template void chargeWarnings<3>(const CaseSpec&, const Particles<3>&, std::vector<std::string>&);
 template std::vector<std::string> gaugePlacement<1>(const CaseSpec&, const Particles<1>&, std::vector<std::string>&);
 template std::vector<std::string> gaugePlacement<2>(const CaseSpec&, const Particles<2>&, std::vector<std::string>&);
 template std::vector<std::string> gaugePlacement<3>(const CaseSpec&, const Particles<3>&, std::vector<std::string>&);

@@ -29,6 +29,11 @@ std::size_t nearestParticle(const Particles<D>& P, const Vec3& x);
 template <int D>
 std::vector<std::string> gaugePlacement(const CaseSpec& spec, const Particles<D>& initial, std::vector<std::string>& warnings);
 
+/// In a case with rock, a warning for each detonator whose charge has no rock particle within 1.5
+/// spacings of its bounding box (a hole placed beside the block: it would blast nothing).
+template <int D>
+void chargeWarnings(const CaseSpec& spec, const Particles<D>& initial, std::vector<std::string>& warnings);
+
 /// Burn interval Delta t_b of Eq. 2 (n_b form, generalised: n_b / (D_cj sqrt(sum 1/dx_i^2))) or w/D_cj.
 double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj);
 

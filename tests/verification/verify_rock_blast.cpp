@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/format.h>
+#include <string>
 #include <vector>
 
 #include "VerifyUtil.hpp"
@@ -27,6 +29,22 @@ TEST(BlastDesign, EachDetonatorLightsOnlyItsOwnCharge) {
     }
     EXPECT_GT(holeA, 100);
     EXPECT_EQ(holeA, holeB);
+}
+
+// A charge beside the block (hole B moved to x = 0.2 m; the rock ends at 0.12 m) is valid but
+// blasts nothing: a warning names the detonator that lights it, and only that one.
+TEST(BlastDesign, AChargeTouchingNoRockWarns) {
+    CaseSpec spec = verify::loadCase("two_holes_delay.toml");
+    std::vector<std::string> none;
+    chargeWarnings<2>(spec, setupParticles<2>(spec), none);
+    EXPECT_TRUE(none.empty()) << none.front();
+    spec.regions[2].shape.center = Vec3(0.2, 0.0, 0.0);
+    spec.detonators[1].position = Vec3(0.2, 0.0, 0.0);
+    std::vector<std::string> w;
+    chargeWarnings<2>(spec, setupParticles<2>(spec), w);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find(fmt::format(":{}: key 'detonator[1].position': the charge it lights touches no rock",
+                                    spec.detonators[1].line)), std::string::npos) << w[0];
 }
 
 TEST(BlastDesign, JointWeakensTheFlawsOfItsBand) {
