@@ -53,6 +53,7 @@ set(BLASTSPH_CORE_SOURCES
   src/io/Checkpoint.cpp
   src/sim/Setup.cpp
   src/sim/Charges.cpp
+  src/sim/SetupReport.cpp
   src/sim/Simulation.cpp
   src/sim/ParticleState.cpp
   src/sim/PairForces.cpp

@@ -10,6 +10,7 @@
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
 #include "sim/Setup.hpp"
+#include "sim/SetupReport.hpp"
 
 namespace blastsph {
 

@@ -8,7 +8,7 @@
 #include "core/Error.hpp"
 #include "io/AtomicFile.hpp"
 #include "physics/StressSplit.hpp"
-#include "sim/Setup.hpp"
+#include "sim/SetupReport.hpp"
 #include "sph/Kernel.hpp"
 
 namespace blastsph {

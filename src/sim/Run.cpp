@@ -19,6 +19,7 @@
 #include "sim/Outputs.hpp"
 #include "sim/Restart.hpp"
 #include "sim/Setup.hpp"
+#include "sim/SetupReport.hpp"
 
 namespace blastsph {
 

@@ -8,6 +8,7 @@
 #include "material/DruckerPrager.hpp"
 #include "sim/Run.hpp"
 #include "sim/Setup.hpp"
+#include "sim/SetupReport.hpp"
 
 #include <gtest/gtest.h>
 

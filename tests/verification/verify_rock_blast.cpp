@@ -10,6 +10,7 @@
 
 #include "VerifyUtil.hpp"
 #include "analysis/Fragments.hpp"
+#include "sim/SetupReport.hpp"
 #include "sph/NeighborGrid.hpp"
 
 using namespace blastsph;
