@@ -296,6 +296,7 @@ static std::string checkDim(const CaseSpec& spec) {
     std::string s = fmt::format("case '{}' ({}), dimension {}\n", spec.name, spec.file.string(), D);
     s += fmt::format("particles: {}\n", n);
     const char* massUnit = D == 1 ? "kg/m^2" : D == 2 ? "kg/m" : "kg";  // per unit area, thickness
+    double explosiveMass = 0, rockMass = 0;
     for (std::size_t k = 0; k < spec.materials.size(); ++k) {
         std::size_t cnt = 0;
         double mass = 0;
@@ -303,7 +304,11 @@ static std::string checkDim(const CaseSpec& spec) {
             if (sim.particles().material[a] == static_cast<int>(k)) ++cnt, mass += sim.particles().mass[a];
         s += fmt::format("  material {} '{}': {} particles, mass {:.4g} {}  [{}]\n", k, spec.materials[k].name, cnt, mass,
                          massUnit, spec.materials[k].source);
+        if (spec.materials[k].isSolid()) rockMass += mass;
+        if (spec.materials[k].kind() == MaterialKind::Explosive) explosiveMass += mass;
     }
+    if (explosiveMass > 0 && rockMass > 0)  // the powder factor, by mass (a bench blast: about 0.2-1 kg/t)
+        s += fmt::format("explosive per rock mass: {:.3g} kg per tonne of rock\n", 1e3 * explosiveMass / rockMass);
     for (const std::string& g : gauges) s += g + "\n";
     for (const std::string& w : placementWarnings) s += "warning: " + w + "\n";
     s += fmt::format("neighbours per particle: {:.1f}\n", pairs / std::max<std::size_t>(n, 1));

@@ -10,6 +10,7 @@
 
 #include "VerifyUtil.hpp"
 #include "analysis/Fragments.hpp"
+#include "sim/Run.hpp"
 #include "sim/SetupReport.hpp"
 #include "sph/NeighborGrid.hpp"
 
@@ -37,8 +38,15 @@ TEST(BlastDesign, EachDetonatorLightsOnlyItsOwnCharge) {
 TEST(BlastDesign, AChargeTouchingNoRockWarns) {
     CaseSpec spec = verify::loadCase("two_holes_delay.toml");
     std::vector<std::string> none;
-    chargeWarnings<2>(spec, setupParticles<2>(spec), none);
+    const Particles<2> P = setupParticles<2>(spec);
+    chargeWarnings<2>(spec, P, none);
     EXPECT_TRUE(none.empty()) << none.front();
+    // `check` states the charge as a powder factor: explosive mass per tonne of rock
+    double explosive = 0, rock = 0;
+    for (std::size_t a = 0; a < P.size(); ++a) (P.material[a] == 0 ? rock : explosive) += P.mass[a];
+    const std::string report = checkCase(spec);
+    EXPECT_NE(report.find(fmt::format("explosive per rock mass: {:.3g} kg per tonne of rock", 1e3 * explosive / rock)),
+              std::string::npos) << report;
     spec.regions[2].shape.center = Vec3(0.2, 0.0, 0.0);
     spec.detonators[1].position = Vec3(0.2, 0.0, 0.0);
     std::vector<std::string> w;
