@@ -136,9 +136,25 @@ void Outputs<D>::sampleGauges(const Simulation<D>& sim, bool endTime) {
             }
             if (w > 0) { v /= w; rho /= w; p /= w; Y /= w; dmg /= w; s /= w; }
         }
-        g.rows += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", sim.time(), x[0], x[1], x[2], rho, p,
-                              v[0], v[1], v[2], Y, s(0, 0), s(1, 1), s(2, 2), s(0, 1), dmg);
+        g.rows += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", sim.time(), x[0], x[1], x[2], rho,
+                              p, v[0], v[1], v[2], Y, s(0, 0), s(1, 1), s(2, 2), s(0, 1), dmg, s(0, 2), s(1, 2));
     }
+}
+
+std::string gaugeRowsWithShear(const std::string& rows) {
+    std::string out;
+    out.reserve(rows.size());
+    std::size_t begin = 0;
+    while (begin < rows.size()) {
+        std::size_t end = rows.find('\n', begin);
+        if (end == std::string::npos) end = rows.size();
+        const std::string row = rows.substr(begin, end - begin);
+        out += row;
+        if (std::count(row.begin(), row.end(), ',') == 14) out += ",nan,nan";  // 15 columns: without sxz, syz
+        out += '\n';
+        begin = end + 1;
+    }
+    return out;
 }
 
 bool clearEarlierResults(const fs::path& dir) {
@@ -222,7 +238,7 @@ void Outputs<D>::importState(const CheckpointState& s, double t) {
     lastGaugeTime_ = require(findRecord(s.numbers, kLastGaugeTimeKey), kLastGaugeTimeKey);
     for (auto& g : gauges_) {
         g.particleId = static_cast<std::int64_t>(require(findRecord(s.numbers, gaugeParticleKey(g.spec)), gaugeParticleKey(g.spec)));
-        g.rows = require(findRecord(s.texts, gaugeRowsKey(g.spec)), gaugeRowsKey(g.spec));
+        g.rows = gaugeRowsWithShear(require(findRecord(s.texts, gaugeRowsKey(g.spec)), gaugeRowsKey(g.spec)));
     }
     if (fs::exists(pvd_path())) {
         pvd_.load();
@@ -235,7 +251,7 @@ template <int D>
 void Outputs<D>::flushGauges() const {
     for (const auto& g : gauges_)
         writeFileAtomically(dir_ / "gauges" / (g.spec.name + ".csv"),
-                            "t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage\n" + g.rows);
+                            std::string(kGaugeHeader) + "\n" + g.rows);
 }
 
 template class Outputs<1>;

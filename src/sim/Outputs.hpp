@@ -49,6 +49,15 @@ private:
 /// The first line of used_parameters.toml, which marks a folder as a run's.
 inline constexpr const char* kUsedParametersHeader = "# Parameters used by blastsph for ";
 
+/// The columns of a gauge CSV (SI units; the stress is the acting Cauchy stress, tension positive;
+/// sxz and syz are zero in 1D and 2D).
+inline constexpr const char* kGaugeHeader = "t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage,sxz,syz";
+
+/// Gauge rows from a checkpoint written before sxz and syz were recorded (15 columns) get the two
+/// columns "nan" (not recorded; a number to CSV readers): the continued file keeps one column
+/// count. Other rows are returned unchanged.
+std::string gaugeRowsWithShear(const std::string& rows);
+
 /// Before a run that does not restart: removes what an earlier run wrote into `dir` (snapshots,
 /// the PVD series, profiles, gauges, fragments, checkpoints, summary.json), so that no result of it
 /// is left beside the new ones. Only in a folder whose used_parameters.toml a run wrote (a folder

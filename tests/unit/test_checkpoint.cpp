@@ -1,9 +1,11 @@
 // Checkpoint files (io/Checkpoint.hpp): bitwise round trip in 1D/2D/3D, and refusal of every
 // class of corrupt file with a message that names the file and the problem.
 #include "io/Checkpoint.hpp"
+#include "sim/Outputs.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -516,4 +518,17 @@ TEST_F(CheckpointCorruption, GarbageNeverCrashes) {
     }
     EXPECT_EQ(accepted + refused, 4500);
     EXPECT_GT(refused, 3000);
+}
+
+// Gauge rows of a checkpoint written before the gauges recorded sxz and syz (15 columns) continue
+// as 17-column rows with those two "nan" (not recorded); current rows are left as they are.
+TEST(GaugeRows, OldRowsGetEmptyShearColumns) {
+    const std::string old = "0,1,2,3,4,5,6,7,8,9,10,11,12,13,14\n1e-6,1,2,3,4,5,6,7,8,9,10,11,12,13,0.5\n";
+    EXPECT_EQ(gaugeRowsWithShear(old),
+              "0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,nan,nan\n1e-6,1,2,3,4,5,6,7,8,9,10,11,12,13,0.5,nan,nan\n");
+    const std::string current = "0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16\n";
+    EXPECT_EQ(gaugeRowsWithShear(current), current);
+    EXPECT_EQ(gaugeRowsWithShear(""), "");
+    std::string header(kGaugeHeader);
+    EXPECT_EQ(std::count(header.begin(), header.end(), ','), 16);
 }

@@ -431,8 +431,12 @@ TEST(Gauges, SparseSamplesStillRecordTheEndTime) {
     std::istringstream csv(slurp(dir / "out" / "gauges" / "x50mm.csv"));
     std::string line;
     std::vector<double> t;
-    std::getline(csv, line);  // header
-    while (std::getline(csv, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+    std::getline(csv, line);
+    EXPECT_EQ(line, "t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage,sxz,syz");
+    while (std::getline(csv, line)) {
+        t.push_back(std::stod(line.substr(0, line.find(','))));
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
+    }
     ASSERT_EQ(t.size(), 4u);
     EXPECT_EQ(t[0], 0.0);
     EXPECT_GE(t[1], 1.5e-6);

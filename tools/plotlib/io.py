@@ -5,7 +5,7 @@ Run directory layout (see the solver's output writer):
                              x,rho,p,v,e,Y,h,alpha,c,material,escaped
                              (escaped = 1: the particle reached the density cut-off
                              and left the calculation; runs before 2026-12-17 lack it)
-    gauges/<name>.csv        header t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage
+    gauges/<name>.csv        header t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage,sxz,syz
     summary.json             run statistics and conservation checks
     snapshots/*.vtu, snapshots.pvd
 """
