@@ -18,16 +18,14 @@ namespace blastsph {
 constexpr std::size_t kFewFragments = 10;
 
 template <int D>
-std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::filesystem::path& dir,
-                                  double damageThreshold) {
+std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<Vec3>& holeCentres,
+                                  const std::filesystem::path& dir, double damageThreshold) {
     std::vector<int> solids;
     for (std::size_t k = 0; k < spec.materials.size(); ++k)
         if (spec.materials[k].isSolid()) solids.push_back(static_cast<int>(k));
     FragmentOptions opt;
     opt.damageThreshold = damageThreshold;
-    // One hole per charge, centred on the charge's initial centre of mass (not on its detonators:
-    // a charge primed at one end, or by two detonators, is still one hole).
-    opt.holeCentres = chargeCentres<D>(spec, setupParticles<D>(spec));
+    opt.holeCentres = holeCentres;
     const FragmentReport report = findFragments<D>(P, solids, opt);
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, report);
@@ -78,13 +76,12 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
     return s;
 }
 
-/// The snapshot must be one of this case's: the same particles (by count, id and material) in its
-/// dimension. Each particle's body (cut by open joints) comes from the initial lattice, as
+/// The snapshot must be one of the case's (`initial`: its particles as set up): the same particles
+/// (by count, id and material) in its dimension. Each particle's body (cut by open joints) comes from the initial lattice, as
 /// snapshots do not store it.
 template <int D>
-static Particles<D> fromSnapshot(const CaseSpec& spec, const VtuData& v) {
+static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) {
     const std::size_t n = v.numPoints();
-    const Particles<D> initial = setupParticles<D>(spec);
     if (n != initial.size())
         throw std::runtime_error(fmt::format("the snapshot has {} particles, the case {}: not a snapshot of this case", n,
                                              initial.size()));
@@ -138,15 +135,17 @@ static Particles<D> fromSnapshot(const CaseSpec& spec, const VtuData& v) {
 template <int D>
 static std::string analyseSnapshot(const CaseSpec& spec, const VtuData& v, const std::filesystem::path& vtu,
                                    const std::filesystem::path& dir, double thr) {
+    const Particles<D> initial = setupParticles<D>(spec);
     Particles<D> P;
     try {
-        P = fromSnapshot<D>(spec, v);
+        P = fromSnapshot<D>(v, initial);
     } catch (const InputError&) {
         throw;
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(vtu.string() + ": " + e.what());
     }
-    return fmt::format("snapshot at t = {:.6g} s\n", v.time) + writeFragmentAnalysis<D>(P, spec, dir, thr);
+    return fmt::format("snapshot at t = {:.6g} s\n", v.time) +
+           writeFragmentAnalysis<D>(P, spec, chargeCentres<D>(spec, initial), dir, thr);
 }
 
 std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
@@ -164,8 +163,11 @@ std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::p
     }
 }
 
-template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::filesystem::path&, double);
-template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::filesystem::path&, double);
-template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::filesystem::path&, double);
+template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::vector<Vec3>&,
+                                                 const std::filesystem::path&, double);
+template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::vector<Vec3>&,
+                                                 const std::filesystem::path&, double);
+template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::vector<Vec3>&,
+                                                 const std::filesystem::path&, double);
 
 }  // namespace blastsph

@@ -6,16 +6,20 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/CaseSpec.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
 
-/// Analyse and write; returns a short human-readable summary.
+/// Analyse and write; returns a short human-readable summary. `holeCentres`: one hole per
+/// explosive charge, centred on the charge's initial centre of mass (chargeCentres of the
+/// particles as set up, sim/SetupReport.hpp), not on its detonators: a charge primed at one end,
+/// or by two detonators, is one hole.
 template <int D>
-std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::filesystem::path& dir,
-                                  double damageThreshold);
+std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<Vec3>& holeCentres,
+                                  const std::filesystem::path& dir, double damageThreshold);
 
 /// Read a snapshot written by a run of `spec` and analyse it. An error in the snapshot (a field
 /// missing or without the components a particle needs, other particles) names the snapshot; an

@@ -125,6 +125,10 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     ensureWritableDirectory(opt.outDir);
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
+    // The blast holes of the closing fragment analysis, from the particles as set up.
+    bool damagingRock = false;
+    for (const auto& m : spec.materials) damagingRock |= m.isSolid() && m.solid->damage;
+    const std::vector<Vec3> holeCentres = damagingRock ? chargeCentres<D>(spec, sim.particles()) : std::vector<Vec3>{};
     std::vector<std::string> placementWarnings;
     gaugePlacement<D>(spec, sim.particles(), placementWarnings);
     chargeWarnings<D>(spec, sim.particles(), placementWarnings);
@@ -230,10 +234,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         }
         progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
         res.completed = !res.stopped;
-        bool solids = false;
-        for (const auto& m : spec.materials) solids |= m.isSolid() && m.solid->damage;
-        if (solids && res.completed) {
-            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, opt.outDir / "fragments", 0.9);
+        if (damagingRock && res.completed) {
+            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holeCentres, opt.outDir / "fragments", 0.9);
             if (!opt.quiet) fmt::print(stderr, "{}", s);
         }
     } catch (const BlowUpError& e) {

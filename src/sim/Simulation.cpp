@@ -241,8 +241,9 @@ std::string Simulation<D>::timeStepLimiter() const {
 template <int D>
 std::size_t Simulation<D>::limitingParticle() const {
     std::size_t best = 0;
-    for (std::size_t a = 1; a < P_.size(); ++a)
-        if (particleTimeStep(a).dt < particleTimeStep(best).dt) best = a;
+    double bestDt = 1e300;
+    for (std::size_t a = 0; a < P_.size(); ++a)
+        if (const double dt = particleTimeStep(a).dt; dt < bestDt) best = a, bestDt = dt;
     return best;
 }
 

@@ -7,6 +7,7 @@
 #include "analysis/FragmentRun.hpp"
 #include "io/Vtu.hpp"
 #include "sim/Setup.hpp"
+#include "sim/SetupReport.hpp"
 
 #include <gtest/gtest.h>
 
@@ -651,7 +652,7 @@ TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
            "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n";
     const CaseSpec spec = readCase(dir / "hole.toml");
     const Particles<2> P = setupParticles<2>(spec);
-    const std::string summary = writeFragmentAnalysis<2>(P, spec, dir / "out", 0.9);
+    const std::string summary = writeFragmentAnalysis<2>(P, spec, chargeCentres<2>(spec, P), dir / "out", 0.9);
     EXPECT_NE(summary.find("hole 0:"), std::string::npos) << summary;
     EXPECT_EQ(summary.find("hole 1:"), std::string::npos) << summary;
     std::ifstream in(dir / "out" / "fragments.json");
