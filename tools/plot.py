@@ -596,13 +596,7 @@ def _explosive_materials(index, case):
             burnt = d_["burn_fraction"] > 0
             if burnt.any():
                 return sorted({int(round(m)) for m in np.unique(d_["material"][burnt])})
-    ids = []
-    for i, m in enumerate(case.get("material", [])):
-        try:
-            if material_table(case, None, m.get("name")).get("type") == "jwl":
-                ids.append(i)
-        except (KeyError, FileNotFoundError):
-            pass
+    ids = _materials_of_type(case, None, "jwl")
     if ids:
         print(f"note: no particle has burnt yet; explosive materials from the case: {ids}")
     return ids
@@ -871,9 +865,57 @@ def plot_rock_2d(args):
     print(json.dumps({k: v for k, v in metrics.items() if k != "fig16"}, indent=2, default=float))
 
 
+def _materials_of_type(case, case_path, kind):
+    """Indices of the case's materials of a type ("rock", "jwl"), in [[material]] order: the
+    numbers of the VTU's material field."""
+    ids = []
+    for i, m in enumerate(case.get("material", [])):
+        try:
+            if material_table(case, case_path, m.get("name")).get("type") == kind:
+                ids.append(i)
+        except (KeyError, FileNotFoundError):
+            pass
+    return ids
+
+
+def _plane_axes(axis):
+    """In-plane axes (u, w) normal to a unit axis, as src/analysis/Fragments.hpp defines them: u
+    the unit projection of the coordinate axis least aligned with it, w = axis x u."""
+    least = int(np.argmin(np.abs(axis)))
+    u = np.eye(3)[least] - axis[least] * axis
+    u /= np.linalg.norm(u)
+    return u, np.cross(axis, u)
+
+
+def _fragment_plane(pts, rep):
+    """The particles drawn and their plane coordinates (mm). 2D: all, (x, y). 3D: the layer within
+    h/2 of the mid-plane of the first cylindrical hole (its cracks are traced there), or, without
+    one, of the plane z = the first hole's centre; coordinates along (u, w) of that plane, which are
+    (x, y) for an axis along z. Also the holes lying in that plane, each with its centre there."""
+    holes = list(rep.get("holes", {}).values())
+    if rep.get("dimension", 2) != 3:
+        return np.ones(len(pts), bool), pts[:, 0] * 1e3, pts[:, 1] * 1e3, ("x", "y"), \
+            [(h, np.asarray(h["centre"][:2]) * 1e3) for h in holes]
+    if not holes:
+        raise SystemExit("fragments: a 3D run without a charge has no plane to draw (use ParaView on fragments.vtu)")
+    ref = next((h for h in holes if "axis" in h), holes[0])
+    axis = np.asarray(ref.get("axis", [0.0, 0.0, 1.0]), float)
+    c = np.asarray(ref["centre"], float)
+    u, w = _plane_axes(axis)
+    half = 0.5 * rep.get("smoothing_length", 0.0)
+    keep = np.abs((pts - c) @ axis) < half
+    names = ("x", "y") if np.allclose(axis, [0, 0, 1]) else ("u", "w")
+    inplane = [(h, np.array([np.asarray(h["centre"]) @ u, np.asarray(h["centre"]) @ w]) * 1e3) for h in holes
+               if np.allclose(h.get("axis", [0, 0, 1]), axis) and abs((np.asarray(h["centre"]) - c) @ axis) < half]
+    print(f"3D run: drawing the {int(keep.sum())} particles within h/2 = {half * 1e3:.3g} mm of the plane through "
+          f"({c[0]:.4g}, {c[1]:.4g}, {c[2]:.4g}) m normal to ({axis[0]:.3g}, {axis[1]:.3g}, {axis[2]:.3g})")
+    return keep, (pts[keep] @ u) * 1e3, (pts[keep] @ w) * 1e3, names, inplane
+
+
 def plot_fragments(args):
     """Fragments coloured by id, damage with the crushed zone and cracks marked, passing curve with
-    the Rosin-Rammler and Swebrec fits (from RUN_DIR/fragments, written by rock runs)."""
+    the Rosin-Rammler and Swebrec fits (from RUN_DIR/fragments, written by rock runs). A 3D run is
+    drawn in the mid-plane of its first cylindrical hole (see _fragment_plane)."""
     import matplotlib.pyplot as plt
     from plotlib.io import read_vtu
     fdir = Path(args.run_dir) / "fragments"
@@ -881,22 +923,22 @@ def plot_fragments(args):
     out.mkdir(parents=True, exist_ok=True)
     pts, data = read_vtu(str(fdir / "fragments.vtu"))
     rep = json.loads((fdir / "fragments.json").read_text())
-    frag = np.asarray(data["fragment"]).ravel()
-    dmg = np.asarray(data["damage"]).ravel()
-    mat = np.asarray(data["material"]).ravel()
-    x, y = pts[:, 0] * 1e3, pts[:, 1] * 1e3
+    keep, x, y, names, holes = _fragment_plane(np.asarray(pts), rep)
+    frag = np.asarray(data["fragment"]).ravel()[keep]
+    dmg = np.asarray(data["damage"]).ravel()[keep]
+    mat = np.asarray(data["material"]).ravel()[keep]
     fig, ax = plt.subplots(1, 2, figsize=(12, 5.5))
     rng = np.random.default_rng(1)
-    colours = rng.permutation(max(int(frag.max()) + 1, 1))
+    colours = rng.permutation(max(int(frag.max(initial=0)) + 1, 1))
     ok = frag >= 0
     ax[0].scatter(x[~ok], y[~ok], s=1, c="0.85")
     ax[0].scatter(x[ok], y[ok], s=2, c=colours[frag[ok].astype(int)], cmap="tab20")
     ax[0].set_title(f"{rep.get('fragments', 0)} fragments (damage < {rep.get('damage_threshold', 0.9)}); grey: damaged")
-    rock = mat == 0
+    rock_ids = _materials_of_type(load_case(Path(args.case)), Path(args.case), "rock") if Path(args.case).is_file() else [0]
+    rock = np.isin(np.rint(mat).astype(int), rock_ids or [0])
     sc = ax[1].scatter(x[rock], y[rock], s=2, c=dmg[rock], cmap="magma_r", vmin=0, vmax=1)
     fig.colorbar(sc, ax=ax[1], label="damage D")
-    for h in rep.get("holes", {}).values():
-        c = np.asarray(h["centre"]) * 1e3
+    for h, c in holes:
         t = np.linspace(0, 2 * np.pi, 200)
         r = h["crushed_radius"] * 1e3
         ax[1].plot(c[0] + r * np.cos(t), c[1] + r * np.sin(t), "c--", lw=1.5, label="crushed zone")
@@ -905,11 +947,11 @@ def plot_fragments(args):
             r1 = r0 + length * 1e3
             ax[1].plot([c[0] + r0 * np.cos(ang), c[0] + r1 * np.cos(ang)],
                        [c[1] + r0 * np.sin(ang), c[1] + r1 * np.sin(ang)], "c-", lw=2)
-    ax[1].set_title("damage, crushed zone (dashed) and radial cracks (lines)")
+    ax[1].set_title("damage; crushed zone dashed, radial cracks solid")
     for a in ax:
         a.set_aspect("equal")
-        a.set_xlabel("x (mm)")
-        a.set_ylabel("y (mm)")
+        a.set_xlabel(f"{names[0]} (mm)")
+        a.set_ylabel(f"{names[1]} (mm)")
     savefig(fig, out / "fragments_map.png")
     pc = fdir / "passing.csv"
     if pc.exists():
@@ -928,9 +970,9 @@ def plot_fragments(args):
 
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
          "rock_2d": plot_rock_2d, "fragments": plot_fragments}
-# The dimension each kind draws (gauges: any). A 3D run's maps would project every layer onto
-# the x-y plane and merge its holes: refused rather than drawn wrong.
-KIND_DIMENSION = {"tnt_1d": 1, "sod": 1, "slab_2d": 2, "rock_2d": 2, "fragments": 2}
+# The dimensions each kind draws (gauges: any; fragments draws a 3D run in a hole's mid-plane). A 3D run's other maps would project every layer onto the x-y plane and merge its
+# holes: refused rather than drawn wrong.
+KIND_DIMENSION = {"tnt_1d": (1,), "sod": (1,), "slab_2d": (2,), "rock_2d": (2,), "fragments": (2, 3)}
 
 
 def main(argv=None):
@@ -961,9 +1003,10 @@ def main(argv=None):
         raise SystemExit(f"{args.run_dir}: no such run folder (the -o of blastsph run)")
     if args.kind in KIND_DIMENSION and Path(args.case).is_file():
         dim = load_case(Path(args.case)).get("case", {}).get("dimension")
-        if dim is not None and dim != KIND_DIMENSION[args.kind]:
-            raise SystemExit(f"{args.case}: a {dim}D case; plot kind '{args.kind}' draws {KIND_DIMENSION[args.kind]}D runs "
-                             "only (use 'gauges', or ParaView on the snapshots)")
+        allowed = KIND_DIMENSION[args.kind]
+        if dim is not None and dim not in allowed:
+            raise SystemExit(f"{args.case}: a {dim}D case; plot kind '{args.kind}' draws "
+                             f"{' and '.join(f'{d}D' for d in allowed)} runs only (use 'gauges', or ParaView on the snapshots)")
     if args.out is None:
         args.out = str(Path(args.run_dir) / "plots")
     KINDS[args.kind](args)

@@ -18,14 +18,14 @@ namespace blastsph {
 constexpr std::size_t kFewFragments = 10;
 
 template <int D>
-std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<Vec3>& holeCentres,
+std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<BlastHole>& holes,
                                   const std::filesystem::path& dir, double damageThreshold) {
     std::vector<int> solids;
     for (std::size_t k = 0; k < spec.materials.size(); ++k)
         if (spec.materials[k].isSolid()) solids.push_back(static_cast<int>(k));
     FragmentOptions opt;
     opt.damageThreshold = damageThreshold;
-    opt.holeCentres = holeCentres;
+    opt.holes = holes;
     const FragmentReport report = findFragments<D>(P, solids, opt);
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, report);
@@ -42,8 +42,17 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
                                 damageThreshold, report.intactMass, report.solidMass);
     for (std::size_t k = 0; k < report.holes.size(); ++k) {
         const auto& h = report.holes[k];
-        s += fmt::format("hole {}: wall {:.2f} mm, crushed radius {:.2f} mm, {} radial cracks (longest {:.1f} mm)\n", k,
-                         h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crackCount, h.maxCrackLength * 1e3);
+        const bool cylinder = !h.axis.isZero(0.0);
+        s += fmt::format("hole {}{}: wall {:.2f} mm, crushed radius {:.2f} mm{}, ", k,
+                         cylinder ? fmt::format(" (cylindrical, axis ({:.3g}, {:.3g}, {:.3g}), {:.1f} mm long)", h.axis[0],
+                                                h.axis[1], h.axis[2], 2e3 * h.halfLength)
+                                  : "",
+                         h.holeRadius * 1e3, h.crushedRadius * 1e3,
+                         h.crushedToEdge ? " (crushed out to the farthest rock: the block bounds it)" : "");
+        if (report.dim == 3 && !cylinder) s += "no crack count (compact 3D hole)\n";
+        else
+            s += fmt::format("{} radial cracks{} (longest {:.1f} mm)\n", h.crackCount,
+                             cylinder ? " in its mid-plane" : "", h.maxCrackLength * 1e3);
     }
     // What the resolution limits: one-particle fragments are the lattice, not the rock; a fit to a
     // handful of sizes says little.
@@ -145,7 +154,7 @@ static std::string analyseSnapshot(const CaseSpec& spec, const VtuData& v, const
         throw std::runtime_error(vtu.string() + ": " + e.what());
     }
     return fmt::format("snapshot at t = {:.6g} s\n", v.time) +
-           writeFragmentAnalysis<D>(P, spec, chargeCentres<D>(spec, initial), dir, thr);
+           writeFragmentAnalysis<D>(P, spec, chargeHoles<D>(spec, initial), dir, thr);
 }
 
 std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
@@ -163,11 +172,11 @@ std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::p
     }
 }
 
-template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::vector<Vec3>&,
+template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::vector<BlastHole>&,
                                                  const std::filesystem::path&, double);
-template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::vector<Vec3>&,
+template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::vector<BlastHole>&,
                                                  const std::filesystem::path&, double);
-template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::vector<Vec3>&,
+template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::vector<BlastHole>&,
                                                  const std::filesystem::path&, double);
 
 }  // namespace blastsph

@@ -9,16 +9,17 @@
 #include <vector>
 
 #include "io/CaseSpec.hpp"
+#include "sim/Charges.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
 
-/// Analyse and write; returns a short human-readable summary. `holeCentres`: one hole per
-/// explosive charge, centred on the charge's initial centre of mass (chargeCentres of the
-/// particles as set up, sim/SetupReport.hpp), not on its detonators: a charge primed at one end,
-/// or by two detonators, is one hole.
+/// Analyse and write; returns a short human-readable summary. `holes`: one hole per explosive
+/// charge, centred on the charge's initial centre of mass and, in 3D, along the axis of an
+/// elongated charge (chargeHoles of the particles as set up, sim/SetupReport.hpp), not on its
+/// detonators: a charge primed at one end, or by two detonators, is one hole.
 template <int D>
-std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<Vec3>& holeCentres,
+std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<BlastHole>& holes,
                                   const std::filesystem::path& dir, double damageThreshold);
 
 /// Read a snapshot written by a run of `spec` and analyse it. An error in the snapshot (a field

@@ -71,8 +71,14 @@ void checkInput(const Particles<D>& P, const FragmentOptions& opt) {
     const bool ok = P.v.size() == n && P.mass.size() == n && P.rho.size() == n && P.h.size() == n &&
                     P.damage.size() == n && P.material.size() == n && P.id.size() == n;
     if (!ok) throw std::invalid_argument("findFragments: x, v, mass, rho, h, damage, material, id differ in size");
-    if (!opt.holeRadii.empty() && opt.holeRadii.size() != opt.holeCentres.size())
-        throw std::invalid_argument("findFragments: holeRadii must be empty or have one entry per hole centre");
+    if (!opt.holeRadii.empty() && opt.holeRadii.size() != opt.holes.size())
+        throw std::invalid_argument("findFragments: holeRadii must be empty or have one entry per hole");
+    for (const BlastHole& h : opt.holes) {
+        const bool compact = h.axis.isZero(0.0);
+        if (!compact && !(D == 3 && std::abs(h.axis.norm() - 1.0) < 1e-9 && h.halfLength > 0.0))
+            throw std::invalid_argument("findFragments: a hole's axis must be 0 or, in 3D, a unit vector with a "
+                                        "positive half-length");
+    }
     if (!(opt.bondBlockRadius >= 0.0)) throw std::invalid_argument("findFragments: bondBlockRadius must be >= 0");
 }
 
@@ -84,7 +90,9 @@ struct RadialSample {
     bool crushed;
 };
 
-double crushedRadius(const std::vector<RadialSample>& s, double rw, double hbar) {
+/// R_c of the header; toEdge: f never dropped below 0.5 (R_c is the farthest rock's distance).
+double crushedRadius(const std::vector<RadialSample>& s, double rw, double hbar, bool& toEdge) {
+    toEdge = false;
     if (s.empty()) return rw;
     std::vector<double> d(s.size()), all(s.size() + 1, 0.0), crushed(s.size() + 1, 0.0);
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -106,6 +114,7 @@ double crushedRadius(const std::vector<RadialSample>& s, double rw, double hbar)
         rPrev = r;
         fPrev = f;
     }
+    toEdge = fPrev >= 0.0;
     return std::max(rw, dmax);
 }
 
@@ -223,9 +232,9 @@ double midAngle(const Arc& a) {
     return std::atan2(std::sin(t), std::cos(t));
 }
 
-void radialCracks(HoleReport& hole, const std::vector<double>& rockDamage, const NearestPoint2& locator, double dmax,
-                  double hbar, const FragmentOptions& opt) {
-    const Eigen::Vector2d c = hole.centre.head<2>();
+/// The cracks round the hole centred at c (in the locator's plane coordinates), out to dmax.
+void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<double>& rockDamage,
+                  const NearestPoint2& locator, double dmax, double hbar, const FragmentOptions& opt) {
     const double rs = hole.crushedRadius + hbar, dr = 0.5 * hbar;
     std::vector<Arc> arcs;
     std::vector<std::size_t> circleStart{0};
@@ -292,6 +301,14 @@ void radialCracks(HoleReport& hole, const std::vector<double>& rockDamage, const
 
 // ---------------------------------------------------------------------------------------------
 
+/// In-plane axes (u, w) normal to a unit axis (header: "Radial cracks").
+std::pair<Vec3, Vec3> planeAxes(const Vec3& axis) {
+    Eigen::Index least = 0;
+    axis.cwiseAbs().minCoeff(&least);
+    const Vec3 u = (Vec3::Unit(least) - axis[least] * axis).normalized();
+    return {u, axis.cross(u)};
+}
+
 template <int D>
 void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double hbar, const FragmentOptions& opt,
                   FragmentReport& report) {
@@ -301,7 +318,7 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
     for (std::size_t a = 0; a < n; ++a)
         if (solid[a]) rock.push_back(a);
     std::stable_sort(rock.begin(), rock.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
-    std::vector<Eigen::Vector2d> rockX;
+    std::vector<Eigen::Vector2d> rockX;  // 2D: every rock particle, for every hole
     std::vector<double> rockDamage;
     if constexpr (D == 2) {
         for (std::size_t a : rock) {
@@ -310,15 +327,32 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         }
     }
     const NearestPoint2 locator(rockX, hbar);
-    for (std::size_t k = 0; k < opt.holeCentres.size(); ++k) {
+    for (std::size_t k = 0; k < opt.holes.size(); ++k) {
+        const BlastHole& geometry = opt.holes[k];
+        const bool cylinder = !geometry.axis.isZero(0.0);
         HoleReport hole;
-        hole.centre = opt.holeCentres[k];
-        const typename Dim<D>::Vec c = hole.centre.template head<D>();
+        hole.centre = geometry.centre;
+        hole.axis = geometry.axis;
+        hole.halfLength = cylinder ? geometry.halfLength : 0.0;
+        const Vec3 c = geometry.centre;
         std::vector<RadialSample> samples;
         samples.reserve(rock.size());
+        std::vector<Eigen::Vector2d> planeX;  // cylinder: the rock near the mid-plane, in (u, w)
+        std::vector<double> planeDamage;
+        const auto [u, w] = cylinder ? planeAxes(geometry.axis) : std::pair<Vec3, Vec3>{};
         double dmin = std::numeric_limits<double>::infinity(), wallFromNearest = 0.0;
         for (std::size_t a : rock) {
-            const double d = (P.x[a] - c).norm();
+            const Vec3 r = embed<D>(typename Dim<D>::Vec(P.x[a] - c.template head<D>()));
+            double d = r.norm();
+            if (cylinder) {
+                const double along = r.dot(geometry.axis);
+                if (std::abs(along) > geometry.halfLength) continue;  // beyond the charged length
+                d = (r - along * geometry.axis).norm();
+                if (std::abs(along) < 0.5 * hbar) {
+                    planeX.emplace_back(r.dot(u), r.dot(w));
+                    planeDamage.push_back(P.damage[a]);
+                }
+            }
             samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
             if (d < dmin) {
                 dmin = d;
@@ -328,9 +362,12 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.holeRadius = !opt.holeRadii.empty() ? opt.holeRadii[k] : wallFromNearest;
         std::stable_sort(samples.begin(), samples.end(),
                          [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
-        hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar);
-        if constexpr (D == 2) {
-            if (!samples.empty()) radialCracks(hole, rockDamage, locator, samples.back().d, hbar, opt);
+        hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
+        if (!samples.empty()) {
+            if constexpr (D == 2) radialCracks(hole, c.head<2>(), rockDamage, locator, samples.back().d, hbar, opt);
+            if (cylinder && !planeX.empty())
+                radialCracks(hole, Eigen::Vector2d::Zero(), planeDamage, NearestPoint2(planeX, hbar), samples.back().d, hbar,
+                             opt);
         }
         report.holes.push_back(std::move(hole));
     }
@@ -492,9 +529,12 @@ JsonObject fragmentsJson(const FragmentReport& report) {
                 angles.push_back(c.angle);
             }
         JsonObject o;
-        o.add("centre", std::vector<double>{h.centre[0], h.centre[1], h.centre[2]})
-            .add("hole_radius", h.holeRadius)
+        o.add("centre", std::vector<double>{h.centre[0], h.centre[1], h.centre[2]});
+        if (!h.axis.isZero(0.0))
+            o.add("axis", std::vector<double>{h.axis[0], h.axis[1], h.axis[2]}).add("half_length", h.halfLength);
+        o.add("hole_radius", h.holeRadius)
             .add("crushed_radius", h.crushedRadius)
+            .add("crushed_to_edge", h.crushedToEdge)
             .add("crack_count", static_cast<long>(h.crackCount))
             .add("crack_lengths", lengths)
             .add("crack_angles", angles)

@@ -3,7 +3,8 @@
 //
 // Definitions (hbar = median smoothing length h of the rock particles, Delta_b = (m_b/rho_b)^(1/D)
 // the volume-equivalent spacing of particle b, "rock" = a particle whose material is listed in
-// solidMaterials; distances are Euclidean in D dimensions, the hole centre's first D coordinates):
+// solidMaterials; distances from a hole are Euclidean in D dimensions from the hole centre's
+// first D coordinates, except for a cylindrical 3D hole, below):
 //
 // Fragments. A rock particle is intact if damage < damageThreshold. Two intact particles a, b are
 //   bonded if they are kernel neighbours (r_ab < 2 h_ab, NeighborGrid) and the bond is not cut:
@@ -19,6 +20,12 @@
 //   equivalent diameter = length (1D), sqrt(4A/pi) (2D), cbrt(6V/pi) (3D); centroid = centre of
 //   mass; velocity = mass-weighted mean.
 //
+// Cylindrical holes (3D, BlastHole::axis not zero: an elongated charge, sim/Charges.hpp). The
+//   distance of a rock particle from the hole is its distance from the axis, and only rock within
+//   halfLength of the centre along the axis (beside the charged length) is measured: the hole
+//   wall, the crushed zone and the cracks of a long charge are those of its cross-section, not a
+//   mixture of its radial and axial extent. Compact 3D holes (axis 0) are measured spherically.
+//
 // Hole wall. r_w = holeRadii[k] if given, else the distance of the nearest rock particle minus
 //   half its Delta (clamped at 0).
 //
@@ -28,10 +35,15 @@
 //   R_c is where f first drops below 0.5, linearly interpolated between the last sample with
 //   f >= 0.5 and the first with f < 0.5 (empty annuli are skipped). R_c = r_w if already
 //   f(r_w) < 0.5 (no crushed zone, or one thinner than about hbar/2), and the largest rock distance
-//   if f never drops below 0.5. For a sharp disc of crushed rock of radius R0 >= r_w + 2 hbar this
-//   gives R_c = R0 up to the lattice.
+//   if f never drops below 0.5 (crushedToEdge: the crushed rock reaches the farthest rock, so
+//   R_c is a lower bound set by the block). For a sharp disc of crushed rock of radius
+//   R0 >= r_w + 2 hbar this gives R_c = R0 up to the lattice.
 //
-// Radial cracks (2D only; 1D and 3D reports have none). Circles r_j = r_s + j hbar/2, r_s = R_c +
+// Radial cracks (2D, and cylindrical 3D holes in the plane through the centre normal to the axis;
+//   1D and compact 3D holes have none). In 3D the rock particles within hbar/2 of that plane are
+//   projected onto it, with in-plane axes u = the unit projection of the coordinate axis least
+//   aligned with the hole's axis (x for an axis along z) and w = axis x u; angles are measured in
+//   (u, w), so for an axis along z they are the usual atan2(y, x). Circles r_j = r_s + j hbar/2, r_s = R_c +
 //   hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
 //   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
@@ -58,13 +70,14 @@
 #include "core/Dim.hpp"
 #include "io/Json.hpp"
 #include "io/Vtu.hpp"
+#include "sim/Charges.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
 
 struct FragmentOptions {
     double damageThreshold = 0.9;   ///< rock with damage < this is intact (bonds fragments)
-    std::vector<Vec3> holeCentres;  ///< blast-hole centres: crushed zone and radial cracks
+    std::vector<BlastHole> holes;   ///< blast holes (centre, axis): crushed zone and radial cracks
     std::vector<double> holeRadii;  ///< hole wall radii, one per centre; empty: estimated (see above)
     double crushedThreshold = 0.99; ///< rock with damage > this is crushed (fully damaged)
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
@@ -92,9 +105,12 @@ struct RadialCrack {
 
 struct HoleReport {
     Vec3 centre = Vec3::Zero();
+    Vec3 axis = Vec3::Zero();  ///< unit axis of a cylindrical 3D hole, 0 for a compact one
+    double halfLength = 0;     ///< measured length either side of the centre (cylindrical holes)
     double holeRadius = 0;     ///< r_w (given or estimated)
     double crushedRadius = 0;  ///< R_c
-    int crackCount = 0;        ///< radial cracks from the crushed zone (2D)
+    bool crushedToEdge = false;  ///< crushed rock reaches the farthest rock: R_c is a lower bound
+    int crackCount = 0;        ///< radial cracks from the crushed zone
     double maxCrackLength = 0, meanCrackLength = 0;  ///< over those cracks, 0 if none
     double referenceRadius = 0;  ///< max(1.5 R_c, r_s)
     int arcsAtReference = 0;     ///< damaged arcs on the circle nearest referenceRadius
@@ -111,7 +127,7 @@ struct FragmentReport {
     long solidParticles = 0, intactParticles = 0;
     double solidMass = 0, intactMass = 0;
     double hbar = 0;  ///< median h of the rock particles
-    std::vector<HoleReport> holes;  ///< one per FragmentOptions::holeCentres entry
+    std::vector<HoleReport> holes;  ///< one per FragmentOptions::holes entry
 };
 
 /// Fragments, crushed zones and radial cracks (definitions above). P needs x, v, mass, rho, h,
@@ -124,7 +140,8 @@ FragmentReport findFragments(const Particles<D>& P, const std::vector<int>& soli
 std::string fragmentsCsv(const FragmentReport& report);
 
 /// Summary: counts, masses, largest fragment, and per hole ("holes": {"0": {...}, ...}) wall and
-/// crushed radius, crack count, lengths and angles.
+/// crushed radius (and whether it reaches the edge), crack count, lengths and angles; the axis
+/// and half-length of a cylindrical hole.
 JsonObject fragmentsJson(const FragmentReport& report);
 
 /// Point-data array "fragment" (fragment id per particle, -1 outside fragments) for writeVtu.

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <Eigen/Eigenvalues>
+
 namespace blastsph {
 
 namespace {
@@ -74,6 +76,53 @@ std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<
         charge[a] = number[root];
     }
     return charge;
+}
+
+std::vector<BlastHole> blastHoles(const std::vector<Vec3>& x, const std::vector<double>& mass,
+                                  const std::vector<double>& spacing, const std::vector<int>& chargeOf, int dim) {
+    const int charges = chargeOf.empty() ? 0 : std::max(0, *std::max_element(chargeOf.begin(), chargeOf.end()) + 1);
+    std::vector<BlastHole> holes(static_cast<std::size_t>(charges));
+    std::vector<double> m(holes.size(), 0.0);
+    for (std::size_t a = 0; a < x.size(); ++a)
+        if (chargeOf[a] >= 0) {
+            const auto c = static_cast<std::size_t>(chargeOf[a]);
+            holes[c].centre += mass[a] * x[a];
+            m[c] += mass[a];
+        }
+    for (std::size_t c = 0; c < holes.size(); ++c) holes[c].centre /= m[c];
+    if (dim != 3) return holes;
+    std::vector<Eigen::Matrix3d> cov(holes.size(), Eigen::Matrix3d::Zero());
+    for (std::size_t a = 0; a < x.size(); ++a)
+        if (chargeOf[a] >= 0) {
+            const auto c = static_cast<std::size_t>(chargeOf[a]);
+            const Vec3 r = x[a] - holes[c].centre;
+            cov[c] += mass[a] * r * r.transpose();
+        }
+    std::vector<Vec3> axis(holes.size());
+    for (std::size_t c = 0; c < holes.size(); ++c) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov[c] / m[c]);
+        Vec3 e = eig.eigenvectors().col(2);  // eigenvalues ascend
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(e[k]) < 1e-12) e[k] = 0.0;  // round-off of a lattice-aligned charge
+        Eigen::Index big = 0;
+        e.cwiseAbs().maxCoeff(&big);
+        axis[c] = (e[big] < 0 ? -e : e).normalized();
+    }
+    std::vector<double> along(holes.size(), 0.0), across(holes.size(), 0.0);
+    for (std::size_t a = 0; a < x.size(); ++a)
+        if (chargeOf[a] >= 0) {
+            const auto c = static_cast<std::size_t>(chargeOf[a]);
+            const Vec3 r = x[a] - holes[c].centre;
+            const double s = r.dot(axis[c]);
+            along[c] = std::max(along[c], std::abs(s) + 0.5 * spacing[a]);
+            across[c] = std::max(across[c], (r - s * axis[c]).norm() + 0.5 * spacing[a]);
+        }
+    for (std::size_t c = 0; c < holes.size(); ++c)
+        if (along[c] > BlastHole::kElongated * across[c]) {
+            holes[c].axis = axis[c];
+            holes[c].halfLength = along[c];
+        }
+    return holes;
 }
 
 }  // namespace blastsph

@@ -128,7 +128,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     // The blast holes of the closing fragment analysis, from the particles as set up.
     bool damagingRock = false;
     for (const auto& m : spec.materials) damagingRock |= m.isSolid() && m.solid->damage;
-    const std::vector<Vec3> holeCentres = damagingRock ? chargeCentres<D>(spec, sim.particles()) : std::vector<Vec3>{};
+    const std::vector<BlastHole> holes = damagingRock ? chargeHoles<D>(spec, sim.particles()) : std::vector<BlastHole>{};
     std::vector<std::string> placementWarnings;
     gaugePlacement<D>(spec, sim.particles(), placementWarnings);
     chargeWarnings<D>(spec, sim.particles(), placementWarnings);
@@ -235,7 +235,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
         res.completed = !res.stopped;
         if (damagingRock && res.completed) {
-            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holeCentres, opt.outDir / "fragments", 0.9);
+            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holes, opt.outDir / "fragments", 0.9);
             if (!opt.quiet) fmt::print(stderr, "{}", s);
         }
     } catch (const BlowUpError& e) {
@@ -294,7 +294,15 @@ static std::string checkDim(const CaseSpec& spec) {
     const double pairs = static_cast<double>(sim.pairCount());
     // Storage estimate: the particle arrays plus the neighbour list.
     const double bytesPerParticle = 8.0 * (5 * D + 4 * D * D + 4 * 9 + 30) + 4.0 * pairs / std::max<std::size_t>(n, 1);
-    const double estSteps = spec.endTime / sim.dt();
+    const double dt0 = sim.dt(), estSteps = spec.endTime / dt0;
+    // Eq. 31's time step grows about twofold once the viscosity switch relaxes from alpha(0) to
+    // alpha*, which it does within a few steps away from the shocks: the run's steps lie between.
+    double dtRelaxed = dt0;
+    if (spec.numerics.viscositySwitch && spec.numerics.alphaInitial > spec.numerics.alphaMin) {
+        for (double& alpha : sim.particles().alpha) alpha = spec.numerics.alphaMin;
+        sim.initialise();
+        dtRelaxed = std::max(dt0, sim.dt());
+    }
     std::string s = fmt::format("case '{}' ({}), dimension {}\n", spec.name, spec.file.string(), D);
     s += fmt::format("particles: {}\n", n);
     const char* massUnit = D == 1 ? "kg/m^2" : D == 2 ? "kg/m" : "kg";  // per unit area, thickness
@@ -314,10 +322,20 @@ static std::string checkDim(const CaseSpec& spec) {
     for (const std::string& g : gauges) s += g + "\n";
     for (const std::string& w : placementWarnings) s += "warning: " + w + "\n";
     s += fmt::format("neighbours per particle: {:.1f}\n", pairs / std::max<std::size_t>(n, 1));
-    s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {:.0f} (more if the time step falls)\n",
-                     sim.dt(), spec.endTime, estSteps);
-    if (!(estSteps <= static_cast<double>(spec.numerics.maxSteps)))
+    if (dtRelaxed > dt0 * (1.0 + 1e-9))
+        s += fmt::format("initial time step: {:.3e} s, {:.3e} s once the viscosity switch has relaxed to alpha* = {:g}; "
+                         "estimated steps to end_time {:.3e} s: {:.0f} to {:.0f} (fewer if the time step grows as the flow expands, "
+                         "more if it falls)\n",
+                         dt0, dtRelaxed, spec.numerics.alphaMin, spec.endTime, spec.endTime / dtRelaxed, estSteps);
+    else
+        s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {:.0f} (more if the time step "
+                         "falls)\n", dt0, spec.endTime, estSteps);
+    const double maxSteps = static_cast<double>(spec.numerics.maxSteps);
+    if (!(spec.endTime / dtRelaxed <= maxSteps))
         s += fmt::format("warning: that is more than numerics.max_steps ({}): the run would stop there (exit 3)\n",
+                         spec.numerics.maxSteps);
+    else if (!(estSteps <= maxSteps))
+        s += fmt::format("warning: numerics.max_steps ({}) is within that range: the run may stop there (exit 3)\n",
                          spec.numerics.maxSteps);
     s += fmt::format("estimated memory: {:.1f} MB ({:.0f} bytes per particle)\n", bytesPerParticle * n / 1e6, bytesPerParticle);
     return s;

@@ -91,24 +91,11 @@ void chargeWarnings(const CaseSpec& spec, const Particles<D>& initial, std::vect
 }
 
 template <int D>
-std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initial) {
+std::vector<BlastHole> chargeHoles(const CaseSpec& spec, const Particles<D>& initial) {
     std::vector<Vec3> x;
     std::vector<bool> explosive;
     const std::vector<int> chargeOf = particleCharges<D>(spec, initial, x, explosive);
-    std::vector<Vec3> moment;
-    std::vector<double> mass;
-    for (std::size_t a = 0; a < initial.size(); ++a) {
-        if (chargeOf[a] < 0) continue;
-        const auto c = static_cast<std::size_t>(chargeOf[a]);
-        if (c >= mass.size()) {
-            moment.resize(c + 1, Vec3::Zero());
-            mass.resize(c + 1, 0.0);
-        }
-        moment[c] += initial.mass[a] * x[a];
-        mass[c] += initial.mass[a];
-    }
-    for (std::size_t c = 0; c < mass.size(); ++c) moment[c] /= mass[c];
-    return moment;
+    return blastHoles(x, initial.mass, initial.spacing, chargeOf, D);
 }
 
 template std::vector<int> particleCharges<1>(const CaseSpec&, const Particles<1>&, std::vector<Vec3>&, std::vector<bool>&);
@@ -123,8 +110,8 @@ template void chargeWarnings<3>(const CaseSpec&, const Particles<3>&, std::vecto
 template std::vector<std::string> gaugePlacement<1>(const CaseSpec&, const Particles<1>&, std::vector<std::string>&);
 template std::vector<std::string> gaugePlacement<2>(const CaseSpec&, const Particles<2>&, std::vector<std::string>&);
 template std::vector<std::string> gaugePlacement<3>(const CaseSpec&, const Particles<3>&, std::vector<std::string>&);
-template std::vector<Vec3> chargeCentres<1>(const CaseSpec&, const Particles<1>&);
-template std::vector<Vec3> chargeCentres<2>(const CaseSpec&, const Particles<2>&);
-template std::vector<Vec3> chargeCentres<3>(const CaseSpec&, const Particles<3>&);
+template std::vector<BlastHole> chargeHoles<1>(const CaseSpec&, const Particles<1>&);
+template std::vector<BlastHole> chargeHoles<2>(const CaseSpec&, const Particles<2>&);
+template std::vector<BlastHole> chargeHoles<3>(const CaseSpec&, const Particles<3>&);
 
 }  // namespace blastsph

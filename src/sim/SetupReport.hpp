@@ -1,5 +1,5 @@
 // The initial particle set seen from the case: the charge of each particle and each charge's
-// centre (the blast holes of the fragment analysis), the particle each material gauge follows, and
+// centre and axis (the blast holes of the fragment analysis), the particle each material gauge follows, and
 // the set-up's warnings (a gauge far from every particle, a charge that touches no rock), which
 // `run` and `check` print. Warnings name the case file, line and key, as io/CaseWarnings' do.
 #pragma once
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/CaseSpec.hpp"
+#include "sim/Charges.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
@@ -17,10 +18,11 @@ template <int D>
 std::vector<int> particleCharges(const CaseSpec& spec, const Particles<D>& P, std::vector<Vec3>& x,
                                  std::vector<bool>& explosive);
 
-/// Centre of mass of each explosive charge (sim/Charges.hpp) of the initial particle set, in
-/// charge order: the blast holes of the fragment analysis.
+/// The blast hole of each explosive charge of the initial particle set, in charge order: its
+/// centre of mass and, for an elongated 3D charge, its axis (sim/Charges.hpp blastHoles). The
+/// holes of the fragment analysis.
 template <int D>
-std::vector<Vec3> chargeCentres(const CaseSpec& spec, const Particles<D>& initial);
+std::vector<BlastHole> chargeHoles(const CaseSpec& spec, const Particles<D>& initial);
 
 /// The particle nearest x (the one a material gauge follows; the first of equals).
 template <int D>

@@ -6,6 +6,7 @@
 #include "analysis/Fragments.hpp"
 #include "analysis/FragmentRun.hpp"
 #include "io/Vtu.hpp"
+#include "sim/Charges.hpp"
 #include "sim/Setup.hpp"
 #include "sim/SetupReport.hpp"
 
@@ -395,7 +396,7 @@ TEST(Fragments, CrushedRadiusAndRadialCracks) {
     ASSERT_GT(noise, 10);  // the field does hold isolated damaged particles
 
     FragmentOptions opt;
-    opt.holeCentres = {f.centre};
+    opt.holes = {{f.centre}};
     const FragmentReport R = findFragments(f.P, {kRock}, opt);
     ASSERT_EQ(R.holes.size(), 1u);
     const HoleReport& h = R.holes[0];
@@ -446,7 +447,7 @@ TEST(Fragments, NoCrushedZoneAndNoCracks) {
     CrackField f = crackField();
     for (std::size_t a = 0; a < f.P.size(); ++a) f.P.damage[a] = std::min(f.P.damage[a], 0.5);
     FragmentOptions opt;
-    opt.holeCentres = {f.centre};
+    opt.holes = {{f.centre}};
     opt.holeRadii = {f.holeRadius};
     const FragmentReport R = findFragments(f.P, {kRock}, opt);
     EXPECT_DOUBLE_EQ(R.holes[0].crushedRadius, f.holeRadius);
@@ -466,12 +467,144 @@ TEST(Fragments, CrushedSphere3D) {
         else if (r < 9 * dx) P.damage[a] = 1.0;
     }
     FragmentOptions opt;
-    opt.holeCentres = {c};
+    opt.holes = {{c}};
     const FragmentReport R = findFragments(P, {kRock}, opt);
     EXPECT_NEAR(R.holes[0].holeRadius, 3 * dx, 1.0 * dx);
     EXPECT_NEAR(R.holes[0].crushedRadius, 9 * dx, 2.0 * dx);
-    EXPECT_TRUE(R.holes[0].cracks.empty());  // crack tracing is 2D only
+    EXPECT_TRUE(R.holes[0].cracks.empty());  // a compact 3D hole has no crack count
     ASSERT_EQ(R.fragments.size(), 1u);
+}
+
+// A long 3D charge is a cylindrical hole: the 2D crack field extruded along z over the charged
+// length (six layers), with intact rock beyond both ends (three layers each), measured along the
+// axis gives the 2D field's report: the same wall, crushed radius and cracks (traced in the
+// mid-plane). Measured spherically (axis 0), the intact rock beyond the ends hides the crushed
+// zone, which is why a long charge needs its axis.
+TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
+    const CrackField f = crackField();
+    const double dx = f.dx;
+    constexpr int kLayers = 12, kCharged = 6;  // charged layers 3..8, the centre between 5 and 6
+    Particles<3> P;
+    P.resize(f.P.size() * kLayers);
+    for (int k = 0; k < kLayers; ++k) {
+        const bool charged = k >= (kLayers - kCharged) / 2 && k < (kLayers + kCharged) / 2;
+        for (std::size_t a = 0; a < f.P.size(); ++a) {
+            const std::size_t b = a + f.P.size() * static_cast<std::size_t>(k);
+            P.x[b] = Vec3(f.P.x[a][0], f.P.x[a][1], (k + 0.5) * dx);
+            P.v[b] = Vec3::Zero();
+            P.id[b] = static_cast<std::int64_t>(b);
+            P.material[b] = charged ? f.P.material[a] : kRock;
+            P.damage[b] = charged ? f.P.damage[a] : 0.0;
+            P.rho[b] = kRho;
+            P.mass[b] = kRho * dx * dx * dx;
+            P.h[b] = 1.2 * dx;
+        }
+    }
+    BlastHole hole{Vec3(f.centre[0], f.centre[1], 0.5 * kLayers * dx), Vec3::UnitZ(), 0.5 * kCharged * dx};
+    FragmentOptions opt;
+    opt.holes = {{f.centre}};
+    const HoleReport flat = findFragments(f.P, {kRock}, opt).holes[0];
+    opt.holes = {hole};
+    const FragmentReport R = findFragments(P, {kRock}, opt);
+    ASSERT_EQ(R.holes.size(), 1u);
+    const HoleReport& h = R.holes[0];
+    EXPECT_EQ(h.axis, Vec3::UnitZ());
+    EXPECT_DOUBLE_EQ(h.halfLength, 3 * dx);
+    EXPECT_NEAR(h.holeRadius, flat.holeRadius, 1e-12 * dx);
+    EXPECT_NEAR(h.crushedRadius, flat.crushedRadius, 1e-9 * dx);
+    EXPECT_NEAR(h.crushedRadius, f.R0, 1.0 * dx);
+    EXPECT_FALSE(h.crushedToEdge);
+    ASSERT_EQ(flat.crackCount, 6);
+    EXPECT_EQ(h.crackCount, 6);
+    ASSERT_EQ(h.cracks.size(), flat.cracks.size());
+    for (std::size_t k = 0; k < h.cracks.size(); ++k) {
+        EXPECT_NEAR(h.cracks[k].angle, flat.cracks[k].angle, 1e-9) << "crack " << k;
+        EXPECT_NEAR(h.cracks[k].length, flat.cracks[k].length, 1e-9 * dx) << "crack " << k;
+        EXPECT_EQ(h.cracks[k].fromCrushedZone, flat.cracks[k].fromCrushedZone) << "crack " << k;
+    }
+    EXPECT_EQ(h.circleArcs, flat.circleArcs);
+    const std::string json = fragmentsJson(R).str();
+    EXPECT_NE(json.find("\"axis\": [0, 0, 1]"), std::string::npos) << json.substr(0, 600);
+    EXPECT_NE(json.find("\"half_length\""), std::string::npos);
+
+    opt.holes = {{hole.centre}};  // the same hole measured spherically
+    const HoleReport round = findFragments(P, {kRock}, opt).holes[0];
+    EXPECT_LT(round.crushedRadius, 0.5 * f.R0);
+    EXPECT_TRUE(round.cracks.empty());
+}
+
+// Crushed rock out to the farthest rock particle: the crushed radius is the block's, flagged.
+TEST(Fragments, CrushedToTheEdgeIsFlagged) {
+    CrackField f = crackField();
+    for (std::size_t a = 0; a < f.P.size(); ++a) f.P.damage[a] = 1.0;
+    FragmentOptions opt;
+    opt.holes = {{f.centre}};
+    const HoleReport h = findFragments(f.P, {kRock}, opt).holes[0];
+    EXPECT_TRUE(h.crushedToEdge);
+    EXPECT_GT(h.crushedRadius, 59 * f.dx);  // the corners of the 120 dx block: 84 dx
+    EXPECT_NE(fragmentsJson(findFragments(f.P, {kRock}, opt)).str().find("\"crushed_to_edge\": true"), std::string::npos);
+    // and a crushed disc inside the block is not
+    EXPECT_FALSE(findFragments(crackField().P, {kRock}, opt).holes[0].crushedToEdge);
+}
+
+// The blast hole of a charge: an elongated 3D charge has its axis and half-length; a compact one,
+// and every 2D charge, has none.
+TEST(Fragments, BlastHolesOfCharges) {
+    auto holesOf = [](int dim, const std::function<bool(const Vec3&)>& inside, const Eigen::Vector3i& n) {
+        const double dx = 1e-3;
+        std::vector<Vec3> x;
+        std::vector<double> mass, spacing;
+        std::vector<bool> explosive;
+        for (int k = 0; k < n[2]; ++k)
+            for (int j = 0; j < n[1]; ++j)
+                for (int i = 0; i < n[0]; ++i) {
+                    x.emplace_back((i + 0.5) * dx, (j + 0.5) * dx, dim == 3 ? (k + 0.5) * dx : 0.0);
+                    mass.push_back(1.0);
+                    spacing.push_back(dx);
+                    explosive.push_back(inside(x.back() / dx));
+                }
+        return blastHoles(x, mass, spacing, explosiveCharges(x, spacing, explosive), dim);
+    };
+    // a cylinder of radius 4 along z, 24 long, centred at (10, 10, 15) (units of dx)
+    auto cylinder = [](const Vec3& p) {
+        return (p.head<2>() - Eigen::Vector2d(10, 10)).norm() < 4 && std::abs(p[2] - 15) < 12;
+    };
+    const std::vector<BlastHole> c = holesOf(3, cylinder, {20, 20, 30});
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_NEAR((c[0].centre - Vec3(0.010, 0.010, 0.015)).norm(), 0.0, 1e-12);
+    EXPECT_EQ(c[0].axis, Vec3::UnitZ());
+    EXPECT_NEAR(c[0].halfLength, 0.012, 1e-12);  // 11.5 + 0.5
+    // a box charge 20 long along x, 3 x 3 across, and a 6 x 6 x 6 cube beside it
+    auto two = [](const Vec3& p) {
+        return (p[0] > 2 && p[0] < 22 && p[1] > 2 && p[1] < 5 && p[2] > 2 && p[2] < 5) ||
+               (p[0] > 5 && p[0] < 11 && p[1] > 10 && p[1] < 16 && p[2] > 2 && p[2] < 8);
+    };
+    const std::vector<BlastHole> b = holesOf(3, two, {24, 18, 10});
+    ASSERT_EQ(b.size(), 2u);
+    EXPECT_EQ(b[0].axis, Vec3::UnitX());
+    EXPECT_NEAR(b[0].halfLength, 0.010, 1e-12);
+    EXPECT_EQ(b[1].axis, Vec3::Zero());
+    EXPECT_TRUE(std::isinf(b[1].halfLength));
+    EXPECT_NEAR((b[1].centre - Vec3(0.008, 0.013, 0.005)).norm(), 0.0, 1e-12);
+    // 2D: a long strip is still a cross-section
+    const std::vector<BlastHole> s = holesOf(2, [](const Vec3& p) { return p[0] < 20 && p[1] < 2; }, {24, 6, 1});
+    ASSERT_EQ(s.size(), 1u);
+    EXPECT_EQ(s[0].axis, Vec3::Zero());
+}
+
+// A hole's axis must be a unit vector, and only in 3D.
+TEST(Fragments, RejectsABadHoleAxis) {
+    Particles<3> P = lattice<3>({4, 4, 4}, 0.01);
+    FragmentOptions opt;
+    opt.holes = {{Vec3::Zero(), Vec3(0.0, 0.0, 2.0), 0.01}};
+    EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
+    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.0}};
+    EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
+    Particles<2> Q = lattice<2>({4, 4}, 0.01);
+    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.01}};
+    EXPECT_THROW(findFragments(Q, {kRock}, opt), std::invalid_argument);
+    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.01}};
+    EXPECT_NO_THROW(findFragments(P, {kRock}, opt));
 }
 
 TEST(Fragments, OutputsCsvJsonVtu) {
@@ -514,7 +647,7 @@ TEST(Fragments, OutputsCsvJsonVtu) {
 TEST(Fragments, RejectsInconsistentInput) {
     Particles<2> P = lattice<2>({4, 4}, 0.01);
     FragmentOptions opt;
-    opt.holeCentres = {Vec3::Zero(), Vec3::Ones()};
+    opt.holes = {{Vec3::Zero()}, {Vec3::Ones()}};
     opt.holeRadii = {0.01};
     EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
     P.damage.pop_back();
@@ -652,7 +785,7 @@ TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
            "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n";
     const CaseSpec spec = readCase(dir / "hole.toml");
     const Particles<2> P = setupParticles<2>(spec);
-    const std::string summary = writeFragmentAnalysis<2>(P, spec, chargeCentres<2>(spec, P), dir / "out", 0.9);
+    const std::string summary = writeFragmentAnalysis<2>(P, spec, chargeHoles<2>(spec, P), dir / "out", 0.9);
     EXPECT_NE(summary.find("hole 0:"), std::string::npos) << summary;
     EXPECT_EQ(summary.find("hole 1:"), std::string::npos) << summary;
     std::ifstream in(dir / "out" / "fragments.json");

@@ -7,11 +7,13 @@
 #include "sph/Particles.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <vector>
 #include <sstream>
 #include <string>
@@ -232,6 +234,35 @@ TEST(BadInputCliControl, WarningsOfAValidCaseArePrintedByCheckAndRun) {
     const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 1", quote(file.string()), quote(outDir.string())));
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find(warning), std::string::npos) << r.err;
+    fs::remove_all(dir);
+}
+
+// `check` gives the steps to end_time as a range, from the time step once the viscosity switch has
+// relaxed to alpha* and from the initial one (alpha(0) = 1: about half as long); the run's count
+// falls in it.
+TEST(BadInputCliControl, CheckStepEstimateBracketsTheRun) {
+    const fs::path dir = freshDir("check_steps");
+    const fs::path file = dir / "gas.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION "\n[output]\nvtu = false\n";
+    const CliResult c = runCli(dir, "check " + quote(file.string()));
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    const std::string all = c.out + c.err;
+    const auto at = all.find("estimated steps to end_time");
+    ASSERT_NE(at, std::string::npos) << all;
+    double endTime = 0, lo = 0, hi = 0;
+    ASSERT_EQ(std::sscanf(all.c_str() + at, "estimated steps to end_time %lf s: %lf to %lf", &endTime, &lo, &hi), 3)
+        << all.substr(at, 120);
+    EXPECT_GT(hi, 1.5 * lo);
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 1", quote(file.string()), quote(outDir.string())));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream in(outDir / "summary.json");
+    const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto st = summary.find("\"steps\": ");
+    ASSERT_NE(st, std::string::npos) << summary;
+    const double steps = std::strtod(summary.c_str() + st + 9, nullptr);
+    EXPECT_GE(steps, lo - 1) << all.substr(at, 120);
+    EXPECT_LE(steps, hi + 1) << all.substr(at, 120);
     fs::remove_all(dir);
 }
 

@@ -234,7 +234,7 @@ TEST(BlastDesign, CubeRootCrackGrowthGivesRadialCracks) {
         std::vector<HoleReport> holes;
         verify::runTo<2>(spec, {17.7e-6, 26.9e-6}, [&](const Simulation<2>& sim) {
             FragmentOptions opt;
-            opt.holeCentres.push_back(spec.detonators[0].position);
+            opt.holes.push_back({spec.detonators[0].position});
             holes.push_back(findFragments<2>(sim.particles(), {0}, opt).holes[0]);
         });
         return holes;
