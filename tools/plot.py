@@ -880,9 +880,9 @@ def _materials_of_type(case, case_path, kind):
 
 def _plane_axes(axis):
     """In-plane axes (u, w) normal to a unit axis, as src/analysis/Fragments.hpp defines them: u
-    the unit projection of the coordinate axis least aligned with it, w = axis x u."""
-    least = int(np.argmin(np.abs(axis)))
-    u = np.eye(3)[least] - axis[least] * axis
+    the unit projection of x (of y if |axis_x| > 0.9), w = axis x u."""
+    k = 1 if abs(axis[0]) > 0.9 else 0
+    u = np.eye(3)[k] - axis[k] * axis
     u /= np.linalg.norm(u)
     return u, np.cross(axis, u)
 

@@ -303,9 +303,8 @@ void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<
 
 /// In-plane axes (u, w) normal to a unit axis (header: "Radial cracks").
 std::pair<Vec3, Vec3> planeAxes(const Vec3& axis) {
-    Eigen::Index least = 0;
-    axis.cwiseAbs().minCoeff(&least);
-    const Vec3 u = (Vec3::Unit(least) - axis[least] * axis).normalized();
+    const int k = std::abs(axis[0]) > 0.9 ? 1 : 0;  // x, unless the axis is within 25.8 degrees of it
+    const Vec3 u = (Vec3::Unit(k) - axis[k] * axis).normalized();
     return {u, axis.cross(u)};
 }
 
@@ -346,7 +345,8 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
             double d = r.norm();
             if (cylinder) {
                 const double along = r.dot(geometry.axis);
-                if (std::abs(along) > geometry.halfLength) continue;  // beyond the charged length
+                // beside the charged length: a rock particle's own cell within it
+                if (std::abs(along) > geometry.halfLength - 0.5 * spacingOf(P, a)) continue;
                 d = (r - along * geometry.axis).norm();
                 if (std::abs(along) < 0.5 * hbar) {
                     planeX.emplace_back(r.dot(u), r.dot(w));

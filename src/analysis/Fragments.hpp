@@ -21,8 +21,9 @@
 //   mass; velocity = mass-weighted mean.
 //
 // Cylindrical holes (3D, BlastHole::axis not zero: an elongated charge, sim/Charges.hpp). The
-//   distance of a rock particle from the hole is its distance from the axis, and only rock within
-//   halfLength of the centre along the axis (beside the charged length) is measured: the hole
+//   distance of a rock particle from the hole is its distance from the axis, and only rock beside
+//   the charged length is measured, a particle a with |s_a| <= halfLength - Delta_a/2 (s_a its
+//   position along the axis from the centre: its lattice cell within the charge's extent): the hole
 //   wall, the crushed zone and the cracks of a long charge are those of its cross-section, not a
 //   mixture of its radial and axial extent. Compact 3D holes (axis 0) are measured spherically.
 //
@@ -41,9 +42,10 @@
 //
 // Radial cracks (2D, and cylindrical 3D holes in the plane through the centre normal to the axis;
 //   1D and compact 3D holes have none). In 3D the rock particles within hbar/2 of that plane are
-//   projected onto it, with in-plane axes u = the unit projection of the coordinate axis least
-//   aligned with the hole's axis (x for an axis along z) and w = axis x u; angles are measured in
-//   (u, w), so for an axis along z they are the usual atan2(y, x). Circles r_j = r_s + j hbar/2, r_s = R_c +
+//   projected onto it, with in-plane axes u = the unit projection of the x axis onto the plane
+//   (of the y axis if the hole's axis has |x component| > 0.9) and w = axis x u; angles are
+//   measured in (u, w), so for an axis along z they are the usual atan2(y, x), and for a hole
+//   inclined in the x-z plane u leans from x with the hole and w = y. Circles r_j = r_s + j hbar/2, r_s = R_c +
 //   hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
 //   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are

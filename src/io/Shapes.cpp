@@ -13,9 +13,14 @@ bool Shape::contains(const Vec3& p) const {
             return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius;
         case Type::Sphere:
             return (p - center).squaredNorm() <= radius * radius;
-        case Type::Cylinder:
-            return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius && p.z() >= lo.z() &&
-                   p.z() <= hi.z();
+        case Type::Cylinder: {
+            if (lo.head<2>() == hi.head<2>())  // along z: the same arithmetic as before inclined axes
+                return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius && p.z() >= lo.z() &&
+                       p.z() <= hi.z();
+            const Vec3 d = hi - lo, r = p - lo;
+            const double t = r.dot(d) / d.squaredNorm();  // position along the axis, 0 at start, 1 at end
+            return t >= 0.0 && t <= 1.0 && (r - t * d).squaredNorm() <= radius * radius;
+        }
         case Type::Union:
             for (const auto& c : children)
                 if (c.contains(p)) return true;
@@ -41,10 +46,14 @@ void Shape::bounds(Vec3& l, Vec3& h) const {
             l = center - Vec3::Constant(radius);
             h = center + Vec3::Constant(radius);
             return;
-        case Type::Cylinder:
-            l = Vec3(center.x() - radius, center.y() - radius, lo.z());
-            h = Vec3(center.x() + radius, center.y() + radius, hi.z());
+        case Type::Cylinder: {
+            // the end discs' extent: radius * sqrt(1 - e_k^2) along axis k, e the unit axis
+            const Vec3 e = (hi - lo).normalized();
+            const Vec3 reach = radius * (Vec3::Ones() - e.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+            l = lo.cwiseMin(hi) - reach;
+            h = lo.cwiseMax(hi) + reach;
             return;
+        }
         case Type::Union: {
             l = Vec3::Constant(1e300);
             h = Vec3::Constant(-1e300);
@@ -88,11 +97,22 @@ Shape readShape(const TomlTable& t, int dim) {
     } else if (type == "cylinder") {
         needDim(3, "cylinder");
         s.type = Shape::Type::Cylinder;
-        s.center = t.vector("center", 2);
+        if (t.has("start") || t.has("end")) {  // any axis: the centres of its two end discs
+            for (const char* k : {"center", "z_min", "z_max"})
+                if (t.has(k))
+                    t.fail(k, "a cylinder is given either by 'start' and 'end' (any axis) or by 'center', 'z_min' "
+                              "and 'z_max' (along z), not both");
+            s.lo = t.vector("start", 3);
+            s.hi = t.vector("end", 3);
+            if (s.lo == s.hi) t.fail("end", "must differ from 'start' (the cylinder's axis runs from one to the other)");
+            s.center = s.lo;
+        } else {
+            s.center = t.vector("center", 2);
+            s.lo = Vec3(s.center.x(), s.center.y(), t.number("z_min"));
+            s.hi = Vec3(s.center.x(), s.center.y(), t.number("z_max"));
+            if (!(s.hi.z() > s.lo.z())) t.fail("z_max", "must be greater than 'z_min'");
+        }
         s.radius = t.positive("radius");
-        s.lo.z() = t.number("z_min");
-        s.hi.z() = t.number("z_max");
-        if (!(s.hi.z() > s.lo.z())) t.fail("z_max", "must be greater than 'z_min'");
     } else if (type == "union" || type == "difference") {
         s.type = type == "union" ? Shape::Type::Union : Shape::Type::Difference;
         for (const auto& c : t.tableArray("of")) s.children.push_back(readShape(c, dim));

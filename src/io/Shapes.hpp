@@ -1,5 +1,6 @@
 // Geometric regions that particles are placed in: segment (1D), box, disc (2D circle), sphere,
-// cylinder (3D, axis along z), and the set operations union and difference (first minus the rest).
+// cylinder (3D: along z from center, z_min, z_max, or along any axis from start to end), and the set
+// operations union and difference (first minus the rest).
 // Read from inline TOML tables: { type = "box", min = [..], max = [..] },
 // { type = "difference", of = [ {...}, {...} ] }.
 #pragma once
@@ -13,7 +14,7 @@ namespace blastsph {
 struct Shape {
     enum class Type { Segment, Box, Disc, Sphere, Cylinder, Union, Difference };
     Type type = Type::Box;
-    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< segment / box corners; cylinder z-range in lo.z/hi.z
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< segment / box corners; cylinder: the centres of its end discs
     Vec3 center = Vec3::Zero();
     double radius = 0;
     std::vector<Shape> children;

@@ -102,11 +102,12 @@ std::vector<BlastHole> blastHoles(const std::vector<Vec3>& x, const std::vector<
     for (std::size_t c = 0; c < holes.size(); ++c) {
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov[c] / m[c]);
         Vec3 e = eig.eigenvectors().col(2);  // eigenvalues ascend
-        for (int k = 0; k < 3; ++k)
-            if (std::abs(e[k]) < 1e-12) e[k] = 0.0;  // round-off of a lattice-aligned charge
         Eigen::Index big = 0;
         e.cwiseAbs().maxCoeff(&big);
-        axis[c] = (e[big] < 0 ? -e : e).normalized();
+        if (e[big] < 0) e = -e;
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(e[k]) < 1e-12) e[k] = 0.0;  // round-off of a lattice-aligned charge (and no -0)
+        axis[c] = e.normalized();
     }
     std::vector<double> along(holes.size(), 0.0), across(holes.size(), 0.0);
     for (std::size_t a = 0; a < x.size(); ++a)

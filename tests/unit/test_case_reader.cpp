@@ -5,6 +5,7 @@
 #include "analysis/ExactCase.hpp"
 #include "io/CaseSpec.hpp"
 #include "io/CaseWarnings.hpp"
+#include "io/Shapes.hpp"
 #include "material/DruckerPrager.hpp"
 #include "sim/Run.hpp"
 #include "sim/Setup.hpp"
@@ -1278,6 +1279,59 @@ TEST_F(CaseReaderTest, CylinderWithZMaxNotAboveZMin) {
                                  std::string(range) + " }\n";
         const fs::path f = write("cylinder.toml", text);
         expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "cylinder"), "region[0].shape.z_max");
+    }
+}
+
+// A cylinder along any axis, from the centre of one end disc to the other's: what it holds and its
+// bounds, against the geometry (a point is inside when its projection on the axis falls between
+// the ends and it lies within the radius of the axis).
+TEST_F(CaseReaderTest, InclinedCylinderGeometry) {
+    const std::string text = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
+                                          "shape = { type = \"cylinder\", start = [0.0, 0.0, 0.0], end = [3.0, 0.0, 4.0], "
+                                          "radius = 0.5 }\n";
+    const CaseSpec c = readCase(write("inclined.toml", text));
+    const Shape& s = c.regions[0].shape;
+    const Vec3 e = Vec3(3.0, 0.0, 4.0) / 5.0, n = Vec3(4.0, 0.0, -3.0) / 5.0;  // axis, a normal to it
+    EXPECT_TRUE(s.contains(2.5 * e));
+    EXPECT_TRUE(s.contains(2.5 * e + 0.49 * n));
+    EXPECT_TRUE(s.contains(2.5 * e + 0.49 * Vec3::UnitY()));
+    EXPECT_FALSE(s.contains(2.5 * e + 0.51 * n));
+    EXPECT_FALSE(s.contains(2.5 * e + 0.51 * Vec3::UnitY()));
+    EXPECT_TRUE(s.contains(0.01 * e + 0.4 * n));
+    EXPECT_FALSE(s.contains(-0.01 * e));
+    EXPECT_FALSE(s.contains(5.01 * e));
+    EXPECT_FALSE(s.contains(Vec3(0.0, 0.0, -0.25)));  // behind the start disc, within the bounds
+    Vec3 lo, hi;
+    s.bounds(lo, hi);
+    // the end discs reach 0.5 sqrt(1 - e_k^2) along axis k: 0.4 in x, 0.5 in y, 0.3 in z
+    EXPECT_NEAR((lo - Vec3(-0.4, -0.5, -0.3)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((hi - Vec3(3.4, 0.5, 4.3)).norm(), 0.0, 1e-12);
+    // and the z form is the same shape as start/end along z
+    const std::string z = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
+                                       "shape = { type = \"cylinder\", center = [1.0, 2.0], radius = 0.5, z_min = -1.0, "
+                                       "z_max = 2.0 }\n";
+    const CaseSpec cz = readCase(write("zcyl.toml", z));
+    const Shape& sz = cz.regions[0].shape;
+    sz.bounds(lo, hi);
+    EXPECT_EQ(lo, Vec3(0.5, 1.5, -1.0));
+    EXPECT_EQ(hi, Vec3(1.5, 2.5, 2.0));
+    EXPECT_TRUE(sz.contains(Vec3(1.0, 2.49, 2.0)));
+    EXPECT_FALSE(sz.contains(Vec3(1.0, 2.0, 2.01)));
+}
+
+// The two forms of a cylinder do not mix, and its ends must differ: each error names its key.
+TEST_F(CaseReaderTest, InclinedCylinderErrorsNameTheKey) {
+    struct Bad { const char* shape; const char* key; };
+    for (const Bad& b : {Bad{"start = [0.0, 0.0, 0.0], end = [1.0, 0.0, 1.0], center = [0.0, 0.0], radius = 0.5", "center"},
+                         Bad{"start = [0.0, 0.0, 0.0], end = [1.0, 0.0, 1.0], radius = 0.5, z_max = 1.0", "z_max"},
+                         Bad{"start = [1.0, 0.0, 1.0], end = [1.0, 0.0, 1.0], radius = 0.5", "end"},
+                         Bad{"start = [0.0, 0.0, 0.0], radius = 0.5", "end"},
+                         Bad{"start = [0.0, 0.0], end = [1.0, 0.0, 1.0], radius = 0.5", "start"}}) {
+        const std::string text = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
+                                              "shape = { type = \"cylinder\", " + std::string(b.shape) + " }\n";
+        const fs::path f = write("badcyl.toml", text);
+        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "cylinder"),
+                    std::string("region[0].shape.") + b.key);
     }
 }
 

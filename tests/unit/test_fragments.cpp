@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <iterator>
 #include <filesystem>
 #include <fstream>
@@ -768,6 +769,35 @@ TEST(FragmentRun, FewerThanTwoFragmentsRemoveAnEarlierDistribution) {
     EXPECT_NE(one.find("1 of the 1 fragments are single particles"), std::string::npos) << one;
     EXPECT_FALSE(std::filesystem::exists(out / "passing.csv"));
     EXPECT_FALSE(std::filesystem::exists(out / "size_distribution.json"));
+}
+
+// An inclined charge (a cylinder from start to end) is a cylindrical hole along its own axis.
+TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
+    const auto dir = std::filesystem::temp_directory_path() / ("blastsph_inclined_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "inclined.toml")
+        << "[case]\ndimension = 3\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+           "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n"
+           "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n"
+           "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\n"
+           "shape = { type = \"box\", min = [0.0, 0.0, 0.0], max = [0.03, 0.02, 0.03] }\n\n"
+           "[[region]]\nmaterial = \"emulsion\"\nspacing = 1e-3\n"
+           "shape = { type = \"cylinder\", start = [0.006, 0.01, 0.004], end = [0.024, 0.01, 0.028], radius = 0.003 }\n\n"
+           "[[detonator]]\nposition = [0.015, 0.01, 0.016]\n";
+    const CaseSpec spec = readCase(dir / "inclined.toml");
+    const Particles<3> P = setupParticles<3>(spec);
+    const std::vector<BlastHole> holes = chargeHoles<3>(spec, P);
+    ASSERT_EQ(holes.size(), 1u);
+    const Vec3 axis = Vec3(0.018, 0.0, 0.024).normalized();  // (3, 0, 4) / 5
+    std::cout << "axis " << holes[0].axis.transpose() << ", half-length " << holes[0].halfLength << "\n";
+    EXPECT_GT(holes[0].axis.dot(axis), std::cos(0.5 * kPi / 180.0)) << holes[0].axis.transpose();  // within 0.5 degree
+    EXPECT_EQ(holes[0].axis[1], 0.0);
+    // 30 mm long: the farthest particle lies within half a spacing of an end, plus half a spacing
+    EXPECT_NEAR(holes[0].halfLength, 0.015, 0.5e-3 + 1e-12);
+    const std::string summary = writeFragmentAnalysis<3>(P, spec, holes, dir / "out", 0.9);
+    EXPECT_NE(summary.find("hole 0 (cylindrical, axis (0.6"), std::string::npos) << summary;
+    std::filesystem::remove_all(dir);
 }
 
 // One hole per charge, centred on the charge: a disc charge lit by two detonators either side of
