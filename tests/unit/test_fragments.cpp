@@ -771,16 +771,31 @@ TEST(FragmentRun, FewerThanTwoFragmentsRemoveAnEarlierDistribution) {
     EXPECT_FALSE(std::filesystem::exists(out / "size_distribution.json"));
 }
 
-// An inclined charge (a cylinder from start to end) is a cylindrical hole along its own axis.
-TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
-    const auto dir = std::filesystem::temp_directory_path() / ("blastsph_inclined_" + std::to_string(::getpid()));
+namespace {
+
+/// An empty temporary folder named prefix + the process id.
+std::filesystem::path freshTempDir(const std::string& prefix) {
+    const auto dir = std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    std::ofstream(dir / "inclined.toml")
-        << "[case]\ndimension = 3\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+    return dir;
+}
+
+/// [case] and the two materials of the hole tests: a granite given inline, the emulsion's file.
+std::string holeCaseHead(int dim) {
+    return "[case]\ndimension = " + std::to_string(dim) +
+           "\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
            "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n"
-           "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n"
-           "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\n"
+           "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n";
+}
+
+}  // namespace
+
+// An inclined charge (a cylinder from start to end) is a cylindrical hole along its own axis.
+TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
+    const auto dir = freshTempDir("blastsph_inclined_");
+    std::ofstream(dir / "inclined.toml")
+        << holeCaseHead(3) << "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\n"
            "shape = { type = \"box\", min = [0.0, 0.0, 0.0], max = [0.03, 0.02, 0.03] }\n\n"
            "[[region]]\nmaterial = \"emulsion\"\nspacing = 1e-3\n"
            "shape = { type = \"cylinder\", start = [0.006, 0.01, 0.004], end = [0.024, 0.01, 0.028], radius = 0.003 }\n\n"
@@ -793,7 +808,7 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
     std::cout << "axis " << holes[0].axis.transpose() << ", half-length " << holes[0].halfLength << "\n";
     EXPECT_GT(holes[0].axis.dot(axis), std::cos(0.5 * kPi / 180.0)) << holes[0].axis.transpose();  // within 0.5 degree
     EXPECT_EQ(holes[0].axis[1], 0.0);
-    // 30 mm long: the farthest particle lies within half a spacing of an end, plus half a spacing
+    // 30 mm long: the farthest particle's extent, within about half a spacing of an end, plus half a spacing
     EXPECT_NEAR(holes[0].halfLength, 0.015, 0.5e-3 + 1e-12);
     const std::string summary = writeFragmentAnalysis<3>(P, spec, holes, dir / "out", 0.9);
     EXPECT_NE(summary.find("hole 0 (cylindrical, axis (0.6"), std::string::npos) << summary;
@@ -803,14 +818,9 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
 // One hole per charge, centred on the charge: a disc charge lit by two detonators either side of
 // its centre is one hole at the disc's centre (every detonator used to be a hole, on itself).
 TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
-    const auto dir = std::filesystem::temp_directory_path() / ("blastsph_holes_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
+    const auto dir = freshTempDir("blastsph_holes_");
     std::ofstream(dir / "hole.toml")
-        << "[case]\ndimension = 2\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
-           "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n"
-           "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n"
-           "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.02, 0.02] }\n\n"
+        << holeCaseHead(2) << "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.02, 0.02] }\n\n"
            "[[region]]\nmaterial = \"emulsion\"\nspacing = 1e-3\nshape = { type = \"disc\", center = [0.01, 0.01], radius = 0.003 }\n\n"
            "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n";
     const CaseSpec spec = readCase(dir / "hole.toml");
