@@ -46,6 +46,9 @@ protected:
         std::ofstream(p, std::ios::binary) << text;
         return p;
     }
+    /// Writes `text` as `name` and reads it: the case must be refused with an InputError naming
+    /// the file, the first line containing `at` and `key` (expectNames). Returns the error.
+    InputError refused(const std::string& name, const std::string& text, const std::string& at, const std::string& key) const;
     fs::path dir_;
 };
 
@@ -83,6 +86,14 @@ void expectNames(const InputError& e, const fs::path& file, long line, const std
     if (!key.empty()) {
         EXPECT_NE(what.find("'" + key + "'"), std::string::npos) << what;
     }
+}
+
+InputError CaseReaderTest::refused(const std::string& name, const std::string& text, const std::string& at,
+                                   const std::string& key) const {
+    const fs::path f = write(name, text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, at), key);
+    return e;
 }
 
 // A minimal valid 1D TNT case (material from the data directory), no [numerics], no [burn].
@@ -229,8 +240,7 @@ TEST_F(CaseReaderTest, MaxDensityRatioAboveOne) {
     EXPECT_DOUBLE_EQ(read("5.0"), 5.0);
     for (const char* bad : {"1.0", "0.5", "-2.0"}) {
         const std::string text = kTnt + "\n[numerics]\nmax_density_ratio = " + bad + "\n";
-        const fs::path f = write("rho_bad.toml", text);
-        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "max_density_ratio"), "numerics.max_density_ratio");
+        refused("rho_bad.toml", text, "max_density_ratio", "numerics.max_density_ratio");
     }
 }
 
@@ -247,9 +257,7 @@ TEST_F(CaseReaderTest, BurnIntervalIsNbOrReactionZone) {
     EXPECT_DOUBLE_EQ(*again.burn.reactionZone, 6e-4);
 
     const std::string both = kTnt + "\n[burn]\nreaction_zone = 6e-4\nn_b = 4\n";
-    const fs::path f = write("both.toml", both);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(both, "n_b = 4"), "burn.n_b");
+    const InputError e = refused("both.toml", both, "n_b = 4", "burn.n_b");
     EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
 }
 
@@ -560,9 +568,7 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
 cfl = 0.3
 cfll = 0.3
 )";
-    const fs::path f = write("unknown.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "cfll"), "numerics.cfll");
+    const InputError e = refused("unknown.toml", text, "cfll", "numerics.cfll");
     EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
 }
 
@@ -576,8 +582,7 @@ TEST_F(CaseReaderTest, UnknownKeyInRegionAndTopLevel) {
     {
         const std::string text = kGasHead + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\n"
                                             "shape = { type = \"segment\", min = 0.0, max = 1.0 }\n\n[outputs]\nvtu = false\n";
-        const fs::path f = write("unknown_top.toml", text);
-        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "[outputs]"), "outputs");
+        refused("unknown_top.toml", text, "[outputs]", "outputs");
     }
 }
 
@@ -619,16 +624,13 @@ TEST_F(CaseReaderTest, MisspeltRequiredKeyIsNamed) {
 
 TEST_F(CaseReaderTest, UnknownKeySuggestsTheKnownOne) {
     const std::string text = kGasHead + kGasRegion + "\n[numerics]\ncfl = 0.3\nxsph_epsilom = 0.5\n";
-    const fs::path f = write("suggest.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "xsph_epsilom"), "numerics.xsph_epsilom");
+    const InputError e = refused("suggest.toml", text, "xsph_epsilom", "numerics.xsph_epsilom");
     EXPECT_NE(std::string(e.what()).find("did you mean 'xsph_epsilon'"), std::string::npos) << e.what();
 }
 
 TEST_F(CaseReaderTest, MissingEndTime) {
     const std::string text = "[case]\ndimension = 1\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.0\n";
-    const fs::path f = write("missing_end.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "[case]"), "case.end_time");
+    refused("missing_end.toml", text, "[case]", "case.end_time");
 }
 
 TEST_F(CaseReaderTest, NegativeDensity) {
@@ -639,9 +641,7 @@ spacing = 0.01
 density = -1
 shape = { type = "segment", min = 0.0, max = 1.0 }
 )";
-    const fs::path f = write("negative.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "density = -1"), "region[0].density");
+    const InputError e = refused("negative.toml", text, "density = -1", "region[0].density");
     EXPECT_NE(std::string(e.what()).find("positive"), std::string::npos) << e.what();
 }
 
@@ -649,8 +649,7 @@ TEST_F(CaseReaderTest, NegativeMaterialDensity) {
     std::string text = kGasHead;
     text.replace(text.find("rho0 = 1.2"), 10, "rho0 = -1.2");
     text += "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
-    const fs::path f = write("negative_rho0.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "rho0 = -1.2"), "material[0].rho0");
+    refused("negative_rho0.toml", text, "rho0 = -1.2", "material[0].rho0");
 }
 
 TEST_F(CaseReaderTest, NegativeJointAperture) {
@@ -665,8 +664,7 @@ point = 0.5
 normal = 1.0
 aperture = -1e-3
 )";
-    const fs::path f = write("negative_aperture.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "aperture = -1e-3"), "joint[0].aperture");
+    refused("negative_aperture.toml", text, "aperture = -1e-3", "joint[0].aperture");
 }
 
 TEST_F(CaseReaderTest, DetonatorOutsideExplosive) {
@@ -826,9 +824,7 @@ TEST_F(CaseReaderTest, HugeNormalIsNormalisedNotZeroed) {
 TEST_F(CaseReaderTest, ZeroDetonatorNormal) {
     std::string text = kPlaneDetonator;
     text.replace(text.find("normal = [0.0, 2.0]"), 19, "normal = [0.0, 0.0]");
-    const fs::path f = write("zero_normal.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "normal = [0.0, 0.0]"), "detonator[0].normal");
+    const InputError e = refused("zero_normal.toml", text, "normal = [0.0, 0.0]", "detonator[0].normal");
     EXPECT_NE(std::string(e.what()).find("zero vector"), std::string::npos) << e.what();
 }
 
@@ -895,9 +891,7 @@ spacing = 0.01
 velocity = [1.0, 2.0, 3.0]
 shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
 )";
-    const fs::path f = write("veclen.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "velocity"), "region[0].velocity");
+    const InputError e = refused("veclen.toml", text, "velocity", "region[0].velocity");
     EXPECT_NE(std::string(e.what()).find("array of 2 numbers"), std::string::npos) << e.what();
 }
 
@@ -908,8 +902,7 @@ material = "air"
 spacing = 0.01
 shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0, 1.0] }
 )";
-    const fs::path f = write("veclen_shape.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "shape ="), "region[0].shape.min");
+    refused("veclen_shape.toml", text, "shape =", "region[0].shape.min");
 }
 
 TEST_F(CaseReaderTest, UnknownMaterialName) {
@@ -919,9 +912,7 @@ material = "steel"
 spacing = 0.01
 shape = { type = "segment", min = 0.0, max = 1.0 }
 )";
-    const fs::path f = write("material.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "steel"), "region[0].material");
+    const InputError e = refused("material.toml", text, "steel", "region[0].material");
     EXPECT_NE(std::string(e.what()).find("steel"), std::string::npos) << e.what();
 }
 
@@ -932,9 +923,7 @@ material = "air"
 spacing = 0.01
 shape = { type = "hexagon", min = 0.0, max = 1.0 }
 )";
-    const fs::path f = write("shape.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "hexagon"), "region[0].shape.type");
+    const InputError e = refused("shape.toml", text, "hexagon", "region[0].shape.type");
     EXPECT_NE(std::string(e.what()).find("hexagon"), std::string::npos) << e.what();
 }
 
@@ -942,8 +931,7 @@ TEST_F(CaseReaderTest, UnknownMaterialType) {
     std::string text = kGasHead;
     text.replace(text.find("\"ideal_gas\""), 11, "\"plasma\"");
     text += "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
-    const fs::path f = write("mattype.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "plasma"), "material[0].type");
+    refused("mattype.toml", text, "plasma", "material[0].type");
 }
 
 TEST_F(CaseReaderTest, MissingDataFile) {
@@ -955,8 +943,7 @@ end_time = 1e-3
 name = "x"
 file = "data/explosives/no_such_explosive.toml"
 )";
-    const fs::path f = write("nodata.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "no_such"), "material[0].file");
+    refused("nodata.toml", text, "no_such", "material[0].file");
 }
 
 TEST_F(CaseReaderTest, ErrorInDataFileNamesTheDataFile) {
@@ -1014,15 +1001,13 @@ TEST_F(CaseReaderTest, MissingDimensionIsAMissingKey) {
 // An unknown material type is reported as such, not as the first key its reading would miss.
 TEST_F(CaseReaderTest, UnknownMaterialTypeBeforeItsKeys) {
     const std::string text = replaced(replaced(kGasHead, "\"ideal_gas\"", "\"plasma\""), "rho0 = 1.2\n", "") + kGasRegion;
-    const fs::path f = write("plasma.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "plasma"), "material[0].type");
+    refused("plasma.toml", text, "plasma", "material[0].type");
 }
 
 TEST_F(CaseReaderTest, SmoothingLengthFactorOutOfRange) {
     for (const char* bad : {"0.01", "0.49", "10.5", "1e6"}) {
         const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", fmt::format("spacing = 0.01\nh_factor = {}\n", bad));
-        const fs::path f = write("hfactor.toml", text);
-        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "h_factor"), "region[0].h_factor");
+        refused("hfactor.toml", text, "h_factor", "region[0].h_factor");
     }
 }
 
@@ -1036,8 +1021,7 @@ TEST_F(CaseReaderTest, SpacingTooSmallForItsShape) {
         expectNames(e, f, lineOf(text, "spacing"), "region[0].spacing");
     }
     const std::string far = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", "spacing = 0.01\nlattice_origin = 1e300\n");
-    const fs::path f = write("far.toml", far);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(far, "spacing"), "region[0].spacing");
+    refused("far.toml", far, "spacing", "region[0].spacing");
     // 2D: 1e4 x 5e3 lattice points is within the limit (1e8), 1e5 x 1e4 is not
     const std::string ok = gasHead(2) + "\n[[region]]\nmaterial = \"air\"\nspacing = 1e-4\n"
                                         "shape = { type = \"box\", min = [0.0, 0.0], max = [1.0, 0.5] }\n";
@@ -1050,8 +1034,7 @@ TEST_F(CaseReaderTest, SpacingTooSmallForItsShape) {
 TEST_F(CaseReaderTest, SnapshotIntervalTooSmall) {
     for (const char* bad : {"1e-300", "1e-9"}) {  // end_time 1e-3: 1e300 and 1e6 snapshots
         const std::string text = kGasHead + kGasRegion + fmt::format("\n[output]\nevery = {}\n", bad);
-        const fs::path f = write("every.toml", text);
-        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "every"), "output.every");
+        refused("every.toml", text, "every", "output.every");
     }
     EXPECT_NO_THROW(readCase(write("every_ok.toml", kGasHead + kGasRegion + "\n[output]\nevery = 1e-5\n")));
 }
@@ -1093,17 +1076,14 @@ TEST_F(CaseReaderTest, DataFileThatIsADirectory) {
 
 TEST_F(CaseReaderTest, InitialVelocityAtTheRunawayLimit) {
     const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", "spacing = 0.01\nvelocity = 2e5\n");
-    const fs::path f = write("fast.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "velocity = 2e5"), "region[0].velocity");
+    const InputError e = refused("fast.toml", text, "velocity = 2e5", "region[0].velocity");
     EXPECT_NE(std::string(e.what()).find("max_velocity"), std::string::npos) << e.what();
 }
 
 // Each [exact] key belongs to one type of solution.
 TEST_F(CaseReaderTest, ExactKeysOfTheOtherType) {
     const std::string riemannEnd = kGasHead + kGasRegion + "\n[exact]\ntype = \"riemann\"\nend = \"rigid_wall\"\n";
-    const fs::path f = write("riemann_end.toml", riemannEnd);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(riemannEnd, "end = "), "exact.end");
+    refused("riemann_end.toml", riemannEnd, "end = ", "exact.end");
     const std::string detonationX0 = kTnt + "\n[exact]\ntype = \"detonation\"\nx0 = 0.3\n";
     const fs::path g = write("detonation_x0.toml", detonationX0);
     expectNames(expectInputError([&] { readCase(g); }), g, lineOf(detonationX0, "x0 = "), "exact.x0");
@@ -1251,9 +1231,7 @@ std::string inlineJwl(const std::string& from, const std::string& to) {
 // "unknown key".
 TEST_F(CaseReaderTest, WeibullKAndVrefAreAlternatives) {
     const std::string text = withRock("weibull_k = 1e30\nweibull_vref = 5e-5\n");
-    const fs::path f = write("weibull.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "weibull_vref"), "material[1].weibull_vref");
+    const InputError e = refused("weibull.toml", text, "weibull_vref", "material[1].weibull_vref");
     EXPECT_NE(std::string(e.what()).find("alternatives"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
     EXPECT_NO_THROW(readCase(write("k.toml", withRock("weibull_k = 1e30\n"))));
@@ -1266,8 +1244,7 @@ TEST_F(CaseReaderTest, DataFileThatIsEmptyOrADirectoryNamesTheKey) {
     for (const char* name : {"", "adir"}) {
         const std::string text = replaced(kGasHead, "type = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.2\n",
                                           fmt::format("file = \"{}\"\n", name)) + kGasRegion;
-        const fs::path f = write("dirdata.toml", text);
-        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "file ="), "material[0].file");
+        refused("dirdata.toml", text, "file =", "material[0].file");
     }
 }
 
@@ -1277,8 +1254,7 @@ TEST_F(CaseReaderTest, CylinderWithZMaxNotAboveZMin) {
         const std::string text = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
                                               "shape = { type = \"cylinder\", center = [0.0, 0.0], radius = 1.0, " +
                                  std::string(range) + " }\n";
-        const fs::path f = write("cylinder.toml", text);
-        expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "cylinder"), "region[0].shape.z_max");
+        refused("cylinder.toml", text, "cylinder", "region[0].shape.z_max");
     }
 }
 
@@ -1338,8 +1314,7 @@ TEST_F(CaseReaderTest, InclinedCylinderErrorsNameTheKey) {
 // A negative seed used to wrap to 2^64 - 5.
 TEST_F(CaseReaderTest, NegativeSeed) {
     const std::string text = withRock("seed = -5\n");
-    const fs::path f = write("seed.toml", text);
-    expectNames(expectInputError([&] { readCase(f); }), f, lineOf(text, "seed"), "material[1].seed");
+    refused("seed.toml", text, "seed", "material[1].seed");
     EXPECT_EQ(readCase(write("seed0.toml", withRock("seed = 0\n"))).materials[1].solid->seed, 0u);
     EXPECT_EQ(readCase(write("seed_default.toml", withRock(""))).materials[1].solid->seed, 1u);  // README's default
 }
@@ -1380,9 +1355,7 @@ TEST_F(CaseReaderTest, JwlParametersOutsideTheirRanges) {
 // Just over the lattice limit: the message's two numbers read differently (both were "1e+08").
 TEST_F(CaseReaderTest, LatticeLimitMessageShowsTheDifference) {
     const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01", "spacing = 1e-8");  // 1e8 + 1 points
-    const fs::path f = write("limit.toml", text);
-    const InputError e = expectInputError([&] { readCase(f); });
-    expectNames(e, f, lineOf(text, "spacing"), "region[0].spacing");
+    const InputError e = refused("limit.toml", text, "spacing", "region[0].spacing");
     EXPECT_NE(std::string(e.what()).find("holds 100000001 lattice points"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("(100000000)"), std::string::npos) << e.what();
 }
