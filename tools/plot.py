@@ -887,29 +887,103 @@ def _plane_axes(axis):
     return u, np.cross(axis, u)
 
 
+def _hole_plane(rep):
+    """The plane of a 3D run's pictures, from its fragments.json report `rep`: through the first
+    cylindrical hole's centre, normal to its axis (its cracks are traced there), or, without one,
+    through the first hole's centre normal to z. Returns (centre, axis, u, w, axis names)."""
+    holes = list(rep.get("holes", {}).values())
+    if not holes:
+        raise SystemExit("a 3D run without a charge has no hole plane to draw (use ParaView on the snapshots)")
+    ref = next((h for h in holes if "axis" in h), holes[0])
+    axis = np.asarray(ref.get("axis", [0.0, 0.0, 1.0]), float)
+    u, w = _plane_axes(axis)
+    names = ("x", "y") if np.allclose(axis, [0, 0, 1]) else ("u", "w")
+    return np.asarray(ref["centre"], float), axis, u, w, names
+
+
+def _in_plane(pts, centre, axis, half):
+    """Mask of the points within `half` of the plane through centre normal to axis."""
+    return np.abs((np.asarray(pts) - centre) @ axis) < half
+
+
 def _fragment_plane(pts, rep):
     """The particles drawn and their plane coordinates (mm). 2D: all, (x, y). 3D: the layer within
-    h/2 of the mid-plane of the first cylindrical hole (its cracks are traced there), or, without
-    one, of the plane z = the first hole's centre; coordinates along (u, w) of that plane, which are
-    (x, y) for an axis along z. Also the holes lying in that plane, each with its centre there."""
+    h/2 of the hole plane (_hole_plane), in its (u, w) coordinates, which are (x, y) for an axis
+    along z. Also the holes lying in that plane, each with its centre there."""
     holes = list(rep.get("holes", {}).values())
     if rep.get("dimension", 2) != 3:
         return np.ones(len(pts), bool), pts[:, 0] * 1e3, pts[:, 1] * 1e3, ("x", "y"), \
             [(h, np.asarray(h["centre"][:2]) * 1e3) for h in holes]
-    if not holes:
-        raise SystemExit("fragments: a 3D run without a charge has no plane to draw (use ParaView on fragments.vtu)")
-    ref = next((h for h in holes if "axis" in h), holes[0])
-    axis = np.asarray(ref.get("axis", [0.0, 0.0, 1.0]), float)
-    c = np.asarray(ref["centre"], float)
-    u, w = _plane_axes(axis)
+    c, axis, u, w, names = _hole_plane(rep)
     half = 0.5 * rep.get("smoothing_length", 0.0)
-    keep = np.abs((pts - c) @ axis) < half
-    names = ("x", "y") if np.allclose(axis, [0, 0, 1]) else ("u", "w")
+    keep = _in_plane(pts, c, axis, half)
     inplane = [(h, np.array([np.asarray(h["centre"]) @ u, np.asarray(h["centre"]) @ w]) * 1e3) for h in holes
                if np.allclose(h.get("axis", [0, 0, 1]), axis) and abs((np.asarray(h["centre"]) - c) @ axis) < half]
     print(f"3D run: drawing the {int(keep.sum())} particles within h/2 = {half * 1e3:.3g} mm of the plane through "
           f"({c[0]:.4g}, {c[1]:.4g}, {c[2]:.4g}) m normal to ({axis[0]:.3g}, {axis[1]:.3g}, {axis[2]:.3g})")
     return keep, (pts[keep] @ u) * 1e3, (pts[keep] @ w) * 1e3, names, inplane
+
+
+def plot_slice_3d(args):
+    """Damage and pressure of a 3D run at the --times (default: its snapshots, at most four), in
+    the hole plane of its fragments.json (_hole_plane: the first cylindrical hole's mid-plane) or,
+    with --plane-normal x|y|z and --plane-at (m), in that coordinate plane. Each panel shows the
+    particles within h/2 of the plane (h the snapshot's median smoothing length), as discs of
+    their own size; damage is drawn for rock, other materials in grey."""
+    from matplotlib.colors import Normalize
+    from plotlib.maps import load_snapshot, particle_map, particle_size, pick_snapshots, snapshot_index
+    run, case_path = Path(args.run_dir), Path(args.case)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    index = snapshot_index(run)
+    if not index:
+        raise SystemExit(f"{run}: no snapshots")
+    if args.plane_normal:
+        k = "xyz".index(args.plane_normal)
+        axis = np.eye(3)[k]
+        centre = axis * (args.plane_at or 0.0)
+        i, j_ = [n for n in range(3) if n != k]  # normal x: (y, z); y: (x, z); z: (x, y)
+        u, w, names = np.eye(3)[i], np.eye(3)[j_], ("xyz"[i], "xyz"[j_])
+    else:
+        rep_path = run / "fragments" / "fragments.json"
+        if not rep_path.exists():
+            raise SystemExit(f"{rep_path}: not found (a run with damaging rock writes it at its end); give "
+                             "--plane-normal x|y|z and --plane-at instead")
+        centre, axis, u, w, names = _hole_plane(json.loads(rep_path.read_text()))
+    times = _time_list(args.times, [])
+    picks = [p for p in pick_snapshots(index, times, label="slice_3d: ") if p] if times else \
+        [(t, t, p) for t, p in index[-4:]]
+    rock_ids = _materials_of_type(load_case(case_path), case_path, "rock")
+    fig, axes = plt.subplots(2, len(picks), figsize=(4.6 * len(picks), 7.6), squeeze=False, layout="constrained")
+    for j, (_, t, path) in enumerate(picks):
+        pts, d_ = load_snapshot(path)
+        mat = np.rint(d_["material"]).astype(int)
+        rock = np.isin(mat, rock_ids)
+        h = np.asarray(d_["smoothing_length"])
+        half = 0.5 * float(np.median(h[rock] if rock.any() else h))
+        near = _in_plane(pts, centre, axis, half)
+        x, y = (pts @ u) * 1e3, (pts @ w) * 1e3
+        size = particle_size(d_, dim=3) * 1e3
+        cap = 2.0 * float(np.median(size[rock] if rock.any() else size))  # expanded products: no giant discs
+        top, bottom = axes[0, j], axes[1, j]
+        other = near & ~rock
+        if other.any():
+            particle_map(top, x[other], y[other], None, size[other], color="0.8", max_size=cap)
+        sc = particle_map(top, x[near & rock], y[near & rock], np.asarray(d_["damage"])[near & rock],
+                          size[near & rock], cmap="magma_r", vmin=0, vmax=1, max_size=cap)
+        top.set_title(f"damage, t = {t * 1e6:.3g} us")
+        pr = particle_map(bottom, x[near], y[near], np.asarray(d_["pressure"])[near] * 1e-9, size[near],
+                          cmap="viridis", order="value", max_size=cap)
+        bottom.set_title(f"pressure (GPa), t = {t * 1e6:.3g} us")
+        if j == len(picks) - 1:
+            fig.colorbar(sc, ax=top, label="damage D")
+        fig.colorbar(pr, ax=bottom, label="p (GPa)")
+        for a_ in (top, bottom):
+            a_.set_xlabel(f"{names[0]} (mm)")
+            a_.set_ylabel(f"{names[1]} (mm)")
+    print(f"plane through ({centre[0]:.4g}, {centre[1]:.4g}, {centre[2]:.4g}) m normal to "
+          f"({axis[0]:.3g}, {axis[1]:.3g}, {axis[2]:.3g}); particles within h/2 of it")
+    savefig(fig, out / "slice_3d.png")
 
 
 def plot_fragments(args):
@@ -969,10 +1043,10 @@ def plot_fragments(args):
 
 
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
-         "rock_2d": plot_rock_2d, "fragments": plot_fragments}
+         "rock_2d": plot_rock_2d, "fragments": plot_fragments, "slice_3d": plot_slice_3d}
 # The dimensions each kind draws (gauges: any; fragments draws a 3D run in a hole's mid-plane). A 3D run's other maps would project every layer onto the x-y plane and merge its
 # holes: refused rather than drawn wrong.
-KIND_DIMENSION = {"tnt_1d": (1,), "sod": (1,), "slab_2d": (2,), "rock_2d": (2,), "fragments": (2, 3)}
+KIND_DIMENSION = {"tnt_1d": (1,), "sod": (1,), "slab_2d": (2,), "rock_2d": (2,), "fragments": (2, 3), "slice_3d": (3,)}
 
 
 def main(argv=None):
@@ -997,6 +1071,10 @@ def main(argv=None):
     ap.add_argument("--stress-lim", type=float,
                     help="rock_2d Fig. 14: fixed +- limit of the stress colour scales (MPa; default per panel, "
                          "the 99th percentile of |sigma|)")
+    ap.add_argument("--plane-normal", choices=["x", "y", "z"],
+                    help="slice_3d: draw the coordinate plane normal to this axis (default: the hole plane of "
+                         "fragments/fragments.json)")
+    ap.add_argument("--plane-at", type=float, help="slice_3d: the plane's coordinate along --plane-normal (m; default 0)")
     ap.add_argument("--line-y", type=float, help="rock_2d Fig. 16: y of the gauge line (m; default the hole centre)")
     args = ap.parse_args(argv)
     if not Path(args.run_dir).is_dir():
