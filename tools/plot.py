@@ -880,11 +880,12 @@ def _materials_of_type(case, case_path, kind):
 
 def _plane_axes(axis):
     """In-plane axes (u, w) normal to a unit axis, as src/analysis/Fragments.hpp defines them: u
-    the unit projection of x (of y if |axis_x| > 0.9), w = axis x u."""
+    the unit projection of x (of y if |axis_x| > 0.9), w = axis x u, reversed if it points down."""
     k = 1 if abs(axis[0]) > 0.9 else 0
     u = np.eye(3)[k] - axis[k] * axis
     u /= np.linalg.norm(u)
-    return u, np.cross(axis, u)
+    w = np.cross(axis, u)
+    return u, (-w if w[2] < -1e-12 else w)
 
 
 def _hole_plane(rep):
@@ -1016,12 +1017,18 @@ def plot_fragments(args):
         t = np.linspace(0, 2 * np.pi, 200)
         r = h["crushed_radius"] * 1e3
         ax[1].plot(c[0] + r * np.cos(t), c[1] + r * np.sin(t), "c--", lw=1.5, label="crushed zone")
-        for ang, length in zip(h.get("crack_angles", []), h.get("crack_lengths", [])):
-            r0 = h["hole_radius"] * 1e3
+        # each crack as a ray from the wall in the direction of its innermost arc, as long as the
+        # crack, and its tip (x) where the report puts it: a bent or branched crack's tip lies off
+        # the ray (reports before 2026-12-17 have no tip directions: no x)
+        r0 = h["hole_radius"] * 1e3
+        for i, (ang, length) in enumerate(zip(h.get("crack_angles", []), h.get("crack_lengths", []))):
             r1 = r0 + length * 1e3
             ax[1].plot([c[0] + r0 * np.cos(ang), c[0] + r1 * np.cos(ang)],
                        [c[1] + r0 * np.sin(ang), c[1] + r1 * np.sin(ang)], "c-", lw=2)
-    ax[1].set_title("damage; crushed zone dashed, radial cracks solid")
+            if i < len(h.get("crack_tip_angles", [])):
+                tip = h["crack_tip_angles"][i]
+                ax[1].plot(c[0] + r1 * np.cos(tip), c[1] + r1 * np.sin(tip), "cx", ms=9, mew=2.5)
+    ax[1].set_title("damage; crushed zone --, cracks: rays, tips x")
     for a in ax:
         a.set_aspect("equal")
         a.set_xlabel(f"{names[0]} (mm)")

@@ -50,6 +50,7 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
                          h.holeRadius * 1e3, h.crushedRadius * 1e3,
                          h.crushedToEdge ? " (crushed out to the farthest rock: the block bounds it)" : "");
         if (report.dim == 3 && !cylinder) s += "no crack count (compact 3D hole)\n";
+        else if (!h.cracksTraced) s += "no cracks traced (no rock in its mid-plane)\n";
         else
             s += fmt::format("{} radial cracks{} (longest {:.1f} mm)\n", h.crackCount,
                              cylinder ? " in its mid-plane" : "", h.maxCrackLength * 1e3);

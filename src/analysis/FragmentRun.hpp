@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "io/CaseSpec.hpp"
-#include "sim/Charges.hpp"
+#include "core/BlastHole.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {

@@ -75,9 +75,9 @@ void checkInput(const Particles<D>& P, const FragmentOptions& opt) {
         throw std::invalid_argument("findFragments: holeRadii must be empty or have one entry per hole");
     for (const BlastHole& h : opt.holes) {
         const bool compact = h.axis.isZero(0.0);
-        if (!compact && !(D == 3 && std::abs(h.axis.norm() - 1.0) < 1e-9 && h.halfLength > 0.0))
-            throw std::invalid_argument("findFragments: a hole's axis must be 0 or, in 3D, a unit vector with a "
-                                        "positive half-length");
+        if (!compact && !(D == 3 && std::abs(h.axis.norm() - 1.0) < 1e-9 && h.spacing > 0.0 && h.halfLength > h.spacing))
+            throw std::invalid_argument("findFragments: a hole's axis must be 0 or, in 3D, a unit vector, with a "
+                                        "positive spacing and a half-length longer than it");
     }
     if (!(opt.bondBlockRadius >= 0.0)) throw std::invalid_argument("findFragments: bondBlockRadius must be >= 0");
 }
@@ -305,7 +305,17 @@ void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<
 std::pair<Vec3, Vec3> planeAxes(const Vec3& axis) {
     const int k = std::abs(axis[0]) > 0.9 ? 1 : 0;  // x, unless the axis is within 25.8 degrees of it
     const Vec3 u = (Vec3::Unit(k) - axis[k] * axis).normalized();
-    return {u, axis.cross(u)};
+    const Vec3 w = axis.cross(u);
+    return {u, w.z() < -1e-12 ? Vec3(-w) : w};  // w upwards where it can be (a horizontal hole)
+}
+
+/// Distance of the point x from a hole: from its centre (compact), from its axis segment
+/// (cylindrical; header "Several holes").
+double holeDistance(const BlastHole& h, const Vec3& x) {
+    const Vec3 r = x - h.centre;
+    if (h.axis.isZero(0.0)) return r.norm();
+    const double along = std::clamp(r.dot(h.axis), -h.halfLength, h.halfLength);
+    return (r - along * h.axis).norm();
 }
 
 template <int D>
@@ -317,15 +327,22 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
     for (std::size_t a = 0; a < n; ++a)
         if (solid[a]) rock.push_back(a);
     std::stable_sort(rock.begin(), rock.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
-    std::vector<Eigen::Vector2d> rockX;  // 2D: every rock particle, for every hole
-    std::vector<double> rockDamage;
-    if constexpr (D == 2) {
-        for (std::size_t a : rock) {
-            rockX.push_back(P.x[a]);
-            rockDamage.push_back(P.damage[a]);
+    // Several holes: each rock particle belongs to the nearest (ties: the first).
+    std::vector<std::size_t> owner(rock.size(), 0);
+    if (opt.holes.size() > 1)
+        for (std::size_t i = 0; i < rock.size(); ++i) {
+            Vec3 x = Vec3::Zero();
+            x.head<D>() = P.x[rock[i]];
+            double best = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < opt.holes.size(); ++k) {
+                Vec3 c = opt.holes[k].centre;
+                c.tail<3 - D>().setZero();  // the first D coordinates (header)
+                BlastHole h = opt.holes[k];
+                h.centre = c;
+                const double d = holeDistance(h, x);
+                if (d < best) { best = d; owner[i] = k; }
+            }
         }
-    }
-    const NearestPoint2 locator(rockX, hbar);
     for (std::size_t k = 0; k < opt.holes.size(); ++k) {
         const BlastHole& geometry = opt.holes[k];
         const bool cylinder = !geometry.axis.isZero(0.0);
@@ -333,25 +350,32 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.centre = geometry.centre;
         hole.axis = geometry.axis;
         hole.halfLength = cylinder ? geometry.halfLength : 0.0;
+        // Cylinder: the rock beside the charge, a spacing in from each end (the rock beyond an end
+        // sits at least half a spacing farther out, on the axis), and the mid-plane layer(s).
+        const double measured = geometry.halfLength - geometry.spacing, slab = 0.75 * geometry.spacing;
         const Vec3 c = geometry.centre;
         std::vector<RadialSample> samples;
         samples.reserve(rock.size());
-        std::vector<Eigen::Vector2d> planeX;  // cylinder: the rock near the mid-plane, in (u, w)
-        std::vector<double> planeDamage;
+        std::vector<Eigen::Vector2d> planeX;  // the rock whose cracks are traced: 2D all of the hole's,
+        std::vector<double> planeDamage;      // a cylinder's near its mid-plane, in (u, w)
         const auto [u, w] = cylinder ? planeAxes(geometry.axis) : std::pair<Vec3, Vec3>{};
         double dmin = std::numeric_limits<double>::infinity(), wallFromNearest = 0.0;
-        for (std::size_t a : rock) {
+        for (std::size_t i = 0; i < rock.size(); ++i) {
+            if (owner[i] != k) continue;
+            const std::size_t a = rock[i];
             const Vec3 r = embed<D>(typename Dim<D>::Vec(P.x[a] - c.template head<D>()));
             double d = r.norm();
             if (cylinder) {
                 const double along = r.dot(geometry.axis);
-                // beside the charged length: a rock particle's own cell within it
-                if (std::abs(along) > geometry.halfLength - 0.5 * spacingOf(P, a)) continue;
+                if (std::abs(along) > measured) continue;
                 d = (r - along * geometry.axis).norm();
-                if (std::abs(along) < 0.5 * hbar) {
+                if (std::abs(along) < slab) {
                     planeX.emplace_back(r.dot(u), r.dot(w));
                     planeDamage.push_back(P.damage[a]);
                 }
+            } else if constexpr (D == 2) {
+                planeX.push_back(P.x[a]);
+                planeDamage.push_back(P.damage[a]);
             }
             samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
             if (d < dmin) {
@@ -363,11 +387,10 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         std::stable_sort(samples.begin(), samples.end(),
                          [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
         hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
-        if (!samples.empty()) {
-            if constexpr (D == 2) radialCracks(hole, c.head<2>(), rockDamage, locator, samples.back().d, hbar, opt);
-            if (cylinder && !planeX.empty())
-                radialCracks(hole, Eigen::Vector2d::Zero(), planeDamage, NearestPoint2(planeX, hbar), samples.back().d, hbar,
-                             opt);
+        if (!samples.empty() && (D == 2 || cylinder) && !planeX.empty()) {
+            const Eigen::Vector2d centre = D == 2 ? Eigen::Vector2d(c.head<2>()) : Eigen::Vector2d::Zero();
+            radialCracks(hole, centre, planeDamage, NearestPoint2(planeX, hbar), samples.back().d, hbar, opt);
+            hole.cracksTraced = true;
         }
         report.holes.push_back(std::move(hole));
     }
@@ -522,11 +545,12 @@ JsonObject fragmentsJson(const FragmentReport& report) {
     JsonObject holes;
     for (std::size_t k = 0; k < report.holes.size(); ++k) {
         const HoleReport& h = report.holes[k];
-        std::vector<double> lengths, angles;
+        std::vector<double> lengths, angles, tips;
         for (const RadialCrack& c : h.cracks)
             if (c.fromCrushedZone) {
                 lengths.push_back(c.length);
                 angles.push_back(c.angle);
+                tips.push_back(c.tipAngle);
             }
         JsonObject o;
         o.add("centre", std::vector<double>{h.centre[0], h.centre[1], h.centre[2]});
@@ -535,9 +559,11 @@ JsonObject fragmentsJson(const FragmentReport& report) {
         o.add("hole_radius", h.holeRadius)
             .add("crushed_radius", h.crushedRadius)
             .add("crushed_to_edge", h.crushedToEdge)
+            .add("cracks_traced", h.cracksTraced)
             .add("crack_count", static_cast<long>(h.crackCount))
             .add("crack_lengths", lengths)
             .add("crack_angles", angles)
+            .add("crack_tip_angles", tips)
             .add("max_crack_length", h.maxCrackLength)
             .add("mean_crack_length", h.meanCrackLength)
             .add("other_cracks", static_cast<long>(h.cracks.size()) - h.crackCount)

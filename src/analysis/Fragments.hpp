@@ -20,12 +20,19 @@
 //   equivalent diameter = length (1D), sqrt(4A/pi) (2D), cbrt(6V/pi) (3D); centroid = centre of
 //   mass; velocity = mass-weighted mean.
 //
-// Cylindrical holes (3D, BlastHole::axis not zero: an elongated charge, sim/Charges.hpp). The
+// Cylindrical holes (3D, BlastHole::axis not zero: a long charge, sim/Charges.hpp). The
 //   distance of a rock particle from the hole is its distance from the axis, and only rock beside
-//   the charged length is measured, a particle a with |s_a| <= halfLength - Delta_a/2 (s_a its
-//   position along the axis from the centre: its lattice cell within the charge's extent): the hole
+//   the charged length is measured: a particle with |s| <= halfLength - spacing (s its position
+//   along the axis from the centre, halfLength and spacing the hole's; a spacing in from each
+//   end, as the rock beyond an end lies half a spacing or more beyond the last charged cell): the hole
 //   wall, the crushed zone and the cracks of a long charge are those of its cross-section, not a
 //   mixture of its radial and axial extent. Compact 3D holes (axis 0) are measured spherically.
+//
+// Several holes. Each hole is measured over the rock nearer to it than to any other hole (the
+//   distance from a compact hole's centre, from a cylindrical hole's axis segment, centre +-
+//   halfLength along the axis; ties go to the first hole), so that a neighbour's crushed zone
+//   and cracks are not counted as this hole's. Crack samples in another hole's rock find no
+//   rock of this hole: "outside" below. With one hole every rock particle is its.
 //
 // Hole wall. r_w = holeRadii[k] if given, else the distance of the nearest rock particle minus
 //   half its Delta (clamped at 0).
@@ -41,11 +48,13 @@
 //   R0 >= r_w + 2 hbar this gives R_c = R0 up to the lattice.
 //
 // Radial cracks (2D, and cylindrical 3D holes in the plane through the centre normal to the axis;
-//   1D and compact 3D holes have none). In 3D the rock particles within hbar/2 of that plane are
-//   projected onto it, with in-plane axes u = the unit projection of the x axis onto the plane
-//   (of the y axis if the hole's axis has |x component| > 0.9) and w = axis x u; angles are
-//   measured in (u, w), so for an axis along z they are the usual atan2(y, x), and for a hole
-//   inclined in the x-z plane u leans from x with the hole and w = y. Circles r_j = r_s + j hbar/2, r_s = R_c +
+//   1D and compact 3D holes have none: cracksTraced false). In 3D the measured rock particles
+//   within 0.75 spacing of that plane (the layer on it, or the two either side) are projected
+//   onto it, with in-plane axes u = the unit projection of the x axis onto the plane (of the y
+//   axis if the hole's axis has |x component| > 0.9) and w = axis x u, reversed if it points
+//   down; angles are measured in (u, w): for an axis along z they are the usual atan2(y, x), for
+//   a hole inclined in the x-z plane u leans from x with the hole and w = y, and for a horizontal
+//   hole w is up. Circles r_j = r_s + j hbar/2, r_s = R_c +
 //   hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
 //   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
@@ -72,14 +81,14 @@
 #include "core/Dim.hpp"
 #include "io/Json.hpp"
 #include "io/Vtu.hpp"
-#include "sim/Charges.hpp"
+#include "core/BlastHole.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
 
 struct FragmentOptions {
     double damageThreshold = 0.9;   ///< rock with damage < this is intact (bonds fragments)
-    std::vector<BlastHole> holes;   ///< blast holes (centre, axis): crushed zone and radial cracks
+    std::vector<BlastHole> holes;   ///< blast holes (core/BlastHole.hpp): crushed zone and radial cracks
     std::vector<double> holeRadii;  ///< hole wall radii, one per centre; empty: estimated (see above)
     double crushedThreshold = 0.99; ///< rock with damage > this is crushed (fully damaged)
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
@@ -108,10 +117,11 @@ struct RadialCrack {
 struct HoleReport {
     Vec3 centre = Vec3::Zero();
     Vec3 axis = Vec3::Zero();  ///< unit axis of a cylindrical 3D hole, 0 for a compact one
-    double halfLength = 0;     ///< measured length either side of the centre (cylindrical holes)
+    double halfLength = 0;     ///< cylindrical: the charge's half-extent along the axis (0 for compact)
     double holeRadius = 0;     ///< r_w (given or estimated)
     double crushedRadius = 0;  ///< R_c
     bool crushedToEdge = false;  ///< crushed rock reaches the farthest rock: R_c is a lower bound
+    bool cracksTraced = false;  ///< 2D, or a cylindrical hole with rock in its mid-plane
     int crackCount = 0;        ///< radial cracks from the crushed zone
     double maxCrackLength = 0, meanCrackLength = 0;  ///< over those cracks, 0 if none
     double referenceRadius = 0;  ///< max(1.5 R_c, r_s)

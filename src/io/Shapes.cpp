@@ -1,6 +1,7 @@
 #include "io/Shapes.hpp"
 
 #include <fmt/format.h>
+#include <utility>
 
 namespace blastsph {
 
@@ -105,6 +106,7 @@ Shape readShape(const TomlTable& t, int dim) {
             s.lo = t.vector("start", 3);
             s.hi = t.vector("end", 3);
             if (s.lo == s.hi) t.fail("end", "must differ from 'start' (the cylinder's axis runs from one to the other)");
+            if (s.lo.head<2>() == s.hi.head<2>() && s.lo.z() > s.hi.z()) std::swap(s.lo, s.hi);  // along z: lo below
             s.center = s.lo;
         } else {
             s.center = t.vector("center", 2);

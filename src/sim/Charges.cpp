@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -102,27 +103,38 @@ std::vector<BlastHole> blastHoles(const std::vector<Vec3>& x, const std::vector<
     for (std::size_t c = 0; c < holes.size(); ++c) {
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov[c] / m[c]);
         Vec3 e = eig.eigenvectors().col(2);  // eigenvalues ascend
-        Eigen::Index big = 0;
-        e.cwiseAbs().maxCoeff(&big);
-        if (e[big] < 0) e = -e;
+        const double big = e.cwiseAbs().maxCoeff();
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(e[k]) >= big - 1e-9) {  // the first of the largest (ties within round-off)
+                if (e[k] < 0) e = -e;
+                break;
+            }
         for (int k = 0; k < 3; ++k)
             if (std::abs(e[k]) < 1e-12) e[k] = 0.0;  // round-off of a lattice-aligned charge (and no -0)
         axis[c] = e.normalized();
     }
-    std::vector<double> along(holes.size(), 0.0), across(holes.size(), 0.0);
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> sMin(holes.size(), inf), sMax(holes.size(), -inf), across(holes.size(), 0.0),
+        dx(holes.size(), 0.0);
     for (std::size_t a = 0; a < x.size(); ++a)
         if (chargeOf[a] >= 0) {
             const auto c = static_cast<std::size_t>(chargeOf[a]);
             const Vec3 r = x[a] - holes[c].centre;
             const double s = r.dot(axis[c]);
-            along[c] = std::max(along[c], std::abs(s) + 0.5 * spacing[a]);
+            sMin[c] = std::min(sMin[c], s - 0.5 * spacing[a]);
+            sMax[c] = std::max(sMax[c], s + 0.5 * spacing[a]);
             across[c] = std::max(across[c], (r - s * axis[c]).norm() + 0.5 * spacing[a]);
+            dx[c] = std::max(dx[c], spacing[a]);
         }
-    for (std::size_t c = 0; c < holes.size(); ++c)
-        if (along[c] > BlastHole::kElongated * across[c]) {
+    for (std::size_t c = 0; c < holes.size(); ++c) {
+        const double half = 0.5 * (sMax[c] - sMin[c]);
+        if (half > kElongated * across[c] && 2.0 * half >= kMinLayers * dx[c]) {
+            holes[c].centre += 0.5 * (sMin[c] + sMax[c]) * axis[c];
             holes[c].axis = axis[c];
-            holes[c].halfLength = along[c];
+            holes[c].halfLength = half;
+            holes[c].spacing = dx[c];
         }
+    }
     return holes;
 }
 

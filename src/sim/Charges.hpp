@@ -6,9 +6,9 @@
 // of an elongated charge.
 #pragma once
 #include <cstddef>
-#include <limits>
 #include <vector>
 
+#include "core/BlastHole.hpp"
 #include "core/Dim.hpp"
 
 namespace blastsph {
@@ -21,19 +21,16 @@ namespace blastsph {
 std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<double>& spacing,
                                   const std::vector<bool>& isExplosive, double linkFactor = 1.5);
 
-/// A charge as a blast hole. In 3D an elongated charge is a cylindrical hole: `axis` is the unit
-/// principal axis of its mass distribution (the eigenvector of the largest eigenvalue of the
-/// mass-weighted covariance; sign: its largest component positive) and `halfLength` the farthest
-/// extent of its particles along it from the centre plus half a spacing. A charge is elongated
-/// when that half-length exceeds kElongated times its radius about the axis (the farthest
-/// distance of its particles from the axis plus half a spacing). Otherwise, and in 1D and 2D
-/// (where a hole is already a cross-section), axis = 0 and halfLength = infinity: a compact hole.
-struct BlastHole {
-    Vec3 centre = Vec3::Zero();  ///< centre of mass
-    Vec3 axis = Vec3::Zero();    ///< unit axis of a cylindrical hole, 0 for a compact one
-    double halfLength = std::numeric_limits<double>::infinity();
-    static constexpr double kElongated = 1.5;
-};
+/// A charge as a blast hole (core/BlastHole.hpp). In 3D a long charge is a cylindrical hole: its
+/// axis is the unit principal axis of its mass distribution (the eigenvector of the largest
+/// eigenvalue of the mass-weighted covariance; sign: its first component of largest magnitude,
+/// to 1e-9, positive), its centre the middle of its particles' cells along that axis, and it is
+/// long when that half-extent exceeds kElongated times its radius about the axis (the farthest
+/// distance of its particles from the axis plus half a spacing) and spans at least kMinLayers
+/// spacings. Otherwise, and in 1D and 2D (where a hole is already a cross-section), the hole is
+/// compact: axis 0, centred on the centre of mass.
+constexpr double kElongated = 1.5;
+constexpr double kMinLayers = 4.0;
 
 /// One blast hole per charge (numbering of explosiveCharges: `chargeOf`, -1 for other points),
 /// from the points' positions, masses and lattice spacings, in a `dim`-dimensional case.

@@ -296,7 +296,9 @@ static std::string checkDim(const CaseSpec& spec) {
     const double bytesPerParticle = 8.0 * (5 * D + 4 * D * D + 4 * 9 + 30) + 4.0 * pairs / std::max<std::size_t>(n, 1);
     const double dt0 = sim.dt(), estSteps = spec.endTime / dt0;
     // Eq. 31's time step grows about twofold once the viscosity switch relaxes from alpha(0) to
-    // alpha*, which it does within a few steps away from the shocks: the run's steps lie between.
+    // alpha*, which it does within a few tens of steps away from the shocks: the run's steps
+    // typically lie between the two counts, or up to ~10% below the lower one when the time step
+    // grows as the flow expands (docs/design.md, "check's step estimate").
     double dtRelaxed = dt0;
     if (spec.numerics.viscositySwitch && spec.numerics.alphaInitial > spec.numerics.alphaMin) {
         for (double& alpha : sim.particles().alpha) alpha = spec.numerics.alphaMin;
@@ -332,7 +334,7 @@ static std::string checkDim(const CaseSpec& spec) {
                          "falls)\n", dt0, spec.endTime, estSteps);
     const double maxSteps = static_cast<double>(spec.numerics.maxSteps);
     if (!(spec.endTime / dtRelaxed <= maxSteps))
-        s += fmt::format("warning: that is more than numerics.max_steps ({}): the run would stop there (exit 3)\n",
+        s += fmt::format("warning: that is more than numerics.max_steps ({}): the run will probably stop there (exit 3)\n",
                          spec.numerics.maxSteps);
     else if (!(estSteps <= maxSteps))
         s += fmt::format("warning: numerics.max_steps ({}) is within that range: the run may stop there (exit 3)\n",

@@ -1282,17 +1282,36 @@ TEST_F(CaseReaderTest, InclinedCylinderGeometry) {
     // the end discs reach 0.5 sqrt(1 - e_k^2) along axis k: 0.4 in x, 0.5 in y, 0.3 in z
     EXPECT_NEAR((lo - Vec3(-0.4, -0.5, -0.3)).norm(), 0.0, 1e-12);
     EXPECT_NEAR((hi - Vec3(3.4, 0.5, 4.3)).norm(), 0.0, 1e-12);
-    // and the z form is the same shape as start/end along z
-    const std::string z = gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
-                                       "shape = { type = \"cylinder\", center = [1.0, 2.0], radius = 0.5, z_min = -1.0, "
-                                       "z_max = 2.0 }\n";
-    const CaseSpec cz = readCase(write("zcyl.toml", z));
-    const Shape& sz = cz.regions[0].shape;
+    // and the z form is the same shape as start/end along z, written upwards or downwards
+    auto cylinder = [&](const std::string& name, const std::string& keys) {
+        return readCase(write(name, gasHead(3) + "\n[[region]]\nmaterial = \"air\"\nspacing = 0.1\n"
+                                                 "shape = { type = \"cylinder\", radius = 0.5, " + keys + " }\n"))
+            .regions[0]
+            .shape;
+    };
+    const Shape sz = cylinder("zcyl.toml", "center = [1.0, 2.0], z_min = -1.0, z_max = 2.0");
     sz.bounds(lo, hi);
     EXPECT_EQ(lo, Vec3(0.5, 1.5, -1.0));
     EXPECT_EQ(hi, Vec3(1.5, 2.5, 2.0));
     EXPECT_TRUE(sz.contains(Vec3(1.0, 2.49, 2.0)));
     EXPECT_FALSE(sz.contains(Vec3(1.0, 2.0, 2.01)));
+    for (const char* keys : {"start = [1.0, 2.0, -1.0], end = [1.0, 2.0, 2.0]", "start = [1.0, 2.0, 2.0], end = [1.0, 2.0, -1.0]"}) {
+        SCOPED_TRACE(keys);
+        const Shape se = cylinder("secyl.toml", keys);
+        Vec3 l2, h2;
+        se.bounds(l2, h2);
+        EXPECT_EQ(l2, lo);
+        EXPECT_EQ(h2, hi);
+        int inside = 0;
+        for (double x = 0.4; x <= 1.6; x += 0.05)
+            for (double y = 1.4; y <= 2.6; y += 0.05)
+                for (double z = -1.2; z <= 2.2; z += 0.1) {
+                    const Vec3 p(x, y, z);
+                    ASSERT_EQ(se.contains(p), sz.contains(p)) << p.transpose();
+                    inside += sz.contains(p);
+                }
+        EXPECT_GT(inside, 1000);
+    }
 }
 
 // The two forms of a cylinder do not mix, and its ends must differ: each error names its key.

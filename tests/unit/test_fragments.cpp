@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iostream>
 #include <iterator>
 #include <filesystem>
 #include <fstream>
@@ -501,7 +500,7 @@ TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
             P.h[b] = 1.2 * dx;
         }
     }
-    BlastHole hole{Vec3(f.centre[0], f.centre[1], 0.5 * kLayers * dx), Vec3::UnitZ(), 0.5 * kCharged * dx};
+    const BlastHole hole{Vec3(f.centre[0], f.centre[1], 0.5 * kLayers * dx), Vec3::UnitZ(), 0.5 * kCharged * dx, dx};
     FragmentOptions opt;
     opt.holes = {{f.centre}};
     const HoleReport flat = findFragments(f.P, {kRock}, opt).holes[0];
@@ -528,10 +527,81 @@ TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
     EXPECT_NE(json.find("\"axis\": [0, 0, 1]"), std::string::npos) << json.substr(0, 600);
     EXPECT_NE(json.find("\"half_length\""), std::string::npos);
 
+    EXPECT_TRUE(h.cracksTraced);
+
+    // Which rock is measured does not hang on round-off: densities changed by 1e-6 (the volumes,
+    // so the particles' own spacings, with them) and the lattice moved along the axis by 1e-4 dx
+    // (the end layers and the layers either side of the mid-plane sit at exact multiples of
+    // dx / 2 from the centre) give the same report.
+    Particles<3> moved = P;
+    for (std::size_t a = 0; a < moved.size(); ++a) {
+        moved.rho[a] *= 1.0 + 1e-6 * static_cast<double>(a % 3);
+        moved.x[a][2] += 1e-4 * dx * static_cast<double>(static_cast<int>(a % 3) - 1);
+    }
+    const HoleReport hm = findFragments(moved, {kRock}, opt).holes[0];
+    EXPECT_NEAR(hm.holeRadius, h.holeRadius, 1e-9 * dx);
+    EXPECT_NEAR(hm.crushedRadius, h.crushedRadius, 1e-4 * dx);
+    EXPECT_EQ(hm.crackCount, h.crackCount);
+    EXPECT_EQ(hm.circleArcs, h.circleArcs);
+
     opt.holes = {{hole.centre}};  // the same hole measured spherically
     const HoleReport round = findFragments(P, {kRock}, opt).holes[0];
     EXPECT_LT(round.crushedRadius, 0.5 * f.R0);
     EXPECT_TRUE(round.cracks.empty());
+    EXPECT_FALSE(round.cracksTraced);
+}
+
+// The mid-plane of a horizontal hole is drawn with w up: a hole along y with one damaged sheet
+// rising from its crushed zone (+z) has that crack at angle +pi/2 in (u, w) = (x, z).
+TEST(Fragments, HorizontalHoleCracksAreMeasuredWithWUp) {
+    const std::array<int, 3> dims{40, 12, 40};
+    const double dx = 0.01;
+    Particles<3> P = lattice<3>(dims, dx);
+    const Vec3 c(0.2, 0.06, 0.2);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const Eigen::Vector2d q(P.x[a][0] - c[0], P.x[a][2] - c[2]);  // (x, z) about the axis
+        if (q.norm() < 3 * dx) P.material[a] = kGas;
+        else if (q.norm() < 6 * dx || (std::abs(q[0]) < 0.75 * dx && q[1] > 0 && q[1] < 15 * dx)) P.damage[a] = 1.0;
+    }
+    FragmentOptions opt;
+    opt.holes = {{c, Vec3::UnitY(), 6 * dx, dx}};
+    const HoleReport h = findFragments(P, {kRock}, opt).holes[0];
+    ASSERT_EQ(h.crackCount, 1);
+    EXPECT_NEAR(h.cracks[0].angle, kPi / 2, 0.1);
+    EXPECT_NEAR(h.cracks[0].length, 15 * dx - h.holeRadius, 1.5 * dx);
+}
+
+// Two holes: each is measured over its own rock (nearer to it than to the other). Hole A has a
+// crushed disc and three radial cracks, hole B a smaller disc and none; B's circles, which cross
+// A's crushed disc and cracks, find none of them.
+TEST(Fragments, EachHoleIsMeasuredOverItsOwnRock) {
+    const double dx = 1e-3;
+    Particles<2> P = lattice<2>({110, 80}, dx);
+    const Vec3 A(30 * dx, 40 * dx, 0.0), B(75 * dx, 40 * dx, 0.0);
+    const double angles[3] = {kPi / 2, 7 * kPi / 6, -kPi / 2};
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const Eigen::Vector2d ra = P.x[a] - A.head<2>(), rb = P.x[a] - B.head<2>();
+        if (ra.norm() < 3 * dx || rb.norm() < 3 * dx) { P.material[a] = kGas; continue; }
+        if (ra.norm() < 10 * dx || rb.norm() < 7 * dx) P.damage[a] = 1.0;
+        for (double t : angles) {
+            const Eigen::Vector2d e(std::cos(t), std::sin(t));
+            if (ra.dot(e) > 9 * dx && ra.dot(e) < 30 * dx && std::abs(ra[0] * e[1] - ra[1] * e[0]) < 0.75 * dx)
+                P.damage[a] = 1.0;
+        }
+    }
+    FragmentOptions opt;
+    opt.holes = {{A}, {B}};
+    const FragmentReport R = findFragments(P, {kRock}, opt);
+    ASSERT_EQ(R.holes.size(), 2u);
+    EXPECT_NEAR(R.holes[0].crushedRadius, 10 * dx, 1.0 * dx);
+    EXPECT_EQ(R.holes[0].crackCount, 3);
+    EXPECT_NEAR(R.holes[0].maxCrackLength, 30 * dx - R.holes[0].holeRadius, 1.5 * dx);
+    EXPECT_NEAR(R.holes[1].crushedRadius, 7 * dx, 1.0 * dx);
+    EXPECT_TRUE(R.holes[1].cracks.empty()) << R.holes[1].cracks.size() << " cracks, the first at angle "
+                                           << (R.holes[1].cracks.empty() ? 0.0 : R.holes[1].cracks[0].angle);
+    // Measured alone, hole B's circles reach hole A's damage: what the partition keeps out.
+    opt.holes = {{B}};
+    EXPECT_FALSE(findFragments(P, {kRock}, opt).holes[0].cracks.empty());
 }
 
 // Crushed rock out to the farthest rock particle: the crushed radius is the block's, flagged.
@@ -551,7 +621,9 @@ TEST(Fragments, CrushedToTheEdgeIsFlagged) {
 // The blast hole of a charge: an elongated 3D charge has its axis and half-length; a compact one,
 // and every 2D charge, has none.
 TEST(Fragments, BlastHolesOfCharges) {
-    auto holesOf = [](int dim, const std::function<bool(const Vec3&)>& inside, const Eigen::Vector3i& n) {
+    // charges of the points of an n lattice (spacing 1 mm) inside `inside` (in units of dx), masses massOf(x)
+    auto holesOf = [](int dim, const std::function<bool(const Vec3&)>& inside, const Eigen::Vector3i& n,
+                      const std::function<double(const Vec3&)>& massOf = [](const Vec3&) { return 1.0; }) {
         const double dx = 1e-3;
         std::vector<Vec3> x;
         std::vector<double> mass, spacing;
@@ -560,7 +632,7 @@ TEST(Fragments, BlastHolesOfCharges) {
             for (int j = 0; j < n[1]; ++j)
                 for (int i = 0; i < n[0]; ++i) {
                     x.emplace_back((i + 0.5) * dx, (j + 0.5) * dx, dim == 3 ? (k + 0.5) * dx : 0.0);
-                    mass.push_back(1.0);
+                    mass.push_back(massOf(x.back()));
                     spacing.push_back(dx);
                     explosive.push_back(inside(x.back() / dx));
                 }
@@ -574,7 +646,19 @@ TEST(Fragments, BlastHolesOfCharges) {
     ASSERT_EQ(c.size(), 1u);
     EXPECT_NEAR((c[0].centre - Vec3(0.010, 0.010, 0.015)).norm(), 0.0, 1e-12);
     EXPECT_EQ(c[0].axis, Vec3::UnitZ());
-    EXPECT_NEAR(c[0].halfLength, 0.012, 1e-12);  // 11.5 + 0.5
+    EXPECT_NEAR(c[0].halfLength, 0.012, 1e-12);  // cells from z = 3 to 27
+    EXPECT_DOUBLE_EQ(c[0].spacing, 1e-3);
+    // heavier in its top quarter (a booster): centred on the middle of its length, not on its mass
+    const std::vector<BlastHole> heavy =
+        holesOf(3, cylinder, {20, 20, 30}, [](const Vec3& p) { return p[2] > 0.021 ? 3.0 : 1.0; });
+    ASSERT_EQ(heavy.size(), 1u);
+    EXPECT_EQ(heavy[0].axis, Vec3::UnitZ());
+    EXPECT_NEAR((heavy[0].centre - Vec3(0.010, 0.010, 0.015)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(heavy[0].halfLength, 0.012, 1e-12);
+    // two particles in a row: too short to be a cylinder
+    const std::vector<BlastHole> pair = holesOf(3, [](const Vec3& p) { return p[1] < 1 && p[2] < 1 && p[0] < 2; }, {6, 6, 6});
+    ASSERT_EQ(pair.size(), 1u);
+    EXPECT_EQ(pair[0].axis, Vec3::Zero());
     // a box charge 20 long along x, 3 x 3 across, and a 6 x 6 x 6 cube beside it
     auto two = [](const Vec3& p) {
         return (p[0] > 2 && p[0] < 22 && p[1] > 2 && p[1] < 5 && p[2] > 2 && p[2] < 5) ||
@@ -585,7 +669,7 @@ TEST(Fragments, BlastHolesOfCharges) {
     EXPECT_EQ(b[0].axis, Vec3::UnitX());
     EXPECT_NEAR(b[0].halfLength, 0.010, 1e-12);
     EXPECT_EQ(b[1].axis, Vec3::Zero());
-    EXPECT_TRUE(std::isinf(b[1].halfLength));
+    EXPECT_EQ(b[1].halfLength, 0.0);
     EXPECT_NEAR((b[1].centre - Vec3(0.008, 0.013, 0.005)).norm(), 0.0, 1e-12);
     // 2D: a long strip is still a cross-section
     const std::vector<BlastHole> s = holesOf(2, [](const Vec3& p) { return p[0] < 20 && p[1] < 2; }, {24, 6, 1});
@@ -597,14 +681,15 @@ TEST(Fragments, BlastHolesOfCharges) {
 TEST(Fragments, RejectsABadHoleAxis) {
     Particles<3> P = lattice<3>({4, 4, 4}, 0.01);
     FragmentOptions opt;
-    opt.holes = {{Vec3::Zero(), Vec3(0.0, 0.0, 2.0), 0.01}};
+    opt.holes = {{Vec3::Zero(), Vec3(0.0, 0.0, 2.0), 0.03, 0.01}};
     EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
-    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.0}};
+    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.01, 0.01}};  // no longer than its spacing
+    EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
+    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.03, 0.0}};
     EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
     Particles<2> Q = lattice<2>({4, 4}, 0.01);
-    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.01}};
+    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.03, 0.01}};
     EXPECT_THROW(findFragments(Q, {kRock}, opt), std::invalid_argument);
-    opt.holes = {{Vec3::Zero(), Vec3::UnitZ(), 0.01}};
     EXPECT_NO_THROW(findFragments(P, {kRock}, opt));
 }
 
@@ -805,11 +890,11 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
     const std::vector<BlastHole> holes = chargeHoles<3>(spec, P);
     ASSERT_EQ(holes.size(), 1u);
     const Vec3 axis = Vec3(0.018, 0.0, 0.024).normalized();  // (3, 0, 4) / 5
-    std::cout << "axis " << holes[0].axis.transpose() << ", half-length " << holes[0].halfLength << "\n";
     EXPECT_GT(holes[0].axis.dot(axis), std::cos(0.5 * kPi / 180.0)) << holes[0].axis.transpose();  // within 0.5 degree
     EXPECT_EQ(holes[0].axis[1], 0.0);
-    // 30 mm long: the farthest particle's extent, within about half a spacing of an end, plus half a spacing
+    // 30 mm long: its particles' cells reach within about half a spacing of each end disc
     EXPECT_NEAR(holes[0].halfLength, 0.015, 0.5e-3 + 1e-12);
+    EXPECT_NEAR((holes[0].centre - Vec3(0.015, 0.01, 0.016)).norm(), 0.0, 0.5e-3);
     const std::string summary = writeFragmentAnalysis<3>(P, spec, holes, dir / "out", 0.9);
     EXPECT_NE(summary.find("hole 0 (cylindrical, axis (0.6"), std::string::npos) << summary;
     std::filesystem::remove_all(dir);
