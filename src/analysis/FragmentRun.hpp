@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "io/CaseSpec.hpp"
 #include "core/BlastHole.hpp"
+#include "io/CaseSpec.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
 
 /// Analyse and write; returns a short human-readable summary. `holes`: one hole per explosive
-/// charge, centred on the charge's initial centre of mass and, in 3D, along the axis of an
-/// elongated charge (chargeHoles of the particles as set up, sim/SetupReport.hpp), not on its
-/// detonators: a charge primed at one end, or by two detonators, is one hole.
+/// charge, centred on the charge's initial centre of mass or, for a long 3D charge, on the middle
+/// of its length along its axis (chargeHoles of the particles as set up, sim/SetupReport.hpp),
+/// not on its detonators: a charge primed at one end, or by two detonators, is one hole.
 template <int D>
 std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<BlastHole>& holes,
                                   const std::filesystem::path& dir, double damageThreshold);

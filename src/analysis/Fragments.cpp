@@ -329,20 +329,19 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
     std::stable_sort(rock.begin(), rock.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
     // Several holes: each rock particle belongs to the nearest (ties: the first).
     std::vector<std::size_t> owner(rock.size(), 0);
-    if (opt.holes.size() > 1)
+    if (opt.holes.size() > 1) {
+        std::vector<BlastHole> inD = opt.holes;
+        for (BlastHole& h : inD) h.centre.tail<3 - D>().setZero();  // the first D coordinates (header)
         for (std::size_t i = 0; i < rock.size(); ++i) {
-            Vec3 x = Vec3::Zero();
-            x.head<D>() = P.x[rock[i]];
+            const Vec3 x = embed<D>(P.x[rock[i]]);
             double best = std::numeric_limits<double>::infinity();
-            for (std::size_t k = 0; k < opt.holes.size(); ++k) {
-                Vec3 c = opt.holes[k].centre;
-                c.tail<3 - D>().setZero();  // the first D coordinates (header)
-                BlastHole h = opt.holes[k];
-                h.centre = c;
-                const double d = holeDistance(h, x);
-                if (d < best) { best = d; owner[i] = k; }
-            }
+            for (std::size_t k = 0; k < inD.size(); ++k)
+                if (const double d = holeDistance(inD[k], x); d < best) {
+                    best = d;
+                    owner[i] = k;
+                }
         }
+    }
     for (std::size_t k = 0; k < opt.holes.size(); ++k) {
         const BlastHole& geometry = opt.holes[k];
         const bool cylinder = !geometry.axis.isZero(0.0);

@@ -78,10 +78,10 @@
 #include <string>
 #include <vector>
 
+#include "core/BlastHole.hpp"
 #include "core/Dim.hpp"
 #include "io/Json.hpp"
 #include "io/Vtu.hpp"
-#include "core/BlastHole.hpp"
 #include "sph/Particles.hpp"
 
 namespace blastsph {
