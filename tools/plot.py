@@ -879,13 +879,17 @@ def _materials_of_type(case, case_path, kind):
 
 
 def _plane_axes(axis):
-    """In-plane axes (u, w) normal to a unit axis, as src/analysis/Fragments.hpp defines them: u
-    the unit projection of x (of y if |axis_x| > 0.9), w = axis x u, reversed if it points down."""
+    """In-plane axes (u, w) normal to a unit axis, as src/analysis/Fragments.hpp defines them,
+    (u, w, axis) right-handed: a horizontal axis has w = z, u = w x axis; otherwise u is the unit
+    projection of x (of y if |axis_x| > 0.9) and w = axis x u."""
+    if abs(axis[2]) <= 1e-9:
+        w = np.array([0.0, 0.0, 1.0])
+        u = np.cross(w, axis)
+        return u / np.linalg.norm(u), w
     k = 1 if abs(axis[0]) > 0.9 else 0
     u = np.eye(3)[k] - axis[k] * axis
     u /= np.linalg.norm(u)
-    w = np.cross(axis, u)
-    return u, (-w if w[2] < -1e-12 else w)
+    return u, np.cross(axis, u)
 
 
 def _hole_plane(rep):
@@ -909,18 +913,21 @@ def _in_plane(pts, centre, axis, half):
 
 def _fragment_plane(pts, rep):
     """The particles drawn and their plane coordinates (mm). 2D: all, (x, y). 3D: the layer within
-    h/2 of the hole plane (_hole_plane), in its (u, w) coordinates, which are (x, y) for an axis
+    0.75 spacing of the hole plane (_hole_plane; the layers the analysis traces the cracks in), in
+    its (u, w) coordinates, which are (x, y) for an axis
     along z. Also the holes lying in that plane, each with its centre there."""
     holes = list(rep.get("holes", {}).values())
     if rep.get("dimension", 2) != 3:
         return np.ones(len(pts), bool), pts[:, 0] * 1e3, pts[:, 1] * 1e3, ("x", "y"), \
             [(h, np.asarray(h["centre"][:2]) * 1e3) for h in holes]
     c, axis, u, w, names = _hole_plane(rep)
-    half = 0.5 * rep.get("smoothing_length", 0.0)
+    ref = next((h for h in rep.get("holes", {}).values() if "axis" in h), {})
+    # the analysis's own mid-plane band (0.75 spacing); older reports: h/2
+    half = 0.75 * ref["spacing"] if "spacing" in ref else 0.5 * rep.get("smoothing_length", 0.0)
     keep = _in_plane(pts, c, axis, half)
     inplane = [(h, np.array([np.asarray(h["centre"]) @ u, np.asarray(h["centre"]) @ w]) * 1e3) for h in holes
                if np.allclose(h.get("axis", [0, 0, 1]), axis) and abs((np.asarray(h["centre"]) - c) @ axis) < half]
-    print(f"3D run: drawing the {int(keep.sum())} particles within h/2 = {half * 1e3:.3g} mm of the plane through "
+    print(f"3D run: drawing the {int(keep.sum())} particles within {half * 1e3:.3g} mm of the plane through "
           f"({c[0]:.4g}, {c[1]:.4g}, {c[2]:.4g}) m normal to ({axis[0]:.3g}, {axis[1]:.3g}, {axis[2]:.3g})")
     return keep, (pts[keep] @ u) * 1e3, (pts[keep] @ w) * 1e3, names, inplane
 

@@ -49,7 +49,9 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
                                   : "",
                          h.holeRadius * 1e3, h.crushedRadius * 1e3,
                          h.crushedToEdge ? " (crushed out to the farthest rock: the block bounds it)" : "");
-        if (report.dim == 3 && !cylinder) s += "no crack count (compact 3D hole)\n";
+        if (h.measuredParticles == 0) s += "no rock measured (none nearer to it than to another hole)\n";
+        else if (report.dim == 1) s += "no cracks (1D)\n";
+        else if (report.dim == 3 && !cylinder) s += "no crack count (compact 3D hole)\n";
         else if (!h.cracksTraced) s += "no cracks traced (no rock in its mid-plane)\n";
         else
             s += fmt::format("{} radial cracks{} (longest {:.1f} mm)\n", h.crackCount,
@@ -87,8 +89,8 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
 }
 
 /// The snapshot must be one of the case's (`initial`: its particles as set up): the same particles
-/// (by count, id and material) in its dimension. Each particle's body (cut by open joints) comes from the initial lattice, as
-/// snapshots do not store it.
+/// (by count, id and material) in its dimension. Each particle's body (cut by open joints) and
+/// lattice spacing come from the initial lattice, as snapshots do not store them.
 template <int D>
 static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) {
     const std::size_t n = v.numPoints();
@@ -136,7 +138,10 @@ static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) 
                                                  "non-finite mass, density or smoothing length (the last state of a "
                                                  "blow-up?): the fragment analysis needs a sound state", a, id[a]));
     }
-    for (std::size_t a = 0; a < n; ++a) P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
+    for (std::size_t a = 0; a < n; ++a) {
+        P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];
+        P.spacing[a] = initial.spacing[static_cast<std::size_t>(P.id[a])];
+    }
     return P;
 }
 

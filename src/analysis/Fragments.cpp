@@ -301,12 +301,15 @@ void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<
 
 // ---------------------------------------------------------------------------------------------
 
-/// In-plane axes (u, w) normal to a unit axis (header: "Radial cracks").
+/// In-plane axes (u, w) normal to a unit axis, (u, w, axis) right-handed (header: "Radial cracks").
 std::pair<Vec3, Vec3> planeAxes(const Vec3& axis) {
+    if (std::abs(axis.z()) <= BlastHole::kHorizontal) {  // horizontal: w up
+        const Vec3 w = Vec3::UnitZ();
+        return {w.cross(axis).normalized(), w};
+    }
     const int k = std::abs(axis[0]) > 0.9 ? 1 : 0;  // x, unless the axis is within 25.8 degrees of it
     const Vec3 u = (Vec3::Unit(k) - axis[k] * axis).normalized();
-    const Vec3 w = axis.cross(u);
-    return {u, w.z() < -1e-12 ? Vec3(-w) : w};  // w upwards where it can be (a horizontal hole)
+    return {u, axis.cross(u)};
 }
 
 /// Distance of the point x from a hole: from its centre (compact), from its axis segment
@@ -342,6 +345,10 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                 }
         }
     }
+    // The lattice spacing of the rock as set up (0 where not known: then the hole's own)
+    double rockSpacing = 0.0;
+    if (P.spacing.size() == n)
+        for (std::size_t a : rock) rockSpacing = std::max(rockSpacing, P.spacing[a]);
     for (std::size_t k = 0; k < opt.holes.size(); ++k) {
         const BlastHole& geometry = opt.holes[k];
         const bool cylinder = !geometry.axis.isZero(0.0);
@@ -349,9 +356,10 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.centre = geometry.centre;
         hole.axis = geometry.axis;
         hole.halfLength = cylinder ? geometry.halfLength : 0.0;
+        hole.spacing = cylinder ? std::max(geometry.spacing, rockSpacing) : 0.0;
         // Cylinder: the rock beside the charge, a spacing in from each end (the rock beyond an end
         // sits at least half a spacing farther out, on the axis), and the mid-plane layer(s).
-        const double measured = geometry.halfLength - geometry.spacing, slab = 0.75 * geometry.spacing;
+        const double measured = geometry.halfLength - hole.spacing, slab = 0.75 * hole.spacing;
         const Vec3 c = geometry.centre;
         std::vector<RadialSample> samples;
         samples.reserve(rock.size());
@@ -377,6 +385,7 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                 planeDamage.push_back(P.damage[a]);
             }
             samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
+            ++hole.measuredParticles;
             if (d < dmin) {
                 dmin = d;
                 wallFromNearest = std::max(0.0, d - 0.5 * spacingOf(P, a));
@@ -554,8 +563,11 @@ JsonObject fragmentsJson(const FragmentReport& report) {
         JsonObject o;
         o.add("centre", std::vector<double>{h.centre[0], h.centre[1], h.centre[2]});
         if (!h.axis.isZero(0.0))
-            o.add("axis", std::vector<double>{h.axis[0], h.axis[1], h.axis[2]}).add("half_length", h.halfLength);
-        o.add("hole_radius", h.holeRadius)
+            o.add("axis", std::vector<double>{h.axis[0], h.axis[1], h.axis[2]})
+                .add("half_length", h.halfLength)
+                .add("spacing", h.spacing);
+        o.add("rock_particles_measured", h.measuredParticles)
+            .add("hole_radius", h.holeRadius)
             .add("crushed_radius", h.crushedRadius)
             .add("crushed_to_edge", h.crushedToEdge)
             .add("cracks_traced", h.cracksTraced)

@@ -22,9 +22,12 @@
 //
 // Cylindrical holes (3D, BlastHole::axis not zero: a long charge, sim/Charges.hpp). The
 //   distance of a rock particle from the hole is its distance from the axis, and only rock beside
-//   the charged length is measured: a particle with |s| <= halfLength - spacing (s its position
-//   along the axis from the centre, halfLength and spacing the hole's; a spacing in from each
-//   end, as the rock beyond an end lies half a spacing or more beyond the last charged cell): the hole
+//   the charged length is measured: a particle with |s| <= halfLength - Delta_h (s its position
+//   along the axis from the centre, halfLength the hole's, Delta_h the larger of the hole's
+//   spacing and the rock's largest lattice spacing as set up, Particles::spacing; a spacing in
+//   from each end, as on a shared lattice the rock beyond an end lies half a spacing or more
+//   beyond the last charged cell; a rock lattice offset from the charge's can put a layer on
+//   that limit, where round-off decides): the hole
 //   wall, the crushed zone and the cracks of a long charge are those of its cross-section, not a
 //   mixture of its radial and axial extent. Compact 3D holes (axis 0) are measured spherically.
 //
@@ -49,12 +52,13 @@
 //
 // Radial cracks (2D, and cylindrical 3D holes in the plane through the centre normal to the axis;
 //   1D and compact 3D holes have none: cracksTraced false). In 3D the measured rock particles
-//   within 0.75 spacing of that plane (the layer on it, or the two either side) are projected
-//   onto it, with in-plane axes u = the unit projection of the x axis onto the plane (of the y
-//   axis if the hole's axis has |x component| > 0.9) and w = axis x u, reversed if it points
-//   down; angles are measured in (u, w): for an axis along z they are the usual atan2(y, x), for
-//   a hole inclined in the x-z plane u leans from x with the hole and w = y, and for a horizontal
-//   hole w is up. Circles r_j = r_s + j hbar/2, r_s = R_c +
+//   within 0.75 Delta_h of that plane (the layer on it, or the two either side) are projected
+//   onto it, in right-handed in-plane axes (u, w, axis): for an axis pointing up (BlastHole:
+//   z > 0), u = the unit projection of the x axis onto the plane (of the y axis if the hole's
+//   axis has |x component| > 0.9) and w = axis x u; for a horizontal axis w = z (up) and
+//   u = w x axis. The picture is seen from the axis's end, looking down it. Angles are measured
+//   in (u, w): for an axis along z they are the usual atan2(y, x), for a hole leaning in any
+//   direction u stays near x and w near y, and for a horizontal hole along y u = -x, w = z. Circles r_j = r_s + j hbar/2, r_s = R_c +
 //   hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
 //   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
@@ -89,7 +93,7 @@ namespace blastsph {
 struct FragmentOptions {
     double damageThreshold = 0.9;   ///< rock with damage < this is intact (bonds fragments)
     std::vector<BlastHole> holes;   ///< blast holes (core/BlastHole.hpp): crushed zone and radial cracks
-    std::vector<double> holeRadii;  ///< hole wall radii, one per centre; empty: estimated (see above)
+    std::vector<double> holeRadii;  ///< hole wall radii, one per hole; empty: estimated (see above)
     double crushedThreshold = 0.99; ///< rock with damage > this is crushed (fully damaged)
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
     double minCrackLength = 3.0;    ///< shortest radial extent of a crack, in units of hbar
@@ -118,6 +122,8 @@ struct HoleReport {
     Vec3 centre = Vec3::Zero();
     Vec3 axis = Vec3::Zero();  ///< unit axis of a cylindrical 3D hole, 0 for a compact one
     double halfLength = 0;     ///< cylindrical: the charge's half-extent along the axis (0 for compact)
+    double spacing = 0;        ///< cylindrical: Delta_h, the spacing its end margin and mid-plane use
+    long measuredParticles = 0;  ///< rock particles measured (its own, beside a cylinder's length)
     double holeRadius = 0;     ///< r_w (given or estimated)
     double crushedRadius = 0;  ///< R_c
     bool crushedToEdge = false;  ///< crushed rock reaches the farthest rock: R_c is a lower bound

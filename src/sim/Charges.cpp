@@ -103,12 +103,16 @@ std::vector<BlastHole> blastHoles(const std::vector<Vec3>& x, const std::vector<
     for (std::size_t c = 0; c < holes.size(); ++c) {
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov[c] / m[c]);
         Vec3 e = eig.eigenvectors().col(2);  // eigenvalues ascend
-        const double big = e.cwiseAbs().maxCoeff();
-        for (int k = 0; k < 3; ++k)
-            if (std::abs(e[k]) >= big - 1e-9) {  // the first of the largest (ties within round-off)
-                if (e[k] < 0) e = -e;
-                break;
-            }
+        if (std::abs(e.z()) > BlastHole::kHorizontal) {
+            if (e.z() < 0) e = -e;  // upwards
+        } else {
+            const double big = e.cwiseAbs().maxCoeff();
+            for (int k = 0; k < 3; ++k)
+                if (std::abs(e[k]) >= big - 1e-9) {  // horizontal: the first of the largest positive
+                    if (e[k] < 0) e = -e;
+                    break;
+                }
+        }
         for (int k = 0; k < 3; ++k)
             if (std::abs(e[k]) < 1e-12) e[k] = 0.0;  // round-off of a lattice-aligned charge (and no -0)
         axis[c] = e.normalized();

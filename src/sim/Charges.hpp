@@ -23,8 +23,9 @@ std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<
 
 /// A charge as a blast hole (core/BlastHole.hpp). In 3D a long charge is a cylindrical hole: its
 /// axis is the unit principal axis of its mass distribution (the eigenvector of the largest
-/// eigenvalue of the mass-weighted covariance; sign: its first component of largest magnitude,
-/// to 1e-9, positive), its centre the middle of its particles' cells along that axis, and it is
+/// eigenvalue of the mass-weighted covariance), pointing up (z > 0; a horizontal axis, |z| <=
+/// BlastHole::kHorizontal: its first component of largest magnitude, to 1e-9, positive), its centre the
+/// middle of its particles' cells along that axis, and it is
 /// long when that half-extent exceeds kElongated times its radius about the axis (the farthest
 /// distance of its particles from the axis plus half a spacing) and spans at least kMinLayers
 /// spacings. Otherwise, and in 1D and 2D (where a hole is already a cross-section), the hole is

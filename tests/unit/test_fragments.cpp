@@ -544,6 +544,29 @@ TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
     EXPECT_EQ(hm.crackCount, h.crackCount);
     EXPECT_EQ(hm.circleArcs, h.circleArcs);
 
+    const std::string json3 = fragmentsJson(R).str();
+    for (const char* key : {"\"cracks_traced\": true", "\"crack_tip_angles\": [", "\"rock_particles_measured\": ",
+                            "\"spacing\": "})
+        EXPECT_NE(json3.find(key), std::string::npos) << key;
+
+    // A charge on a finer lattice than the rock's (its spacing dx/2): the end margin and the
+    // mid-plane band follow the rock's spacing as set up, so the layers at +-dx/2 are still found.
+    for (std::size_t a = 0; a < P.size(); ++a) P.spacing[a] = dx;
+    opt.holes = {{hole.centre, hole.axis, hole.halfLength, 0.5 * dx}};
+    const HoleReport fine = findFragments(P, {kRock}, opt).holes[0];
+    EXPECT_TRUE(fine.cracksTraced);
+    EXPECT_EQ(fine.crackCount, 6);
+    EXPECT_DOUBLE_EQ(fine.spacing, dx);
+
+    // Tilted by 0.1 rad towards +y, the hole keeps a right-handed frame with w near y: the
+    // cracks keep their directions (to within the tilt), not their mirror images.
+    const Vec3 tilted = Vec3(0.0, std::sin(0.1), std::cos(0.1));
+    opt.holes = {{hole.centre, tilted, hole.halfLength, dx}};
+    const HoleReport t = findFragments(P, {kRock}, opt).holes[0];
+    ASSERT_EQ(t.crackCount, 6);
+    for (std::size_t k = 0; k < t.cracks.size() && k < flat.cracks.size(); ++k)
+        EXPECT_NEAR(std::remainder(t.cracks[k].angle - flat.cracks[k].angle, 2 * kPi), 0.0, 0.08) << "crack " << k;
+
     opt.holes = {{hole.centre}};  // the same hole measured spherically
     const HoleReport round = findFragments(P, {kRock}, opt).holes[0];
     EXPECT_LT(round.crushedRadius, 0.5 * f.R0);
@@ -655,6 +678,23 @@ TEST(Fragments, BlastHolesOfCharges) {
     EXPECT_EQ(heavy[0].axis, Vec3::UnitZ());
     EXPECT_NEAR((heavy[0].centre - Vec3(0.010, 0.010, 0.015)).norm(), 0.0, 1e-12);
     EXPECT_NEAR(heavy[0].halfLength, 0.012, 1e-12);
+    // an inclined charge points up whichever way it leans, and a horizontal one along its first
+    // largest component: a rod 20 long, radius 2, through (12, 10, 12) along d
+    auto rod = [](const Vec3& d) {
+        return [d](const Vec3& p) {
+            const Vec3 r = p - Vec3(12, 10, 12);
+            const double s = r.dot(d);
+            return std::abs(s) < 10 && (r - s * d).norm() < 2;
+        };
+    };
+    for (const Vec3& d : {Vec3(-std::sin(kPi / 3), 0.0, std::cos(kPi / 3)), Vec3(std::sin(kPi / 3), 0.0, -std::cos(kPi / 3)),
+                          Vec3(-1.0, 0.0, 1.0).normalized(), Vec3(1.0, -1.0, 0.0).normalized()}) {
+        SCOPED_TRACE(d.transpose());
+        const std::vector<BlastHole> r = holesOf(3, rod(d), {24, 20, 24});
+        ASSERT_EQ(r.size(), 1u);
+        const Vec3 e = d.z() < 0 || (d.z() == 0 && d.x() < 0) ? Vec3(-d) : d;
+        EXPECT_GT(r[0].axis.dot(e), std::cos(1.0 * kPi / 180.0)) << r[0].axis.transpose();
+    }
     // two particles in a row: too short to be a cylinder
     const std::vector<BlastHole> pair = holesOf(3, [](const Vec3& p) { return p[1] < 1 && p[2] < 1 && p[0] < 2; }, {6, 6, 6});
     ASSERT_EQ(pair.size(), 1u);
@@ -874,16 +914,29 @@ std::string holeCaseHead(int dim) {
            "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n";
 }
 
+/// A [[region]] of the hole tests: `material` at 1 mm spacing in `shape` (an inline TOML table).
+std::string region(const std::string& material, const std::string& shape) {
+    return "[[region]]\nmaterial = \"" + material + "\"\nspacing = 1e-3\nshape = " + shape + "\n\n";
+}
+
+/// Writes the case `text` as dir/name.toml, sets it up and analyses the particles as set up, as
+/// the end of a run would, into dir/name; returns the summary.
+template <int D>
+std::string analyseSetUp(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+    std::ofstream(dir / (name + ".toml")) << text;
+    const CaseSpec spec = readCase(dir / (name + ".toml"));
+    const Particles<D> P = setupParticles<D>(spec);
+    return writeFragmentAnalysis<D>(P, spec, chargeHoles<D>(spec, P), dir / name, 0.9);
+}
+
 }  // namespace
 
 // An inclined charge (a cylinder from start to end) is a cylindrical hole along its own axis.
 TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
     const auto dir = freshTempDir("blastsph_inclined_");
     std::ofstream(dir / "inclined.toml")
-        << holeCaseHead(3) << "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\n"
-           "shape = { type = \"box\", min = [0.0, 0.0, 0.0], max = [0.03, 0.02, 0.03] }\n\n"
-           "[[region]]\nmaterial = \"emulsion\"\nspacing = 1e-3\n"
-           "shape = { type = \"cylinder\", start = [0.006, 0.01, 0.004], end = [0.024, 0.01, 0.028], radius = 0.003 }\n\n"
+        << holeCaseHead(3) + region("granite", "{ type = \"box\", min = [0.0, 0.0, 0.0], max = [0.03, 0.02, 0.03] }") +
+           region("emulsion", "{ type = \"cylinder\", start = [0.006, 0.01, 0.004], end = [0.024, 0.01, 0.028], radius = 0.003 }") +
            "[[detonator]]\nposition = [0.015, 0.01, 0.016]\n";
     const CaseSpec spec = readCase(dir / "inclined.toml");
     const Particles<3> P = setupParticles<3>(spec);
@@ -900,17 +953,36 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
     std::filesystem::remove_all(dir);
 }
 
+// The summary says why a hole has no crack count: 1D, or no rock of its own measured.
+TEST(FragmentRun, SummarySaysWhyAHoleHasNoCracks) {
+    const auto dir = freshTempDir("blastsph_nocracks_");
+    const std::string s1 = analyseSetUp<1>(
+        dir, "line",
+        holeCaseHead(1) + region("granite", "{ type = \"segment\", min = 0.0, max = 0.02 }") +
+                          region("emulsion", "{ type = \"segment\", min = 0.008, max = 0.012 }") +
+                          "[[detonator]]\nposition = 0.01\n");
+    EXPECT_NE(s1.find("no cracks (1D)"), std::string::npos) << s1;
+    // a second charge in the air beside the block owns no rock
+    const std::string s2 = analyseSetUp<2>(
+        dir, "two",
+        holeCaseHead(2) + region("granite", "{ type = \"box\", min = [0.0, 0.0], max = [0.02, 0.02] }") +
+                          region("emulsion", "{ type = \"disc\", center = [0.01, 0.01], radius = 0.003 }") +
+                          region("emulsion", "{ type = \"disc\", center = [0.06, 0.01], radius = 0.003 }") +
+                          "[[detonator]]\nposition = [0.01, 0.01]\n\n[[detonator]]\nposition = [0.06, 0.01]\n");
+    EXPECT_NE(s2.find("hole 1: wall 0.00 mm, crushed radius 0.00 mm, no rock measured"), std::string::npos) << s2;
+    EXPECT_EQ(s2.find("hole 0: wall 0.00 mm"), std::string::npos) << s2;
+    std::filesystem::remove_all(dir);
+}
+
 // One hole per charge, centred on the charge: a disc charge lit by two detonators either side of
 // its centre is one hole at the disc's centre (every detonator used to be a hole, on itself).
 TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
     const auto dir = freshTempDir("blastsph_holes_");
-    std::ofstream(dir / "hole.toml")
-        << holeCaseHead(2) << "[[region]]\nmaterial = \"granite\"\nspacing = 1e-3\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.02, 0.02] }\n\n"
-           "[[region]]\nmaterial = \"emulsion\"\nspacing = 1e-3\nshape = { type = \"disc\", center = [0.01, 0.01], radius = 0.003 }\n\n"
-           "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n";
-    const CaseSpec spec = readCase(dir / "hole.toml");
-    const Particles<2> P = setupParticles<2>(spec);
-    const std::string summary = writeFragmentAnalysis<2>(P, spec, chargeHoles<2>(spec, P), dir / "out", 0.9);
+    const std::string summary = analyseSetUp<2>(
+        dir, "out",
+        holeCaseHead(2) + region("granite", "{ type = \"box\", min = [0.0, 0.0], max = [0.02, 0.02] }") +
+                          region("emulsion", "{ type = \"disc\", center = [0.01, 0.01], radius = 0.003 }") +
+                          "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n");
     EXPECT_NE(summary.find("hole 0:"), std::string::npos) << summary;
     EXPECT_EQ(summary.find("hole 1:"), std::string::npos) << summary;
     std::ifstream in(dir / "out" / "fragments.json");
