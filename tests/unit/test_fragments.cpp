@@ -575,7 +575,7 @@ TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
 }
 
 // The mid-plane of a horizontal hole is drawn with w up: a hole along y with one damaged sheet
-// rising from its crushed zone (+z) has that crack at angle +pi/2 in (u, w) = (x, z).
+// rising from its crushed zone (+z) has that crack at angle +pi/2 in (u, w) = (-x, z), seen from +y.
 TEST(Fragments, HorizontalHoleCracksAreMeasuredWithWUp) {
     const std::array<int, 3> dims{40, 12, 40};
     const double dx = 0.01;
