@@ -1,6 +1,6 @@
 // Blast design features: charges lit only by their own detonators (delays), joints weakening
 // the flaws in their band, the measurable effect of a joint on the damage, and the radial cracks
-// of the cube-root crack growth law.
+// of the cube-root crack growth law; the 3D bench with inclined, delayed holes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -251,4 +251,41 @@ TEST(BlastDesign, CubeRootCrackGrowthGivesRadialCracks) {
         EXPECT_GE(cube[k].crackCount, 4) << "at least four radial cracks from the crushed zone";
         EXPECT_GT(cube[k].crackCount, linear[k].crackCount);
     }
+}
+
+// The 3D bench (cases/bench_3d.toml): two holes inclined 15 degrees towards the free face, the
+// second fired 5 us after the first. Each charge is found as a cylindrical hole along its own
+// axis, pointing up and leaning towards the face (the principal axis of the 150 lattice points
+// of a charge at 2 mm spacing is 16.8 degrees from the vertical, docs/validation.md), and each is
+// measured over its own rock: at 5 us the first has a crushed zone while the second, lit only
+// now, has none yet; at 10 us both have one.
+TEST(BlastDesign, BenchWithInclinedDelayedHoles) {
+    const CaseSpec spec = verify::loadCase("bench_3d.toml");
+    const std::vector<BlastHole> holes = chargeHoles<3>(spec, setupParticles<3>(spec));
+    ASSERT_EQ(holes.size(), 2u);
+    const Vec3 designed = Vec3(0.02 - 0.0259, 0.0, 0.022).normalized();
+    for (const BlastHole& h : holes) {
+        EXPECT_GT(h.axis.z(), 0.9);
+        EXPECT_LT(h.axis.x(), 0.0);  // leaning towards the face x = 0
+        EXPECT_GT(h.axis.dot(designed), std::cos(3.0 * std::acos(-1.0) / 180.0)) << h.axis.transpose();
+        EXPECT_NEAR(2.0 * h.halfLength, 0.024, 2e-3);  // 22 mm of charge, in 2 mm cells
+    }
+    EXPECT_NEAR(holes[0].centre.y(), -0.012, 1e-3);
+    EXPECT_NEAR(holes[1].centre.y(), 0.012, 1e-3);
+    std::vector<std::vector<HoleReport>> at;
+    verify::runTo<3>(spec, {5e-6, 10e-6}, [&](const Simulation<3>& sim) {
+        FragmentOptions opt;
+        opt.holes = holes;
+        at.push_back(findFragments<3>(sim.particles(), {0}, opt).holes);
+    });
+    ASSERT_EQ(at.size(), 2u);
+    for (const auto& reports : at)
+        for (const HoleReport& r : reports) {
+            EXPECT_GT(r.measuredParticles, 1000);
+            EXPECT_TRUE(r.cracksTraced);
+        }
+    EXPECT_GT(at[0][0].crushedRadius, at[0][0].holeRadius + 3e-3);     // measured 8.4 mm, wall 3.6 mm
+    EXPECT_DOUBLE_EQ(at[0][1].crushedRadius, at[0][1].holeRadius);     // not crushed yet
+    EXPECT_GT(at[1][1].crushedRadius, at[1][1].holeRadius + 3e-3);     // measured 8.2 mm, wall 3.7 mm
+    EXPECT_GT(at[1][0].crushedRadius, at[1][1].crushedRadius);         // the first, fired earlier: 19.0 mm
 }
