@@ -938,7 +938,6 @@ def plot_slice_3d(args):
     with --plane-normal x|y|z and --plane-at (m), in that coordinate plane. Each panel shows the
     particles within h/2 of the plane (h the snapshot's median smoothing length), as discs of
     their own size; damage is drawn for rock, other materials in grey."""
-    from matplotlib.colors import Normalize
     from plotlib.maps import load_snapshot, particle_map, particle_size, pick_snapshots, snapshot_index
     run, case_path = Path(args.run_dir), Path(args.case)
     out = Path(args.out)
@@ -1058,8 +1057,9 @@ def plot_fragments(args):
 
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
          "rock_2d": plot_rock_2d, "fragments": plot_fragments, "slice_3d": plot_slice_3d}
-# The dimensions each kind draws (gauges: any; fragments draws a 3D run in a hole's mid-plane). A 3D run's other maps would project every layer onto the x-y plane and merge its
-# holes: refused rather than drawn wrong.
+# The dimensions each kind draws (gauges: any; fragments draws a 3D run in a hole's mid-plane). A
+# 3D run's other maps would project every layer onto the x-y plane and merge its holes: refused
+# rather than drawn wrong.
 KIND_DIMENSION = {"tnt_1d": (1,), "sod": (1,), "slab_2d": (2,), "rock_2d": (2,), "fragments": (2, 3), "slice_3d": (3,)}
 
 
