@@ -27,9 +27,9 @@
 //   spacing and the rock's largest lattice spacing as set up, Particles::spacing; a spacing in
 //   from each end, as on a shared lattice the rock beyond an end lies half a spacing or more
 //   beyond the last charged cell; a rock lattice offset from the charge's can put a layer on
-//   that limit, where round-off decides): the hole
-//   wall, the crushed zone and the cracks of a long charge are those of its cross-section, not a
-//   mixture of its radial and axial extent. Compact 3D holes (axis 0) are measured spherically.
+//   that limit, where round-off decides): the hole wall, the crushed zone and the cracks of a
+//   long charge are those of its cross-section, not a mixture of its radial and axial extent.
+//   Compact 3D holes (axis 0) are measured spherically.
 //
 // Several holes. Each hole is measured over the rock nearer to it than to any other hole (the
 //   distance from a compact hole's centre, from a cylindrical hole's axis segment, centre +-
@@ -58,9 +58,10 @@
 //   axis has |x component| > 0.9) and w = axis x u; for a horizontal axis w = z (up) and
 //   u = w x axis. The picture is seen from the axis's end, looking down it. Angles are measured
 //   in (u, w): for an axis along z they are the usual atan2(y, x), for a hole leaning in any
-//   direction u stays near x and w near y, and for a horizontal hole along y u = -x, w = z. Circles r_j = r_s + j hbar/2, r_s = R_c +
-//   hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
-//   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
+//   direction u stays near x and w near y, and for a horizontal hole along y u = -x, w = z.
+//   Circles r_j = r_s + j hbar/2, r_s = R_c + hbar, out to the farthest rock particle. Each
+//   circle is sampled at M = max(64, ceil(2 pi r/(hbar/4))) equally spaced angles; a sample
+//   takes the damage of the nearest rock
 //   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
 //   damaged; an outside run no longer than 4 hbar between two damaged runs is an open crack and
 //   counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not
