@@ -62,9 +62,8 @@
 //   Circles r_j = r_s + j hbar/2, r_s = R_c + hbar, out to the farthest rock particle. Each
 //   circle is sampled at M = max(64, ceil(2 pi r/(hbar/4))) equally spaced angles; a sample
 //   takes the damage of the nearest rock particle within hbar ("outside" if there is none).
-//   Samples with damage >= damageThreshold are
-//   damaged; an outside run no longer than 4 hbar between two damaged runs is an open crack and
-//   counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not
+//   Samples with damage >= damageThreshold are damaged; an outside run no longer than 4 hbar
+//   between two damaged runs is an open crack and counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not
 //   cracks). An arc is a maximal run of damaged samples. Arcs on circles j and j+1 or j+2 are
 //   linked when their angular intervals, each widened by hbar/r, overlap; a crack is a connected
 //   set of linked arcs (a branched crack is one crack; its tip is its farthest arc). rInner,
