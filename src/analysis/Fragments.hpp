@@ -52,28 +52,28 @@
 //
 // Radial cracks (2D, and cylindrical 3D holes in the plane through the centre normal to the axis;
 //   1D and compact 3D holes have none: cracksTraced false). In 3D the measured rock particles
-//   within 0.75 Delta_h of that plane (the layer on it, or the two either side) are projected
-//   onto it, in right-handed in-plane axes (u, w, axis): for an axis pointing up (BlastHole:
-//   z > 0), u = the unit projection of the x axis onto the plane (of the y axis if the hole's
-//   axis has |x component| > 0.9) and w = axis x u; for a horizontal axis w = z (up) and
-//   u = w x axis. The picture is seen from the axis's end, looking down it. Angles are measured
-//   in (u, w): for an axis along z they are the usual atan2(y, x), for a hole leaning in any
-//   direction u stays near x and w near y, and for a horizontal hole along y u = -x, w = z.
-//   Circles r_j = r_s + j hbar/2, r_s = R_c + hbar, out to the farthest rock particle. Each
-//   circle is sampled at M = max(64, ceil(2 pi r/(hbar/4))) equally spaced angles; a sample
-//   takes the damage of the nearest rock particle within hbar ("outside" if there is none).
-//   Samples with damage >= damageThreshold are damaged; an outside run no longer than 4 hbar
-//   between two damaged runs is an open crack and counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not
-//   cracks). An arc is a maximal run of damaged samples. Arcs on circles j and j+1 or j+2 are
-//   linked when their angular intervals, each widened by hbar/r, overlap; a crack is a connected
-//   set of linked arcs (a branched crack is one crack; its tip is its farthest arc). rInner,
-//   rOuter = smallest and largest circle radius of its arcs; cracks with rOuter - rInner <
-//   minCrackLength * hbar are dropped (isolated damaged particles, noise). A crack starting at
-//   rInner <= r_s + hbar is a radial crack from the crushed zone: crackCount counts these, and
-//   their length is rOuter - r_w (from the hole wall to the tip). Other cracks (initiated away
-//   from the hole, e.g. at free faces or another hole) are listed with fromCrushedZone = false
-//   and length rOuter - rInner. Also reported: the number of arcs on every circle, and on the
-//   circle nearest the reference radius max(1.5 R_c, r_s) (the plain "count on a circle").
+//   within 0.75 Delta_h of that plane (the layer on it, or the two either side) are projected onto
+//   it, in right-handed in-plane axes (u, w, axis): for an axis pointing up (BlastHole: z > 0), u =
+//   the unit projection of the x axis onto the plane (of the y axis if the hole's axis has |x
+//   component| > 0.9) and w = axis x u; for a horizontal axis w = z (up) and u = w x axis. The
+//   picture is seen from the axis's end, looking down it. Angles are measured in (u, w): for an
+//   axis along z they are the usual atan2(y, x), for a hole leaning in any direction u stays near x
+//   and w near y, and for a horizontal hole along y u = -x, w = z. Circles r_j = r_s + j hbar/2,
+//   r_s = R_c + hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
+//   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
+//   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
+//   damaged; an outside run no longer than 4 hbar between two damaged runs is an open crack and
+//   counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not cracks).
+//   An arc is a maximal run of damaged samples. Arcs on circles j and j+1 or j+2 are linked when
+//   their angular intervals, each widened by hbar/r, overlap; a crack is a connected set of linked
+//   arcs (a branched crack is one crack; its tip is its farthest arc). rInner, rOuter = smallest
+//   and largest circle radius of its arcs; cracks with rOuter - rInner < minCrackLength * hbar are
+//   dropped (isolated damaged particles, noise). A crack starting at rInner <= r_s + hbar is a
+//   radial crack from the crushed zone: crackCount counts these, and their length is rOuter - r_w
+//   (from the hole wall to the tip). Other cracks (initiated away from the hole, e.g. at free faces
+//   or another hole) are listed with fromCrushedZone = false and length rOuter - rInner. Also
+//   reported: the number of arcs on every circle, and on the circle nearest the reference radius
+//   max(1.5 R_c, r_s) (the plain "count on a circle").
 //
 // Units: those of the particles (SI: m, kg, m/s); angles in rad, atan2 convention (-pi, pi].
 #pragma once
