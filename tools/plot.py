@@ -895,7 +895,8 @@ def _plane_axes(axis):
 def _hole_plane(rep):
     """The plane of a 3D run's pictures, from its fragments.json report `rep`: through the first
     cylindrical hole's centre, normal to its axis (its cracks are traced there), or, without one,
-    through the first hole's centre normal to z. Returns (centre, axis, u, w, axis names)."""
+    through the first hole's centre normal to z. Returns (centre, axis, u, w, axis names, the
+    hole's report)."""
     holes = list(rep.get("holes", {}).values())
     if not holes:
         raise SystemExit("a 3D run without a charge has no hole plane to draw (use ParaView on the snapshots)")
@@ -903,7 +904,7 @@ def _hole_plane(rep):
     axis = np.asarray(ref.get("axis", [0.0, 0.0, 1.0]), float)
     u, w = _plane_axes(axis)
     names = ("x", "y") if np.allclose(axis, [0, 0, 1]) else ("u", "w")
-    return np.asarray(ref["centre"], float), axis, u, w, names
+    return np.asarray(ref["centre"], float), axis, u, w, names, ref
 
 
 def _in_plane(pts, centre, axis, half):
@@ -920,9 +921,8 @@ def _fragment_plane(pts, rep):
     if rep.get("dimension", 2) != 3:
         return np.ones(len(pts), bool), pts[:, 0] * 1e3, pts[:, 1] * 1e3, ("x", "y"), \
             [(h, np.asarray(h["centre"][:2]) * 1e3) for h in holes]
-    c, axis, u, w, names = _hole_plane(rep)
-    ref = next((h for h in rep.get("holes", {}).values() if "axis" in h), {})
-    # the analysis's own mid-plane band (0.75 spacing); older reports: h/2
+    c, axis, u, w, names, ref = _hole_plane(rep)
+    # the analysis's own mid-plane band (0.75 spacing); compact holes and older reports: h/2
     half = 0.75 * ref["spacing"] if "spacing" in ref else 0.5 * rep.get("smoothing_length", 0.0)
     keep = _in_plane(pts, c, axis, half)
     inplane = [(h, np.array([np.asarray(h["centre"]) @ u, np.asarray(h["centre"]) @ w]) * 1e3) for h in holes
@@ -956,7 +956,7 @@ def plot_slice_3d(args):
         if not rep_path.exists():
             raise SystemExit(f"{rep_path}: not found (a run with damaging rock writes it at its end); give "
                              "--plane-normal x|y|z and --plane-at instead")
-        centre, axis, u, w, names = _hole_plane(json.loads(rep_path.read_text()))
+        centre, axis, u, w, names, _ = _hole_plane(json.loads(rep_path.read_text()))
     times = _time_list(args.times, [])
     picks = [p for p in pick_snapshots(index, times, label="slice_3d: ") if p] if times else \
         [(t, t, p) for t, p in index[-4:]]

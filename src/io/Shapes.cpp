@@ -16,7 +16,7 @@ bool Shape::contains(const Vec3& p) const {
             return (p - center).squaredNorm() <= radius * radius;
         case Type::Cylinder: {
             if (lo.head<2>() == hi.head<2>())  // along z: the same arithmetic as before inclined axes
-                return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius && p.z() >= lo.z() &&
+                return (p.head<2>() - lo.head<2>()).squaredNorm() <= radius * radius && p.z() >= lo.z() &&
                        p.z() <= hi.z();
             const Vec3 d = hi - lo, r = p - lo;
             const double t = r.dot(d) / d.squaredNorm();  // position along the axis, 0 at start, 1 at end
@@ -107,11 +107,10 @@ Shape readShape(const TomlTable& t, int dim) {
             s.hi = t.vector("end", 3);
             if (s.lo == s.hi) t.fail("end", "must differ from 'start' (the cylinder's axis runs from one to the other)");
             if (s.lo.head<2>() == s.hi.head<2>() && s.lo.z() > s.hi.z()) std::swap(s.lo, s.hi);  // along z: lo below
-            s.center = s.lo;
         } else {
-            s.center = t.vector("center", 2);
-            s.lo = Vec3(s.center.x(), s.center.y(), t.number("z_min"));
-            s.hi = Vec3(s.center.x(), s.center.y(), t.number("z_max"));
+            const Vec3 c = t.vector("center", 2);
+            s.lo = Vec3(c.x(), c.y(), t.number("z_min"));
+            s.hi = Vec3(c.x(), c.y(), t.number("z_max"));
             if (!(s.hi.z() > s.lo.z())) t.fail("z_max", "must be greater than 'z_min'");
         }
         s.radius = t.positive("radius");

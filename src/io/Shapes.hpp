@@ -15,7 +15,7 @@ struct Shape {
     enum class Type { Segment, Box, Disc, Sphere, Cylinder, Union, Difference };
     Type type = Type::Box;
     Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< segment / box corners; cylinder: the centres of its end discs
-    Vec3 center = Vec3::Zero();
+    Vec3 center = Vec3::Zero();  ///< disc / sphere centre
     double radius = 0;
     std::vector<Shape> children;
 
