@@ -24,31 +24,34 @@ void Simulation<D>::gradientCorrection() {
     const std::size_t n = P_.size();
     const double limit = spec_.numerics.gradientCorrectionLimit;
     correction_.resize(n);
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t a = 0; a < n; ++a) {
-        if (P_.rho[a] < 0.5 * P_.rho0[a]) {  // expanded products: plain SPH (see the header)
-            correction_[a] = Tensor::Identity();
-            continue;
+#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    {
+        const auto [first, last] = threadWorkRange(grid_);
+        for (std::size_t a = first; a < last; ++a) {
+            if (P_.rho[a] < 0.5 * P_.rho0[a]) {  // expanded products: plain SPH (see the header)
+                correction_[a] = Tensor::Identity();
+                continue;
+            }
+            Tensor M = Tensor::Zero();
+            bool interface = false;
+            forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+                interface = interface || P_.material[b] != P_.material[a];
+                if (!k.apart(j)) return;
+                M -= (P_.mass[b] / P_.rho[b] * k.dWr[j]) * (k.xab[j] * k.xab[j].transpose());
+            });
+            if (interface) {  // next to another material (gas-rock: Eqs. 25-28 are plain SPH's)
+                correction_[a] = Tensor::Identity();
+                continue;
+            }
+            Eigen::SelfAdjointEigenSolver<Tensor> eig;
+            eig.computeDirect(M);
+            const auto lam = eig.eigenvalues();  // ascending
+            if (lam[0] < 1.0 / limit || lam[D - 1] > limit) {
+                correction_[a] = Tensor::Identity();  // a cut or sparse support: plain SPH
+                continue;
+            }
+            correction_[a] = eig.eigenvectors() * lam.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
         }
-        Tensor M = Tensor::Zero();
-        bool interface = false;
-        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
-            interface = interface || P_.material[b] != P_.material[a];
-            if (!k.apart(j)) return;
-            M -= (P_.mass[b] / P_.rho[b] * k.dWr[j]) * (k.xab[j] * k.xab[j].transpose());
-        });
-        if (interface) {  // next to another material (gas-rock: Eqs. 25-28 are plain SPH's)
-            correction_[a] = Tensor::Identity();
-            continue;
-        }
-        Eigen::SelfAdjointEigenSolver<Tensor> eig;
-        eig.computeDirect(M);
-        const auto lam = eig.eigenvalues();  // ascending
-        if (lam[0] < 1.0 / limit || lam[D - 1] > limit) {
-            correction_[a] = Tensor::Identity();  // a cut or sparse support: plain SPH
-            continue;
-        }
-        correction_[a] = eig.eigenvectors() * lam.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
     }
 }
 

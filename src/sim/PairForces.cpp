@@ -193,33 +193,35 @@ static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool vol
                                             const typename Dim<D>::Tensor* L) {
     using Vec = typename Dim<D>::Vec;
     using Tensor = typename Dim<D>::Tensor;
-    const std::size_t n = P.size();
-#pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
-    for (std::size_t a = 0; a < n; ++a) {
-        const Vec va = P.v[a];
-        const double rhoa = P.rho[a], ca = P.c[a], alphaa = P.alpha[a];
-        const double sa = -P.p[a] / (rhoa * rhoa);  // = sigmaOverRho2(0, 0), read as p: one array less
-        double dedt = 0, drho = 0, divv = 0;
-        Vec acc = Vec::Zero(), xsph = Vec::Zero();
-        const Tensor La = Corrected ? L[a] : Tensor::Identity();
-        GasPairTerms<D, Corrected> t;
-        forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
-            t.gather(P, va, list, m, L);
-            t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha, La);
-            // the sums, in neighbour order; coincident pairs add exact zeros (W = grad W = 0)
-            for (std::size_t j = 0; j < m; ++j) {
-                for (int d = 0; d < D; ++d) xsph[d] += t.xsphCoef[j] * t.vba[d][j];
-                drho -= t.drho[j];
-                divv += t.divv[j];
-                for (int d = 0; d < D; ++d) acc[d] += t.accCoef[j] * t.gradW[d][j];
-                dedt += t.dedt[j];
-            }
-        });
-        P.drhodt[a] = volumeForm ? -rhoa * divv : drho;
-        P.divv[a] = divv;
-        P.xsph[a] = xsph;
-        P.dvdt[a] = acc;
-        P.dedt[a] = dedt;
+#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    {
+        const auto [first, last] = threadWorkRange(grid);
+        for (std::size_t a = first; a < last; ++a) {
+            const Vec va = P.v[a];
+            const double rhoa = P.rho[a], ca = P.c[a], alphaa = P.alpha[a];
+            const double sa = -P.p[a] / (rhoa * rhoa);  // = sigmaOverRho2(0, 0), read as p: one array less
+            double dedt = 0, drho = 0, divv = 0;
+            Vec acc = Vec::Zero(), xsph = Vec::Zero();
+            const Tensor La = Corrected ? L[a] : Tensor::Identity();
+            GasPairTerms<D, Corrected> t;
+            forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
+                t.gather(P, va, list, m, L);
+                t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha, La);
+                // the sums, in neighbour order; coincident pairs add exact zeros (W = grad W = 0)
+                for (std::size_t j = 0; j < m; ++j) {
+                    for (int d = 0; d < D; ++d) xsph[d] += t.xsphCoef[j] * t.vba[d][j];
+                    drho -= t.drho[j];
+                    divv += t.divv[j];
+                    for (int d = 0; d < D; ++d) acc[d] += t.accCoef[j] * t.gradW[d][j];
+                    dedt += t.dedt[j];
+                }
+            });
+            P.drhodt[a] = volumeForm ? -rhoa * divv : drho;
+            P.divv[a] = divv;
+            P.xsph[a] = xsph;
+            P.dvdt[a] = acc;
+            P.dedt[a] = dedt;
+        }
     }
 }
 
@@ -238,45 +240,47 @@ void Simulation<D>::pairPassGas() {
 
 template <int D>
 void Simulation<D>::pairPass1() {
-    const std::size_t n = P_.size();
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const bool solidEq19 = spec_.numerics.volumeContinuityGasOnly;  // "volume_gas": solids use Eq. 19
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
-#pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
-    for (std::size_t a = 0; a < n; ++a) {
-        const Vec va = P_.v[a];
-        const double rhoa = P_.rho[a];
-        const bool gasA = !isSolid[P_.material[a]];
-        KinematicSums<D> sums;
-        Mat3 rockSum = Mat3::Zero();
-        double rockWeight = 0;
-        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
-            if (!k.apart(j)) return;  // coincident: no direction, no contribution
-            const Vec vba = P_.v[b] - va;
-            const double mb = P_.mass[b];
-            const PairDensity rb(rhoa, P_.rho[b]);
-            sums.addXsph(mb * rb.invRhoBar, k.W[j], vba);
-            // a solid's density rate and velocity gradient come from its solid neighbours only
-            // (numerics.solid_rates, see the header comment)
-            if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
-            sums.addRates(mb, mb * rb.invRhoB, pairGradient<D>(k, j, L, a, b), vba);
-            if (gasA && isSolid[P_.material[b]]) {
-                const double w = (mb * rb.invRhoB) * k.W[j];
-                rockSum += w * P_.stress[b];
-                rockWeight += w;
-            }
-        });
-        sums.store(P_, a, rhoa, volumeForm && !(solidEq19 && !gasA));
-        if (gasA) {
-            P_.touchesRock[a] = rockWeight > 0;
-            if (rockWeight > 0) {
-                // Eqs. 25-27: interface stress of the dummy gas particle
-                const Mat3 sigmaHat = rockSum / rockWeight;
-                Mat3 sigmaTilde = sigmaHat;
-                for (int k = 0; k < 3; ++k) sigmaTilde(k, k) = 2.0 * (-P_.p[a]) - sigmaHat(k, k);
-                P_.interfaceSigmaOverRho2[a] = sigmaTilde.template topLeftCorner<D, D>() / (rhoa * rhoa);
+#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    {
+        const auto [first, last] = threadWorkRange(grid_);
+        for (std::size_t a = first; a < last; ++a) {
+            const Vec va = P_.v[a];
+            const double rhoa = P_.rho[a];
+            const bool gasA = !isSolid[P_.material[a]];
+            KinematicSums<D> sums;
+            Mat3 rockSum = Mat3::Zero();
+            double rockWeight = 0;
+            forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+                if (!k.apart(j)) return;  // coincident: no direction, no contribution
+                const Vec vba = P_.v[b] - va;
+                const double mb = P_.mass[b];
+                const PairDensity rb(rhoa, P_.rho[b]);
+                sums.addXsph(mb * rb.invRhoBar, k.W[j], vba);
+                // a solid's density rate and velocity gradient come from its solid neighbours only
+                // (numerics.solid_rates, see the header comment)
+                if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
+                sums.addRates(mb, mb * rb.invRhoB, pairGradient<D>(k, j, L, a, b), vba);
+                if (gasA && isSolid[P_.material[b]]) {
+                    const double w = (mb * rb.invRhoB) * k.W[j];
+                    rockSum += w * P_.stress[b];
+                    rockWeight += w;
+                }
+            });
+            sums.store(P_, a, rhoa, volumeForm && !(solidEq19 && !gasA));
+            if (gasA) {
+                P_.touchesRock[a] = rockWeight > 0;
+                if (rockWeight > 0) {
+                    // Eqs. 25-27: interface stress of the dummy gas particle
+                    const Mat3 sigmaHat = rockSum / rockWeight;
+                    Mat3 sigmaTilde = sigmaHat;
+                    for (int k = 0; k < 3; ++k) sigmaTilde(k, k) = 2.0 * (-P_.p[a]) - sigmaHat(k, k);
+                    P_.interfaceSigmaOverRho2[a] = sigmaTilde.template topLeftCorner<D, D>() / (rhoa * rhoa);
+                }
             }
         }
     }
@@ -295,64 +299,67 @@ void Simulation<D>::pairPass2() {
     const double betaOverAlpha = nu.betaOverAlpha;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
     interfaceWorkRate_.resize(n);
-#pragma omp parallel for schedule(dynamic, 256)  // neighbour counts vary (big-h products)
-    for (std::size_t a = 0; a < n; ++a) {
-        const Vec va = P_.v[a];
-        const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-        const bool solidA = isSolid[P_.material[a]];
-        const bool ifaceA = !solidA && P_.touchesRock[a];
-        Vec acc = Vec::Zero();
-        double dedt = 0, toInterface = 0;
-        forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
-            if (!k.apart(j)) return;  // coincident: no direction, no pair force
-            const bool solidB = isSolid[P_.material[b]];
-            const Vec gradW = pairGradient<D>(k, j, L, a, b);
-            const Vec vab = va - P_.v[b];
-            const double rhob = P_.rho[b];
-            const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),
-                                         0.5 * (ca + P_.c[b]), 2.0 / (rhoa + rhob), betaOverAlpha);
-            // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
-            const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
-            const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
-                                                                         : P_.sigmaOverRho2[b];
-            Tensor T;
-            const bool gasRock = solidA != solidB;
-            if (gasRock && productForm) {
-                // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
-                const double q = rhoa / rhob;
-                T = sa * q + sb / q;
-            } else {
-                T = sa + sb;
-            }
-            if (useR && (solidA || solidB)) {
-                // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
-                const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
-                T += (P_.artificialStress[a] + P_.artificialStress[b]) *
-                     artificialStressFactor(k.W[j], K::value(dd, k.hab[j]), nR);
-            }
-            const Vec TgradW = T * gradW - Pi * gradW;  // the viscous term -Pi I applied directly
-            const double mb = P_.mass[b];
-            acc += mb * TgradW;
-            if (gasRock && ownPressureWork) {
-                // the gas side's share: the work of its own pressure only
-                const double pGas = solidA ? P_.p[b] : P_.p[a];
-                const double rhoGas = solidA ? rhob : rhoa;
-                const double pOverRho2 = pGas / (productForm ? rhoa * rhob : rhoGas * rhoGas);
-                const double gasShare = -vab.dot(gradW) * pOverRho2;
-                if (solidA) {
-                    // the rock's: the pair's viscous work; the rest of the stress work to the account
-                    dedt += mb * Pi * vab.dot(gradW);
-                    toInterface -= mb * (vab.dot(T * gradW) - gasShare);
+#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    {
+        const auto [first, last] = threadWorkRange(grid_);
+        for (std::size_t a = first; a < last; ++a) {
+            const Vec va = P_.v[a];
+            const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
+            const bool solidA = isSolid[P_.material[a]];
+            const bool ifaceA = !solidA && P_.touchesRock[a];
+            Vec acc = Vec::Zero();
+            double dedt = 0, toInterface = 0;
+            forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+                if (!k.apart(j)) return;  // coincident: no direction, no pair force
+                const bool solidB = isSolid[P_.material[b]];
+                const Vec gradW = pairGradient<D>(k, j, L, a, b);
+                const Vec vab = va - P_.v[b];
+                const double rhob = P_.rho[b];
+                const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),
+                                             0.5 * (ca + P_.c[b]), 2.0 / (rhoa + rhob), betaOverAlpha);
+                // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
+                const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
+                const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
+                                                                             : P_.sigmaOverRho2[b];
+                Tensor T;
+                const bool gasRock = solidA != solidB;
+                if (gasRock && productForm) {
+                    // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
+                    const double q = rhoa / rhob;
+                    T = sa * q + sb / q;
                 } else {
-                    dedt -= mb * gasShare;
+                    T = sa + sb;
                 }
-            } else {
-                dedt -= 0.5 * mb * vab.dot(TgradW);
-            }
-        });
-        P_.dvdt[a] = acc;
-        P_.dedt[a] = dedt;
-        interfaceWorkRate_[a] = toInterface;
+                if (useR && (solidA || solidB)) {
+                    // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
+                    const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
+                    T += (P_.artificialStress[a] + P_.artificialStress[b]) *
+                         artificialStressFactor(k.W[j], K::value(dd, k.hab[j]), nR);
+                }
+                const Vec TgradW = T * gradW - Pi * gradW;  // the viscous term -Pi I applied directly
+                const double mb = P_.mass[b];
+                acc += mb * TgradW;
+                if (gasRock && ownPressureWork) {
+                    // the gas side's share: the work of its own pressure only
+                    const double pGas = solidA ? P_.p[b] : P_.p[a];
+                    const double rhoGas = solidA ? rhob : rhoa;
+                    const double pOverRho2 = pGas / (productForm ? rhoa * rhob : rhoGas * rhoGas);
+                    const double gasShare = -vab.dot(gradW) * pOverRho2;
+                    if (solidA) {
+                        // the rock's: the pair's viscous work; the rest of the stress work to the account
+                        dedt += mb * Pi * vab.dot(gradW);
+                        toInterface -= mb * (vab.dot(T * gradW) - gasShare);
+                    } else {
+                        dedt -= mb * gasShare;
+                    }
+                } else {
+                    dedt -= 0.5 * mb * vab.dot(TgradW);
+                }
+            });
+            P_.dvdt[a] = acc;
+            P_.dedt[a] = dedt;
+            interfaceWorkRate_[a] = toInterface;
+        }
     }
     // Serial, fixed order: the same sum for any thread count.
     double total = 0;

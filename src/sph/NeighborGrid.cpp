@@ -264,6 +264,22 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
     }
 }
 
+template <int D>
+std::size_t NeighborGrid<D>::workSplit(std::size_t part, std::size_t parts) const {
+    const std::size_t n = offset_.empty() ? 0 : offset_.size() - 1;
+    if (part == 0 || n == 0) return 0;
+    if (part >= parts) return n;
+    // work before particle a: offset_[a] + a, increasing in a; the first a at or past the share
+    const double share = static_cast<double>(offset_[n] + n) * static_cast<double>(part) / static_cast<double>(parts);
+    std::size_t lo = 0, hi = n;
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (static_cast<double>(offset_[mid] + mid) < share) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
 template class NeighborGrid<1>;
 template class NeighborGrid<2>;
 template class NeighborGrid<3>;

@@ -51,6 +51,13 @@ public:
     std::size_t count(std::size_t a) const { return offset_[a + 1] - offset_[a]; }
     std::size_t totalPairs() const { return offset_.empty() ? 0 : offset_.back(); }
 
+    /// First particle of the part-th of `parts` contiguous ranges of particles with about equal
+    /// pair-loop work (neighbours plus one per particle) after the last build; workSplit(0, p) = 0,
+    /// workSplit(p, p) = n. The pair loops give each thread one such range: a contiguous range
+    /// keeps the fields of a thread's neighbours in its own cache, where interleaved chunks of a
+    /// dynamic schedule made both threads fetch the same ones (docs/benchmarks.md, 2026-12-20).
+    std::size_t workSplit(std::size_t part, std::size_t parts) const;
+
     /// Linear (fine-grid) cell index of every particle after the last build (storage reordering);
     /// inactive particles get one past the last cell.
     const std::vector<std::int64_t>& cellOf() const { return cellOf_; }

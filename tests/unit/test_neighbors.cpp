@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <omp.h>
@@ -361,4 +362,41 @@ TEST(NeighborGrid, InactiveParticlesLeaveTheGridAsItIs) {
     g.build(c.x, c.h, nullptr, &none);
     EXPECT_EQ(g.totalPairs(), 0u);
     for (std::size_t a = 0; a < c.x.size(); ++a) EXPECT_EQ(g.count(a), 0u);
+}
+
+// The pair loops give each thread the particles [workSplit(t, T), workSplit(t + 1, T)): the
+// ranges must cover every particle once, in order, and hold about equal work (neighbours plus one
+// per particle): each range within the work of one particle of the exact share.
+TEST(NeighborGrid, WorkSplitCoversAllParticlesInBalancedRanges) {
+    Cloud<2> c = randomCloud<2>(11, 3000, 1.0, 0.01, 20);
+    // the first third with 3 times the h (9 times the neighbours): equal particle counts per range
+    // would not give equal work
+    for (std::size_t a = 0; a < c.h.size() / 3; ++a) c.h[a] *= 3.0;
+    NeighborGrid<2> g;
+    g.build(c.x, c.h);
+    const std::size_t n = c.x.size();
+    std::size_t maxWork = 0, total = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        maxWork = std::max(maxWork, g.count(a) + 1);
+        total += g.count(a) + 1;
+    }
+    ASSERT_GT(maxWork, 10u);  // the counts are uneven enough for the split to matter
+    for (std::size_t parts : {1u, 2u, 3u, 7u, 64u}) {
+        EXPECT_EQ(g.workSplit(0, parts), 0u);
+        EXPECT_EQ(g.workSplit(parts, parts), n);
+        for (std::size_t t = 0; t < parts; ++t) {
+            const std::size_t first = g.workSplit(t, parts), last = g.workSplit(t + 1, parts);
+            ASSERT_LE(first, last) << parts << " parts, part " << t;
+            std::size_t work = 0;
+            for (std::size_t a = first; a < last; ++a) work += g.count(a) + 1;
+            const double share = static_cast<double>(total) / static_cast<double>(parts);
+            EXPECT_LE(std::abs(static_cast<double>(work) - share), static_cast<double>(maxWork))
+                << parts << " parts, part " << t;
+        }
+    }
+    NeighborGrid<2> empty;
+    empty.build({}, {});
+    EXPECT_EQ(empty.workSplit(0, 2), 0u);
+    EXPECT_EQ(empty.workSplit(1, 2), 0u);
+    EXPECT_EQ(empty.workSplit(2, 2), 0u);
 }
