@@ -51,7 +51,7 @@ paper: build
 	$(PY) tools/plot.py rock_2d out/rock_blast_2d_cube_root cases/rock_blast_2d_cube_root.toml --exe $(BIN)
 
 bench: build
-	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_slab_2d.toml --end-time 2e-6 --repeat 3 --out out/bench_slab.json
+	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_slab_2d.toml --end-time 2e-6 --repeat 3 --out out/bench_slab.json --record docs/benchmarks.md
 	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_1d.toml --end-time 14.4e-6 --out out/bench_tnt_1d.json
 
 fuzz: deps

@@ -70,4 +70,7 @@ if(BLASTSPH_DEBIAN_PYTHON)
   add_test(NAME lagrange_burn_reference
            COMMAND ${BLASTSPH_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_lagrange_burn.py)
   set_tests_properties(lagrange_burn_reference PROPERTIES LABELS verification TIMEOUT 300)
+  # make bench's --record: the row goes into docs/benchmarks.md's log table, nothing else changes
+  add_test(NAME bench_record COMMAND ${BLASTSPH_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_bench_record.py)
+  set_tests_properties(bench_record PROPERTIES LABELS unit TIMEOUT 60)
 endif()

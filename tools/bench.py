@@ -15,7 +15,11 @@ What it does:
   * reads each run's summary.json (particles, steps, wall_time_s, particle_steps_per_s,
     pair_interactions_per_s, energy drift);
   * compares the gauge CSV files of the runs byte for byte (1- vs 2-thread bitwise identity);
-  * prints a summary and a markdown table row for docs/benchmarks.md, and writes the JSON.
+  * prints a summary and a markdown table row, and writes the JSON;
+  * with --record FILE (``make bench`` records the slab in docs/benchmarks.md) appends that row
+    to the table of FILE's section "## `make bench` log", which it starts at the end of FILE the
+    first time. The rest of FILE is left byte for byte as it was, and FILE is replaced in one
+    step (a temporary file renamed over it), so an interrupted run cannot leave it half-written.
 
 Timings depend on the load of the machine: the JSON records the load average before and
 after. Memory is the peak RSS of the whole process (executable, libraries and buffers
@@ -176,6 +180,42 @@ def first_difference(a, b, name):
     return None
 
 
+LOG_HEADING = "## `make bench` log"
+MARKDOWN_HEADER = ("| date | commit | case | particles | steps (end time) | wall 1 / 2 threads (s) | speed-up | "
+                   "particle-steps/s, 1 / 2 threads | pair interactions/s, 1 / 2 threads | peak RSS (MB) | "
+                   "bytes/particle | 1 vs 2 threads bitwise | machine |")
+LOG_INTRO = ("Rows appended by `make bench` (`tools/bench.py --record docs/benchmarks.md`): the paper-resolution "
+             "slab to 2 us without VTU, the fastest of three runs per thread count. Wall time is the solver's "
+             "(summary.json), peak RSS the larger of the two runs' (`/usr/bin/time -v`).")
+
+
+def record_row(path, row):
+    """Append `row` to the table under LOG_HEADING in the markdown file `path` (the section and
+    its table header are added at the end of the file the first time). Everything else in the
+    file stays as it was; the new text replaces the file in one rename."""
+    text = path.read_text() if path.exists() else ""
+    sep = "|" + "|".join(["---"] * (MARKDOWN_HEADER.count("|") - 1)) + "|"
+    lines = text.split("\n")
+    if LOG_HEADING not in lines:
+        block = f"{LOG_HEADING}\n\n{LOG_INTRO}\n\n{MARKDOWN_HEADER}\n{sep}\n{row}\n"
+        text = (text.rstrip("\n") + "\n\n" + block) if text.strip() else block
+    else:
+        # the row goes after the last table line of the section (the section ends at the next heading)
+        start = lines.index(LOG_HEADING)
+        end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("#")), len(lines))
+        table = [i for i in range(start + 1, end) if lines[i].startswith("|")]
+        if not table:
+            raise SystemExit(f"{path}: section '{LOG_HEADING}' has no table to append to")
+        if lines[table[0]] != MARKDOWN_HEADER:
+            raise SystemExit(f"{path}: the table of section '{LOG_HEADING}' has other columns than this "
+                             f"version of tools/bench.py writes; start a new section or move the old table")
+        lines.insert(table[-1] + 1, row)
+        text = "\n".join(lines)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--exe", help="blastsph executable (default: <repo>/build/blastsph)")
@@ -185,6 +225,8 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=1, help="runs per thread count; the fastest is reported")
     ap.add_argument("--out", default=str(repo_root() / "docs" / "benchmarks_raw.json"),
                     help="JSON written here (default docs/benchmarks_raw.json; '-' for none)")
+    ap.add_argument("--record", metavar="FILE",
+                    help="append the result row to the '## `make bench` log' table of this markdown file")
     ap.add_argument("--workdir", help="where the case copy and runs go (default a fresh temporary directory)")
     ap.add_argument("--keep", action="store_true", help="keep the work directory")
     ap.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
@@ -294,19 +336,25 @@ def main(argv=None):
         print(f"gauge CSVs {threads[0]} vs {threads[1]} threads: "
               f"{'bitwise identical' if repro['bitwise_identical'] else 'DIFFERENT'} ({repro['files']})")
     r1 = results.get(str(threads[0]), {})
-    row_head = ("| date | case | particles | steps (end time) | wall 1 thread (s) | wall 2 threads (s) | speed-up | "
-                "particle-steps/s (1 thread) | pair interactions/s (1 thread) | peak RSS (MB) | bytes/particle | "
-                "1 vs 2 threads bitwise | machine |")
+    row_head = MARKDOWN_HEADER
     sep = "|" + "|".join(["---"] * (row_head.count("|") - 1)) + "|"
-    w = [results.get(str(n), {}).get("wall_time_s") for n in threads[:2]]
-    row = "| {date} | {case} | {p} | {st} ({et:g} µs) | {w1} | {w2} | {su} | {pss} | {pis} | {mb} | {bpp} | {bit} | {cpu}, {np} cores, load {la:.1f}{env} |".format(
-        date=now.date().isoformat(), case=case_path.stem, p=r1.get("particles"), st=r1.get("steps"),
-        et=args.end_time * 1e6, w1=f"{w[0]:.2f}" if w and w[0] else "-",
-        w2=f"{w[1]:.2f}" if len(w) > 1 and w[1] else "-",
+    pair = [results.get(str(n), {}) for n in threads[:2]]
+
+    def both(key, fmt):
+        vals = [r.get(key) for r in pair]
+        return " / ".join(format(v, fmt) if v else "-" for v in vals) if vals else "-"
+
+    peak = max((r["peak_rss_MB"] for r in pair if r.get("peak_rss_MB")), default=None)
+    bpp = max((r["peak_rss_bytes_per_particle"] for r in pair if r.get("peak_rss_bytes_per_particle")), default=None)
+    g = doc["git"]
+    commit = (g.get("commit", "-") + (" (modified)" if g.get("dirty_worktree") else "")) if g else "-"
+    row = ("| {date} | {commit} | {case} | {p} | {st} ({et:g} µs) | {w} | {su} | {pss} | {pis} | {mb} | {bpp} | "
+           "{bit} | {cpu}, {np} cores, load {la:.1f}{env} |").format(
+        date=now.strftime("%Y-%m-%d %H:%M"), commit=commit, case=case_path.stem, p=r1.get("particles"),
+        st=r1.get("steps"), et=args.end_time * 1e6, w=both("wall_time_s", ".2f"),
         su=f"{speedup['solver_wall']:.2f}" if speedup else "-",
-        pss=f"{r1.get('particle_steps_per_s', 0):.3g}", pis=f"{r1.get('pair_interactions_per_s', 0):.3g}",
-        mb=f"{r1['peak_rss_MB']:.1f}" if r1.get("peak_rss_MB") else "-",
-        bpp=f"{r1['peak_rss_bytes_per_particle']:.0f}" if r1.get("peak_rss_bytes_per_particle") else "-",
+        pss=both("particle_steps_per_s", ".3g"), pis=both("pair_interactions_per_s", ".3g"),
+        mb=f"{peak:.1f}" if peak else "-", bpp=f"{bpp:.0f}" if bpp else "-",
         bit=("yes" if repro["bitwise_identical"] else "no") if repro else "-",
         cpu=doc["machine"]["cpu_model"], np=doc["machine"]["nproc"], la=load_before[0],
         env="".join(f", {k}={v}" for k, v in extra_env.items()))
@@ -317,6 +365,9 @@ def main(argv=None):
     print(sep)
     print(row)
 
+    if args.record:
+        record_row(Path(args.record), row)
+        print(f"\nrecorded the row in {args.record} (section {LOG_HEADING})")
     if args.out and args.out != "-":
         outp = Path(args.out)
         outp.parent.mkdir(parents=True, exist_ok=True)
