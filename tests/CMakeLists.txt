@@ -5,6 +5,7 @@ include(GoogleTest)
 set(BLASTSPH_UNIT_TESTS
   test_kernel
   test_neighbors
+  test_load_balance
   test_jwl
   test_exact_riemann
   test_exact_detonation

@@ -24,9 +24,11 @@ void Simulation<D>::gradientCorrection() {
     const std::size_t n = P_.size();
     const double limit = spec_.numerics.gradientCorrectionLimit;
     correction_.resize(n);
-#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    correctionBalance_.prepare();
+#pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
-        const auto [first, last] = threadWorkRange(grid_);
+        const auto [first, last] = correctionBalance_.range(grid_);
+        const double start = omp_get_wtime();
         for (std::size_t a = first; a < last; ++a) {
             if (P_.rho[a] < 0.5 * P_.rho0[a]) {  // expanded products: plain SPH (see the header)
                 correction_[a] = Tensor::Identity();
@@ -52,7 +54,9 @@ void Simulation<D>::gradientCorrection() {
             }
             correction_[a] = eig.eigenvectors() * lam.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
         }
+        correctionBalance_.record(omp_get_wtime() - start);
     }
+    correctionBalance_.update();
 }
 
 template void Simulation<1>::gradientCorrection();

@@ -9,23 +9,10 @@
 #include <cstdint>
 #include <utility>
 
-#include <omp.h>
-
 #include "core/Dim.hpp"
 #include "sph/Kernel.hpp"
 
 namespace blastsph {
-
-/// The calling thread's particles [first, last) in a parallel region over a pair loop: one
-/// contiguous range per thread, of about equal work (NeighborGrid::workSplit), which keeps a
-/// thread's neighbours in its own cache. Each particle still writes only its own results, so the
-/// results do not depend on the split or the thread count.
-template <class Grid>
-inline std::pair<std::size_t, std::size_t> threadWorkRange(const Grid& grid) {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto parts = static_cast<std::size_t>(omp_get_num_threads());
-    return {grid.workSplit(t, parts), grid.workSplit(t + 1, parts)};
-}
 
 /// W(r, h_ab) and (dW/dr)/r of a pair with r > 0, from one division for both 1/h_ab and 1/r.
 template <int D>

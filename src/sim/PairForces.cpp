@@ -189,13 +189,15 @@ void Simulation<D>::pairForces() {
 /// block loops four pairs at a time. Neither uses fused multiply-adds (AVX2 does not imply FMA),
 /// so both give the same results to the bit (docs/benchmarks.md).
 template <int D, bool Corrected, class Parts, class Grid>
-static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool volumeForm, double betaOverAlpha,
-                                            const typename Dim<D>::Tensor* L) {
+static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, LoadBalance& balance, bool volumeForm,
+                                            double betaOverAlpha, const typename Dim<D>::Tensor* L) {
     using Vec = typename Dim<D>::Vec;
     using Tensor = typename Dim<D>::Tensor;
-#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    balance.prepare();
+#pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
-        const auto [first, last] = threadWorkRange(grid);
+        const auto [first, last] = balance.range(grid);
+        const double start = omp_get_wtime();
         for (std::size_t a = first; a < last; ++a) {
             const Vec va = P.v[a];
             const double rhoa = P.rho[a], ca = P.c[a], alphaa = P.alpha[a];
@@ -222,7 +224,9 @@ static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, bool vol
             P.dvdt[a] = acc;
             P.dedt[a] = dedt;
         }
+        balance.record(omp_get_wtime() - start);
     }
+    balance.update();
 }
 
 template <int D>
@@ -234,8 +238,8 @@ void Simulation<D>::pairPassGas() {
     // div v_a = sum_b (m_b/rho_b) g_ab. Gas needs no velocity-gradient tensor (only solids use it).
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const double betaOverAlpha = spec_.numerics.betaOverAlpha;
-    if (correction_.empty()) gasPairLoop<D, false>(P_, grid_, volumeForm, betaOverAlpha, nullptr);
-    else gasPairLoop<D, true>(P_, grid_, volumeForm, betaOverAlpha, correction_.data());
+    if (correction_.empty()) gasPairLoop<D, false>(P_, grid_, gasBalance_, volumeForm, betaOverAlpha, nullptr);
+    else gasPairLoop<D, true>(P_, grid_, gasBalance_, volumeForm, betaOverAlpha, correction_.data());
 }
 
 template <int D>
@@ -245,9 +249,11 @@ void Simulation<D>::pairPass1() {
     const bool solidEq19 = spec_.numerics.volumeContinuityGasOnly;  // "volume_gas": solids use Eq. 19
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
-#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    pass1Balance_.prepare();
+#pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
-        const auto [first, last] = threadWorkRange(grid_);
+        const auto [first, last] = pass1Balance_.range(grid_);
+        const double start = omp_get_wtime();
         for (std::size_t a = first; a < last; ++a) {
             const Vec va = P_.v[a];
             const double rhoa = P_.rho[a];
@@ -283,7 +289,9 @@ void Simulation<D>::pairPass1() {
                 }
             }
         }
+        pass1Balance_.record(omp_get_wtime() - start);
     }
+    pass1Balance_.update();
 }
 
 template <int D>
@@ -299,9 +307,11 @@ void Simulation<D>::pairPass2() {
     const double betaOverAlpha = nu.betaOverAlpha;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
     interfaceWorkRate_.resize(n);
-#pragma omp parallel  // one contiguous range of equal work per thread (NeighborGrid::workSplit)
+    pass2Balance_.prepare();
+#pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
-        const auto [first, last] = threadWorkRange(grid_);
+        const auto [first, last] = pass2Balance_.range(grid_);
+        const double start = omp_get_wtime();
         for (std::size_t a = first; a < last; ++a) {
             const Vec va = P_.v[a];
             const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
@@ -360,7 +370,9 @@ void Simulation<D>::pairPass2() {
             P_.dedt[a] = dedt;
             interfaceWorkRate_[a] = toInterface;
         }
+        pass2Balance_.record(omp_get_wtime() - start);
     }
+    pass2Balance_.update();
     // Serial, fixed order: the same sum for any thread count.
     double total = 0;
     for (std::size_t a = 0; a < n; ++a) total += P_.mass[a] * interfaceWorkRate_[a];

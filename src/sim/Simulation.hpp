@@ -11,6 +11,7 @@
 #include "io/CaseSpec.hpp"
 #include "material/GradyKipp.hpp"
 #include "physics/SolidStress.hpp"
+#include "sim/LoadBalance.hpp"
 #include "sph/NeighborGrid.hpp"
 #include "io/Checkpoint.hpp"
 #include "sph/Particles.hpp"
@@ -110,6 +111,9 @@ private:
     const CaseSpec& spec_;
     Particles<D> P_;
     NeighborGrid<D> grid_;
+    /// The threads' shares of each pair loop (LoadBalance.hpp): the gas loop, the two passes with
+    /// solids and the gradient correction.
+    LoadBalance gasBalance_, pass1Balance_, pass2Balance_, correctionBalance_;
     bool hasOpenJoints_ = false;  ///< rock cut into bodies by joints with an aperture
     SolidContext solidContext(int material) const;
 

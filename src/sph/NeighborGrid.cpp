@@ -269,8 +269,16 @@ std::size_t NeighborGrid<D>::workSplit(std::size_t part, std::size_t parts) cons
     const std::size_t n = offset_.empty() ? 0 : offset_.size() - 1;
     if (part == 0 || n == 0) return 0;
     if (part >= parts) return n;
+    return workSplitAt(static_cast<double>(part) / static_cast<double>(parts));
+}
+
+template <int D>
+std::size_t NeighborGrid<D>::workSplitAt(double fraction) const {
+    const std::size_t n = offset_.empty() ? 0 : offset_.size() - 1;
+    if (!(fraction > 0) || n == 0) return 0;
+    if (fraction >= 1) return n;
     // work before particle a: offset_[a] + a, increasing in a; the first a at or past the share
-    const double share = static_cast<double>(offset_[n] + n) * static_cast<double>(part) / static_cast<double>(parts);
+    const double share = static_cast<double>(offset_[n] + n) * fraction;
     std::size_t lo = 0, hi = n;
     while (lo < hi) {
         const std::size_t mid = lo + (hi - lo) / 2;

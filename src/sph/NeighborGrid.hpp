@@ -53,10 +53,13 @@ public:
 
     /// First particle of the part-th of `parts` contiguous ranges of particles with about equal
     /// pair-loop work (neighbours plus one per particle) after the last build; workSplit(0, p) = 0,
-    /// workSplit(p, p) = n. The pair loops give each thread one such range: a contiguous range
+    /// workSplit(p, p) = n.
+    std::size_t workSplit(std::size_t part, std::size_t parts) const;
+    /// The first particle at or past the given fraction (0..1) of the pair-loop work: the pair
+    /// loops give each thread one contiguous range between two such points (LoadBalance), which
     /// keeps the fields of a thread's neighbours in its own cache, where interleaved chunks of a
     /// dynamic schedule made both threads fetch the same ones (docs/benchmarks.md, 2026-12-20).
-    std::size_t workSplit(std::size_t part, std::size_t parts) const;
+    std::size_t workSplitAt(double fraction) const;
 
     /// Linear (fine-grid) cell index of every particle after the last build (storage reordering);
     /// inactive particles get one past the last cell.
