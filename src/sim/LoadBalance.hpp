@@ -47,9 +47,8 @@ public:
         if (threads != share_.size()) return {grid.workSplit(t, threads), grid.workSplit(t + 1, threads)};
         double before = 0;
         for (std::size_t k = 0; k < t; ++k) before += share_[k];
-        const std::size_t first = t == 0 ? 0 : grid.workSplitAt(before);
-        const std::size_t last = t + 1 == threads ? grid.workSplit(1, 1) : grid.workSplitAt(before + share_[t]);
-        return {first, last};
+        // the last range ends at the last particle whatever the rounding of the shares' sum
+        return {grid.workSplitAt(before), grid.workSplitAt(t + 1 == threads ? 1.0 : before + share_[t])};
     }
 
     /// Inside the region, when the calling thread has done its range: the seconds it took.
@@ -62,20 +61,18 @@ public:
     void update() {
         const std::size_t threads = share_.size();
         if (threads < 2) return;
-        std::vector<double>& speed = speed_;
-        speed.resize(threads);
-        double total = 0;
+        double total = 0;  // the threads' summed speeds, work per second
         for (std::size_t t = 0; t < threads; ++t) {
             if (!(seconds_[t] > 0) || !(share_[t] > 0)) return;  // a thread without a measurement: keep the shares
-            speed[t] = share_[t] / seconds_[t];
-            total += speed[t];
+            total += share_[t] / seconds_[t];
         }
         // Each share stays within [1/4, 7/4] of the even one: a thread preempted for a while
         // keeps part of its range, and measures its speed again when it runs.
         const double even = 1.0 / static_cast<double>(threads);
         double sum = 0;
         for (std::size_t t = 0; t < threads; ++t) {
-            share_[t] = std::clamp((1 - kDamping) * share_[t] + kDamping * speed[t] / total, 0.25 * even, 1.75 * even);
+            const double balanced = share_[t] / seconds_[t] / total;  // the share that finishes with the others
+            share_[t] = std::clamp((1 - kDamping) * share_[t] + kDamping * balanced, 0.25 * even, 1.75 * even);
             sum += share_[t];
         }
         for (double& s : share_) s /= sum;
@@ -87,7 +84,6 @@ public:
 private:
     std::vector<double> share_;    ///< thread t's fraction of the pair-loop work
     std::vector<double> seconds_;  ///< thread t's time in the current call
-    std::vector<double> speed_;    ///< update()'s scratch: thread t's work per second
 };
 
 }  // namespace blastsph
