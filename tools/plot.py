@@ -1024,17 +1024,21 @@ def plot_fragments(args):
         r = h["crushed_radius"] * 1e3
         ax[1].plot(c[0] + r * np.cos(t), c[1] + r * np.sin(t), "c--", lw=1.5, label="crushed zone")
         # each crack as a ray from the wall in the direction of its innermost arc, as long as the
-        # crack, and its tip (x) where the report puts it: a bent or branched crack's tip lies off
-        # the ray (reports before 2026-12-17 have no tip directions: no x)
+        # crack, and its tip where the report puts it (x; o where the crack ends at a free face): a
+        # bent or branched crack's tip lies off the ray (reports before 2026-12-17 have no tip
+        # directions: no x; before 2026-12-20 no free-face flags: all x)
         r0 = h["hole_radius"] * 1e3
+        to_face = h.get("crack_reaches_free_face", [])
         for i, (ang, length) in enumerate(zip(h.get("crack_angles", []), h.get("crack_lengths", []))):
             r1 = r0 + length * 1e3
             ax[1].plot([c[0] + r0 * np.cos(ang), c[0] + r1 * np.cos(ang)],
                        [c[1] + r0 * np.sin(ang), c[1] + r1 * np.sin(ang)], "c-", lw=2)
             if i < len(h.get("crack_tip_angles", [])):
                 tip = h["crack_tip_angles"][i]
-                ax[1].plot(c[0] + r1 * np.cos(tip), c[1] + r1 * np.sin(tip), "cx", ms=9, mew=2.5)
-    ax[1].set_title("damage; crushed zone --, cracks: rays, tips x")
+                face = i < len(to_face) and to_face[i]
+                ax[1].plot(c[0] + r1 * np.cos(tip), c[1] + r1 * np.sin(tip), "co" if face else "cx",
+                           ms=7 if face else 9, mew=2.5, mfc="none" if face else None)
+    ax[1].set_title("damage; crushed zone --, cracks: rays,\ntips x (o: at a free face)")
     for a in ax:
         a.set_aspect("equal")
         a.set_xlabel(f"{names[0]} (mm)")

@@ -54,8 +54,8 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         else if (report.dim == 3 && !cylinder) s += "no crack count (compact 3D hole)\n";
         else if (!h.cracksTraced) s += "no cracks traced (no rock in its mid-plane)\n";
         else
-            s += fmt::format("{} radial cracks{} (longest {:.1f} mm)\n", h.crackCount,
-                             cylinder ? " in its mid-plane" : "", h.maxCrackLength * 1e3);
+            s += fmt::format("{} radial cracks{} (longest {:.1f} mm; {} reach a free face)\n", h.crackCount,
+                             cylinder ? " in its mid-plane" : "", h.maxCrackLength * 1e3, h.cracksToFace);
     }
     // What the resolution limits: one-particle fragments are the lattice, not the rock; a fit to a
     // handful of sizes says little.

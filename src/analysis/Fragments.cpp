@@ -184,16 +184,86 @@ private:
     std::vector<std::size_t> items_;
 };
 
+/// Which points of the plane are exterior void: farther than hbar from every particle and
+/// connected, through such points, to the edge of a square round the circles (a free face, an open
+/// joint through the block), as opposed to a void enclosed by the rock (an opened crack). A raster
+/// of cells of hbar/4 (coarser for a very large square), a cell empty when its centre is at least
+/// hbar from every particle, flooded from the empty cells on the square's edge.
+class ExteriorVoid {
+public:
+    ExteriorVoid(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                 const Eigen::Vector2d& centre, double halfWidth, double hbar) {
+        cell_ = 0.25 * hbar;
+        while (std::pow(2.0 * halfWidth / cell_ + 3.0, 2) > 4e7) cell_ *= 1.5;
+        n_ = static_cast<long>(std::ceil(2.0 * halfWidth / cell_)) + 3;
+        origin_ = centre - Eigen::Vector2d::Constant(0.5 * static_cast<double>(n_) * cell_);
+        std::vector<char> empty(static_cast<std::size_t>(n_ * n_), 1);
+        const long reach = static_cast<long>(std::ceil(hbar / cell_));
+        for (const auto* pts : {&a, &b})
+            for (const Eigen::Vector2d& q : *pts) {
+                const long ci = static_cast<long>(std::floor((q[0] - origin_[0]) / cell_));
+                const long cj = static_cast<long>(std::floor((q[1] - origin_[1]) / cell_));
+                for (long j = std::max(0L, cj - reach); j <= std::min(n_ - 1, cj + reach); ++j)
+                    for (long i = std::max(0L, ci - reach); i <= std::min(n_ - 1, ci + reach); ++i)
+                        if ((cellCentre(i, j) - q).squaredNorm() < hbar * hbar) empty[index(i, j)] = 0;
+            }
+        exterior_.assign(empty.size(), 0);
+        std::vector<long> stack;
+        auto seed = [&](long i, long j) {
+            if (empty[index(i, j)] && !exterior_[index(i, j)]) {
+                exterior_[index(i, j)] = 1;
+                stack.push_back(i + n_ * j);
+            }
+        };
+        for (long k = 0; k < n_; ++k) {
+            seed(k, 0);
+            seed(k, n_ - 1);
+            seed(0, k);
+            seed(n_ - 1, k);
+        }
+        while (!stack.empty()) {
+            const long c = stack.back();
+            stack.pop_back();
+            const long i = c % n_, j = c / n_;
+            if (i > 0) seed(i - 1, j);
+            if (i + 1 < n_) seed(i + 1, j);
+            if (j > 0) seed(i, j - 1);
+            if (j + 1 < n_) seed(i, j + 1);
+        }
+    }
+    bool at(const Eigen::Vector2d& q) const {
+        const long i = static_cast<long>(std::floor((q[0] - origin_[0]) / cell_));
+        const long j = static_cast<long>(std::floor((q[1] - origin_[1]) / cell_));
+        return i < 0 || j < 0 || i >= n_ || j >= n_ || exterior_[index(i, j)];
+    }
+
+private:
+    std::size_t index(long i, long j) const { return static_cast<std::size_t>(i + n_ * j); }
+    Eigen::Vector2d cellCentre(long i, long j) const {
+        return origin_ + cell_ * Eigen::Vector2d(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5);
+    }
+    double cell_ = 1;
+    long n_ = 1;
+    Eigen::Vector2d origin_;
+    std::vector<char> exterior_;
+};
+
 struct Arc {
     double a0, a1;  ///< angular interval [a0, a1], a0 in [0, 2 pi), a1 > a0 (may pass 2 pi)
     int circle;
+    bool face;      ///< borders a void run: the damaged rock reaches a free surface on this circle
 };
 
-enum Sample : char { Intact = 0, Damaged = 1, Outside = 2 };
+/// A sample: the nearest of the hole's rock is intact or damaged; "outside" has none of it within
+/// hbar but another particle (another hole's rock, gas, stemming) or lies in a void enclosed by
+/// the rock; "void" has no particle within hbar and is exterior (ExteriorVoid).
+enum Sample : char { Intact = 0, Damaged = 1, Outside = 2, Void = 3 };
 
-/// Damaged arcs on one circle (header: runs of damaged samples, short outside runs between two
-/// damaged runs count as damaged, no arcs without an intact sample).
-void circleArcs(const std::vector<char>& s, double r, double hbar, int circle, std::vector<Arc>& out) {
+/// Damaged arcs on one circle (header: runs of damaged samples, short outside or void runs between
+/// two damaged runs count as damaged, no arcs without an intact sample; an arc next to a void run
+/// is a face arc), and the void runs left (voids, each with face = true).
+void circleArcs(const std::vector<char>& s, double r, double hbar, int circle, std::vector<Arc>& out,
+                std::vector<Arc>& voids) {
     const long M = static_cast<long>(s.size());
     long k0 = -1;
     for (long k = 0; k < M; ++k)
@@ -208,16 +278,21 @@ void circleArcs(const std::vector<char>& s, double r, double hbar, int circle, s
     }
     const double sampleArc = 2.0 * kPi * r / static_cast<double>(M);
     for (std::size_t i = 1; i + 1 < runs.size(); ++i)
-        if (runs[i].state == Outside && runs[i - 1].state == Damaged && runs[i + 1].state == Damaged &&
-            static_cast<double>(runs[i].len) * sampleArc <= 4.0 * hbar)
+        if ((runs[i].state == Outside || runs[i].state == Void) && runs[i - 1].state == Damaged &&
+            runs[i + 1].state == Damaged && static_cast<double>(runs[i].len) * sampleArc <= 4.0 * hbar)
             runs[i].state = Damaged;
+    auto angleOf = [&](long start) { return 2.0 * kPi * static_cast<double>((k0 + start) % M) / static_cast<double>(M); };
+    auto span = [&](long len) { return 2.0 * kPi * static_cast<double>(len) / static_cast<double>(M); };
+    for (const Run& run : runs)
+        if (run.state == Void) voids.push_back({angleOf(run.start), angleOf(run.start) + span(run.len), circle, true});
     for (std::size_t i = 0; i < runs.size();) {
         if (runs[i].state != Damaged) { ++i; continue; }
         const long start = runs[i].start;
+        const bool voidBefore = runs[i - 1].state == Void;  // i >= 1: run 0 is intact
         long len = 0;
         for (; i < runs.size() && runs[i].state == Damaged; ++i) len += runs[i].len;
-        const double a0 = 2.0 * kPi * static_cast<double>((k0 + start) % M) / static_cast<double>(M);
-        out.push_back({a0, a0 + 2.0 * kPi * static_cast<double>(len) / static_cast<double>(M), circle});
+        const bool voidAfter = i < runs.size() && runs[i].state == Void;  // after the last: run 0
+        out.push_back({angleOf(start), angleOf(start) + span(len), circle, voidBefore || voidAfter});
     }
 }
 
@@ -232,12 +307,14 @@ double midAngle(const Arc& a) {
     return std::atan2(std::sin(t), std::cos(t));
 }
 
-/// The cracks round the hole centred at c (in the locator's plane coordinates), out to dmax.
+/// The cracks round the hole centred at c (in the locators' plane coordinates), out to dmax. rock
+/// holds the hole's rock (damage rockDamage), others every other particle of the plane.
 void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<double>& rockDamage,
-                  const NearestPoint2& locator, double dmax, double hbar, const FragmentOptions& opt) {
+                  const NearestPoint2& rock, const NearestPoint2& others, const ExteriorVoid& exterior,
+                  double dmax, double hbar, const FragmentOptions& opt) {
     const double rs = hole.crushedRadius + hbar, dr = 0.5 * hbar;
-    std::vector<Arc> arcs;
-    std::vector<std::size_t> circleStart{0};
+    std::vector<Arc> arcs, voids;
+    std::vector<std::size_t> circleStart{0}, voidStart{0};
     std::vector<char> s;
     for (int j = 0;; ++j) {
         const double r = rs + j * dr;
@@ -246,30 +323,56 @@ void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<
         s.assign(static_cast<std::size_t>(M), Outside);
         for (long k = 0; k < M; ++k) {
             const double t = 2.0 * kPi * (static_cast<double>(k) + 0.5) / static_cast<double>(M);
-            const long b = locator.nearest(c + r * Eigen::Vector2d(std::cos(t), std::sin(t)), hbar);
-            if (b >= 0) s[k] = rockDamage[static_cast<std::size_t>(b)] >= opt.damageThreshold ? Damaged : Intact;
+            const Eigen::Vector2d q = c + r * Eigen::Vector2d(std::cos(t), std::sin(t));
+            if (const long b = rock.nearest(q, hbar); b >= 0)
+                s[k] = rockDamage[static_cast<std::size_t>(b)] >= opt.damageThreshold ? Damaged : Intact;
+            else if (others.nearest(q, hbar) < 0 && exterior.at(q))
+                s[k] = Void;
         }
-        circleArcs(s, r, hbar, j, arcs);
+        circleArcs(s, r, hbar, j, arcs, voids);
         circleStart.push_back(arcs.size());
+        voidStart.push_back(voids.size());
         hole.circleRadius.push_back(r);
         hole.circleArcs.push_back(static_cast<int>(circleStart[j + 1] - circleStart[j]));
     }
+    // Cracks are the components of the linked interior (non-face) arcs. A face arc linked to one of
+    // a crack's arcs, or a void run within two circles of one overlapping it, is where that crack
+    // reaches a free surface (the second: a crack meeting an undamaged face). Face arcs link nothing
+    // further, so a crack does not run on along a damaged face, nor do two cracks join through one.
     const int nCircles = static_cast<int>(hole.circleRadius.size());
     UnionFind uf(arcs.size());
+    std::vector<long> faceCircle(arcs.size(), -1);  // per interior arc: the first face circle it links to
+    auto touchFace = [&](std::size_t interior, const Arc& face) {
+        if (faceCircle[interior] < 0 || face.circle < faceCircle[interior]) faceCircle[interior] = face.circle;
+    };
     for (int j = 0; j < nCircles; ++j)
         for (int jj = j + 1; jj <= std::min(nCircles - 1, j + 2); ++jj) {
             const double tol = hbar / hole.circleRadius[j];
             for (std::size_t a = circleStart[j]; a < circleStart[j + 1]; ++a)
-                for (std::size_t b = circleStart[jj]; b < circleStart[jj + 1]; ++b)
-                    if (arcsOverlap(arcs[a], arcs[b], tol)) uf.unite(a, b);
+                for (std::size_t b = circleStart[jj]; b < circleStart[jj + 1]; ++b) {
+                    if ((arcs[a].face && arcs[b].face) || !arcsOverlap(arcs[a], arcs[b], tol)) continue;
+                    if (arcs[a].face) touchFace(b, arcs[a]);
+                    else if (arcs[b].face) touchFace(a, arcs[b]);
+                    else uf.unite(a, b);
+                }
+        }
+    for (int j = 0; j < nCircles; ++j)
+        for (int jj = std::max(0, j - 2); jj <= std::min(nCircles - 1, j + 2); ++jj) {
+            if (jj == j) continue;
+            const double tol = hbar / hole.circleRadius[std::min(j, jj)];
+            for (std::size_t a = circleStart[j]; a < circleStart[j + 1]; ++a)
+                for (std::size_t v = voidStart[jj]; v < voidStart[jj + 1]; ++v)
+                    if (!arcs[a].face && arcsOverlap(arcs[a], voids[v], tol)) touchFace(a, voids[v]);
         }
     // Components: arcs are stored circle by circle, so the first arc met of a component lies on its
     // innermost circle; its outermost arc is the first one met on its largest circle.
-    std::vector<long> inner(arcs.size(), -1), outer(arcs.size(), -1);
+    std::vector<long> inner(arcs.size(), -1), outer(arcs.size(), -1), face(arcs.size(), -1);
     for (std::size_t a = 0; a < arcs.size(); ++a) {
+        if (arcs[a].face) continue;
         const std::size_t r = uf.find(a);
         if (inner[r] < 0) inner[r] = static_cast<long>(a);
         if (outer[r] < 0 || arcs[a].circle > arcs[outer[r]].circle) outer[r] = static_cast<long>(a);
+        if (faceCircle[a] >= 0 && (face[r] < 0 || faceCircle[a] < face[r])) face[r] = faceCircle[a];
     }
     double sum = 0.0;
     for (std::size_t r = 0; r < arcs.size(); ++r) {
@@ -279,13 +382,19 @@ void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<
         RadialCrack crack;
         crack.rInner = hole.circleRadius[in.circle];
         crack.rOuter = hole.circleRadius[out.circle];
+        crack.tipAngle = midAngle(out);
+        crack.reachesFace = face[r] >= 0;
+        if (crack.reachesFace) {
+            crack.faceRadius = hole.circleRadius[static_cast<std::size_t>(face[r])];
+            crack.rOuter = std::max(crack.rOuter, crack.faceRadius);
+        }
         if (crack.rOuter - crack.rInner < opt.minCrackLength * hbar * (1.0 - 1e-12)) continue;
         crack.angle = midAngle(in);
-        crack.tipAngle = midAngle(out);
         crack.fromCrushedZone = crack.rInner <= rs + hbar * (1.0 + 1e-12);
         crack.length = crack.fromCrushedZone ? crack.rOuter - hole.holeRadius : crack.rOuter - crack.rInner;
         if (crack.fromCrushedZone) {
             ++hole.crackCount;
+            hole.cracksToFace += crack.reachesFace;
             sum += crack.length;
             hole.maxCrackLength = std::max(hole.maxCrackLength, crack.length);
         }
@@ -365,6 +474,7 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         samples.reserve(rock.size());
         std::vector<Eigen::Vector2d> planeX;  // the rock whose cracks are traced: 2D all of the hole's,
         std::vector<double> planeDamage;      // a cylinder's near its mid-plane, in (u, w)
+        std::vector<char> inPlane(n, 0);      // particles in planeX
         const auto [u, w] = cylinder ? planeAxes(geometry.axis) : std::pair<Vec3, Vec3>{};
         double dmin = std::numeric_limits<double>::infinity(), wallFromNearest = 0.0;
         for (std::size_t i = 0; i < rock.size(); ++i) {
@@ -379,10 +489,12 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                 if (std::abs(along) < slab) {
                     planeX.emplace_back(r.dot(u), r.dot(w));
                     planeDamage.push_back(P.damage[a]);
+                    inPlane[a] = 1;
                 }
             } else if constexpr (D == 2) {
                 planeX.push_back(P.x[a]);
                 planeDamage.push_back(P.damage[a]);
+                inPlane[a] = 1;
             }
             samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
             ++hole.measuredParticles;
@@ -396,8 +508,25 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                          [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
         hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
         if (!samples.empty() && (D == 2 || cylinder) && !planeX.empty()) {
+            // Every other particle of the plane (layer) within the circles' reach: where none is
+            // near, a sample is void.
             const Eigen::Vector2d centre = D == 2 ? Eigen::Vector2d(c.head<2>()) : Eigen::Vector2d::Zero();
-            radialCracks(hole, centre, planeDamage, NearestPoint2(planeX, hbar), samples.back().d, hbar, opt);
+            const double reach = samples.back().d + hbar;
+            std::vector<Eigen::Vector2d> otherX;
+            for (std::size_t a = 0; a < n; ++a) {
+                if (inPlane[a]) continue;
+                Eigen::Vector2d q;
+                if constexpr (D == 2) {
+                    q = P.x[a];
+                } else {
+                    const Vec3 r = embed<D>(typename Dim<D>::Vec(P.x[a] - c.template head<D>()));
+                    if (!(std::abs(r.dot(geometry.axis)) < slab)) continue;
+                    q = Eigen::Vector2d(r.dot(u), r.dot(w));
+                }
+                if ((q - centre).norm() <= reach) otherX.push_back(q);
+            }
+            radialCracks(hole, centre, planeDamage, NearestPoint2(planeX, hbar), NearestPoint2(otherX, hbar),
+                         ExteriorVoid(planeX, otherX, centre, reach + hbar, hbar), samples.back().d, hbar, opt);
             hole.cracksTraced = true;
         }
         report.holes.push_back(std::move(hole));
@@ -554,11 +683,13 @@ JsonObject fragmentsJson(const FragmentReport& report) {
     for (std::size_t k = 0; k < report.holes.size(); ++k) {
         const HoleReport& h = report.holes[k];
         std::vector<double> lengths, angles, tips;
+        std::vector<bool> toFace;
         for (const RadialCrack& c : h.cracks)
             if (c.fromCrushedZone) {
                 lengths.push_back(c.length);
                 angles.push_back(c.angle);
                 tips.push_back(c.tipAngle);
+                toFace.push_back(c.reachesFace);
             }
         JsonObject o;
         o.add("centre", std::vector<double>{h.centre[0], h.centre[1], h.centre[2]});
@@ -575,6 +706,8 @@ JsonObject fragmentsJson(const FragmentReport& report) {
             .add("crack_lengths", lengths)
             .add("crack_angles", angles)
             .add("crack_tip_angles", tips)
+            .add("crack_reaches_free_face", toFace)
+            .add("cracks_to_free_face", static_cast<long>(h.cracksToFace))
             .add("max_crack_length", h.maxCrackLength)
             .add("mean_crack_length", h.meanCrackLength)
             .add("other_cracks", static_cast<long>(h.cracks.size()) - h.crackCount)

@@ -61,16 +61,29 @@
 //   and w near y, and for a horizontal hole along y u = -x, w = z. Circles r_j = r_s + j hbar/2,
 //   r_s = R_c + hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
-//   particle within hbar ("outside" if there is none). Samples with damage >= damageThreshold are
-//   damaged; an outside run no longer than 4 hbar between two damaged runs is an open crack and
-//   counts as damaged; a circle without any intact sample has no arcs (a damaged ring, not cracks).
-//   An arc is a maximal run of damaged samples. Arcs on circles j and j+1 or j+2 are linked when
-//   their angular intervals, each widened by hbar/r, overlap; a crack is a connected set of linked
-//   arcs (a branched crack is one crack; its tip is its farthest arc). rInner, rOuter = smallest
-//   and largest circle radius of its arcs; cracks with rOuter - rInner < minCrackLength * hbar are
+//   particle within hbar; without one it is "void" if no particle at all is within hbar (in 3D none
+//   of the plane's layer) and the point is connected through such points to the edge of a square
+//   round the circles (on a raster of hbar/4: an exterior void, beyond a free face or in an open
+//   joint through the block), else "outside" (another hole's rock, gas, stemming, or a void
+//   enclosed by the rock, such as an opened crack). Samples with
+//   damage >= damageThreshold are damaged; an outside or void run no longer than 4 hbar between two
+//   damaged runs is an open crack and counts as damaged; a circle without any intact sample has no
+//   arcs (a damaged ring, not cracks). An arc is a maximal run of damaged samples; a face arc is
+//   one next to a void run (damaged rock at a free surface: a free face, an open joint). Arcs on
+//   circles j and j+1 or j+2 are linked when their angular intervals, each widened by hbar/r,
+//   overlap; a crack is a connected set of linked interior (non-face) arcs (a branched crack is one
+//   crack; its tip is its farthest arc). A crack reaches a free face where one of its arcs is
+//   linked to a face arc, or overlaps, in the same way, a void run on a circle within two of its
+//   own (a crack meeting an undamaged face): faceRadius is the smallest such circle radius. Face
+//   arcs link nothing further, so a crack ends at the face it reaches instead of running on along
+//   a damaged face band to the block's corners, two cracks reaching one band stay two, and the
+//   band itself is no crack. rInner, rOuter = smallest and largest circle radius of its arcs (and
+//   of faceRadius); cracks with rOuter - rInner < minCrackLength * hbar are
 //   dropped (isolated damaged particles, noise). A crack starting at rInner <= r_s + hbar is a
 //   radial crack from the crushed zone: crackCount counts these, and their length is rOuter - r_w
-//   (from the hole wall to the tip). Other cracks (initiated away from the hole, e.g. at free faces
+//   (from the hole wall to the tip; cracksToFace counts those that reach a free face). Tips are
+//   where the circles last see damage, so a crack that reaches a face ends up to hbar beyond the
+//   face's outermost particles. Other cracks (initiated away from the hole, e.g. at free faces
 //   or another hole) are listed with fromCrushedZone = false and length rOuter - rInner. Also
 //   reported: the number of arcs on every circle, and on the circle nearest the reference radius
 //   max(1.5 R_c, r_s) (the plain "count on a circle").
@@ -116,6 +129,8 @@ struct RadialCrack {
     double rInner = 0, rOuter = 0;  ///< radial extent (circle radii)
     double length = 0;    ///< rOuter - hole wall if fromCrushedZone, else rOuter - rInner
     bool fromCrushedZone = false;
+    bool reachesFace = false;  ///< it reaches a free surface (a void beside the rock)
+    double faceRadius = 0;     ///< the circle radius where it first does (0 if it does not)
 };
 
 struct HoleReport {
@@ -129,6 +144,7 @@ struct HoleReport {
     bool crushedToEdge = false;  ///< crushed rock reaches the farthest rock: R_c is a lower bound
     bool cracksTraced = false;  ///< 2D, or a cylindrical hole with rock in its mid-plane
     int crackCount = 0;        ///< radial cracks from the crushed zone
+    int cracksToFace = 0;      ///< of those, the ones that reach a free surface
     double maxCrackLength = 0, meanCrackLength = 0;  ///< over those cracks, 0 if none
     double referenceRadius = 0;  ///< max(1.5 R_c, r_s)
     int arcsAtReference = 0;     ///< damaged arcs on the circle nearest referenceRadius

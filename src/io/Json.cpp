@@ -50,6 +50,13 @@ JsonObject& JsonObject::add(const std::string& key, const std::vector<double>& v
     items_.emplace_back(key, s + "]");
     return *this;
 }
+JsonObject& JsonObject::add(const std::string& key, const std::vector<bool>& values) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < values.size(); ++i) s += std::string(i ? ", " : "") + (values[i] ? "true" : "false");
+    order_.push_back(static_cast<int>(items_.size()));
+    items_.emplace_back(key, s + "]");
+    return *this;
+}
 JsonObject& JsonObject::add(const std::string& key, const JsonObject& child) {
     order_.push_back(-static_cast<int>(children_.size()) - 1);
     children_.emplace_back(key, child);

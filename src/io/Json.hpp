@@ -14,6 +14,7 @@ public:
     JsonObject& add(const std::string& key, const char* value) { return add(key, std::string(value)); }
     JsonObject& add(const std::string& key, bool value);
     JsonObject& add(const std::string& key, const std::vector<double>& values);
+    JsonObject& add(const std::string& key, const std::vector<bool>& values);
     JsonObject& add(const std::string& key, const JsonObject& child);
     std::string str(int indent = 0) const;
 

@@ -627,6 +627,99 @@ TEST(Fragments, EachHoleIsMeasuredOverItsOwnRock) {
     EXPECT_FALSE(findFragments(P, {kRock}, opt).holes[0].cracks.empty());
 }
 
+// Cracks that reach a free face end there. A hole 40 dx above the bottom face of a block whose
+// bottom 3 dx are fully damaged (spall); crack A runs straight down into that band, crack B
+// 35 degrees beside it into the band too, crack C upwards, ending inside the rock. A and B stay two
+// cracks (they do not join through the band), each ends at the face instead of running along the
+// band to the block's corners, and C does not reach a face. The band alone is no crack. The same
+// block with an open gap (no particles) instead of the band: A ends at the gap, a free face too.
+TEST(Fragments, CracksEndAtTheFreeFaceTheyReach) {
+    const double dx = 1e-3;
+    const Vec3 c(60 * dx, 40.5 * dx, 0.0);
+    const double down = -kPi / 2, beside = -kPi / 2 + 35.0 * kPi / 180.0, up = kPi / 2;
+    auto field = [&](bool band) {
+        Particles<2> P = lattice<2>({120, 100}, dx);
+        std::mt19937_64 rng(5);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const Eigen::Vector2d d = P.x[a] - c.head<2>();
+            if (d.norm() < 4 * dx) { P.material[a] = kGas; continue; }
+            P.damage[a] = 0.6 * static_cast<double>(rng() >> 11) / 9007199254740992.0;  // < 0.9
+            if (d.norm() < 10 * dx || (band && P.x[a][1] < 3 * dx)) P.damage[a] = 1.0;
+            for (const auto& [t, to] : {std::pair{down, 50.0}, std::pair{beside, 60.0}, std::pair{up, 30.0}}) {
+                const Eigen::Vector2d e(std::cos(t), std::sin(t));
+                if (d.dot(e) > 9 * dx && d.dot(e) < to * dx && std::abs(d[0] * e[1] - d[1] * e[0]) < 0.75 * dx)
+                    P.damage[a] = 1.0;
+            }
+        }
+        return P;
+    };
+    FragmentOptions opt;
+    opt.holes = {{c}};
+    auto describe = [dx](const HoleReport& r) {
+        std::string list;
+        for (const RadialCrack& k : r.cracks)
+            list += "angle " + std::to_string(k.angle) + " r " + std::to_string(k.rInner / dx) + ".." +
+                    std::to_string(k.rOuter / dx) + " dx" + (k.reachesFace ? " to the face" : "") +
+                    (k.fromCrushedZone ? " (from crushed zone)\n" : "\n");
+        return list;
+    };
+    const HoleReport h = findFragments(field(true), {kRock}, opt).holes[0];
+    const std::string list = describe(h);
+    ASSERT_EQ(h.crackCount, 3) << list;
+    EXPECT_EQ(h.cracksToFace, 2) << list;
+    ASSERT_EQ(h.cracks.size(), 3u) << list;  // the band is not a crack
+    // Sorted by angle: A (-pi/2), B (-0.96), C (pi/2). A sample sees rock within hbar = 1.2 dx of
+    // a particle, so the circles see the face at the last particle row, 40 dx below the centre,
+    // plus hbar, and B reach the band (top row at 2.5 dx) at (40.5 - 2.5) dx / cos 35 + hbar, less
+    // the hbar of arc by which arcs link; circles are 0.6 dx apart.
+    const RadialCrack &A = h.cracks[0], &B = h.cracks[1], &C = h.cracks[2];
+    EXPECT_NEAR(A.angle, down, 0.1);
+    EXPECT_NEAR(B.angle, beside, 0.1);
+    EXPECT_NEAR(C.angle, up, 0.1);
+    EXPECT_TRUE(A.reachesFace);
+    EXPECT_TRUE(B.reachesFace);
+    EXPECT_FALSE(C.reachesFace);
+    EXPECT_NEAR(A.rOuter, 41.2 * dx, 0.75 * dx) << list;
+    EXPECT_NEAR(B.rOuter, 38 * dx / std::cos(35.0 * kPi / 180.0), 2.0 * dx) << list;
+    EXPECT_NEAR(C.rOuter, 30 * dx, 1.5 * dx) << list;
+    EXPECT_NEAR(A.length, A.rOuter - h.holeRadius, 1e-12);
+    EXPECT_GE(A.rOuter, A.faceRadius);
+
+    // The same cracks without the band, the block cut at 16 dx < y < 20 dx by an open gap (no
+    // particles): A and B end at the gap's upper face, a free face without damage, met
+    // perpendicularly by A (its last row 20 dx below the centre, seen at 20 dx + hbar) and at
+    // 35 degrees by B (20 dx / cos 35, less the linking hbar of arc). An enclosed void of 6 x 6 dx
+    // on C's path, 18-24 dx above the centre (an opened crack, not a face), cuts C in two, and
+    // neither part reaches a face.
+    Particles<2> gap = field(false);
+    auto removed = [&](const Particles<2>::Vec& x) {
+        return (x[1] > 16 * dx && x[1] < 20 * dx) ||
+               (std::abs(x[0] - c[0]) < 3 * dx && x[1] > c[1] + 18 * dx && x[1] < c[1] + 24 * dx);
+    };
+    std::vector<std::size_t> order;
+    for (std::size_t a = 0; a < gap.size(); ++a)
+        if (!removed(gap.x[a])) order.push_back(a);
+    const std::size_t kept = order.size();
+    for (std::size_t a = 0; a < gap.size(); ++a)
+        if (removed(gap.x[a])) order.push_back(a);
+    gap.reorder(order);
+    gap.resize(kept);
+    const HoleReport g = findFragments(gap, {kRock}, opt).holes[0];
+    const std::string glist = describe(g);
+    ASSERT_EQ(g.crackCount, 3) << glist;
+    EXPECT_EQ(g.cracksToFace, 2) << glist;
+    for (const RadialCrack& k : g.cracks) {
+        if (!k.fromCrushedZone) {  // A's and B's parts below the gap reach it; C's beyond the void
+            EXPECT_EQ(k.reachesFace, std::abs(k.angle - up) > 0.1) << glist;
+            continue;
+        }
+        if (std::abs(k.angle - down) < 0.1) EXPECT_NEAR(k.rOuter, 21.2 * dx, 0.75 * dx) << glist;
+        else if (std::abs(k.angle - beside) < 0.1)
+            EXPECT_NEAR(k.rOuter, 20 * dx / std::cos(35.0 * kPi / 180.0), 2.0 * dx) << glist;
+        else EXPECT_FALSE(k.reachesFace) << glist;
+    }
+}
+
 // Crushed rock out to the farthest rock particle: the crushed radius is the block's, flagged.
 TEST(Fragments, CrushedToTheEdgeIsFlagged) {
     CrackField f = crackField();
