@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "analysis/Fragments.hpp"
 #include "analysis/SizeDistribution.hpp"
@@ -56,6 +57,17 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         else
             s += fmt::format("{} radial cracks{} (longest {:.1f} mm; {} reach a free face)\n", h.crackCount,
                              cylinder ? " in its mid-plane" : "", h.maxCrackLength * 1e3, h.cracksToFace);
+        if (!h.profile.empty()) {
+            std::vector<std::string> crushed, cracks;
+            for (const PlaneProfile& p : h.profile) {
+                crushed.push_back(p.rockParticles > 0 ? fmt::format("{:.1f}", p.crushedRadius * 1e3) : "-");
+                cracks.push_back(p.rockParticles > 0 ? std::to_string(p.crackCount) : "-");
+            }
+            s += fmt::format("  along its axis, bottom to top ({} planes {:.1f} mm apart): crushed radius {} mm; "
+                             "radial cracks {}\n", h.profile.size(),
+                             h.profile.size() > 1 ? (h.profile[1].along - h.profile[0].along) * 1e3 : 0.0,
+                             fmt::join(crushed, " / "), fmt::join(cracks, " / "));
+        }
     }
     // What the resolution limits: one-particle fragments are the lattice, not the rock; a fit to a
     // handful of sizes says little.

@@ -80,6 +80,7 @@ void checkInput(const Particles<D>& P, const FragmentOptions& opt) {
                                         "positive spacing and a half-length longer than it");
     }
     if (!(opt.bondBlockRadius >= 0.0)) throw std::invalid_argument("findFragments: bondBlockRadius must be >= 0");
+    if (opt.profilePlanes < 0) throw std::invalid_argument("findFragments: profilePlanes must be >= 0");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -430,6 +431,98 @@ double holeDistance(const BlastHole& h, const Vec3& x) {
     return (r - along * h.axis).norm();
 }
 
+/// One plane through a hole, in its in-plane coordinates (2D: the plane itself, absolute
+/// coordinates; 3D: the layer |along - s| < slab about the plane normal to the axis at s, (u, w)
+/// about the axis): the hole's measured rock there and every other particle there.
+struct PlaneLayer {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    std::vector<Eigen::Vector2d> rockX, otherX;
+    std::vector<double> rockDamage;
+    std::vector<RadialSample> samples;  ///< the layer's rock by distance from the centre, sorted
+    double wall = 0;                    ///< the nearest rock's distance less half its spacing
+};
+
+struct PlaneFrame {
+    Vec3 c, axis, u, w;  ///< hole centre; axis zero in 2D
+    double slab = 0;
+};
+
+template <int D>
+PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& mine, const PlaneFrame& f, double s,
+                      const FragmentOptions& opt) {
+    PlaneLayer L;
+    const bool cylinder = !f.axis.isZero(0.0);
+    if (!cylinder) L.centre = Eigen::Vector2d(f.c.head<2>());
+    auto project = [&](std::size_t a, Eigen::Vector2d& q) {
+        if (!cylinder) {
+            if constexpr (D == 2) q = P.x[a];
+            return true;
+        }
+        const Vec3 r = embed<D>(typename Dim<D>::Vec(P.x[a] - f.c.template head<D>())) - s * f.axis;
+        if (!(std::abs(r.dot(f.axis)) < f.slab)) return false;
+        q = Eigen::Vector2d(r.dot(f.u), r.dot(f.w));
+        return true;
+    };
+    std::vector<char> isMine(P.size(), 0);
+    for (std::size_t a : mine) isMine[a] = 1;
+    double dmin = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d q;
+    for (std::size_t a : mine) {
+        if (!project(a, q)) continue;
+        L.rockX.push_back(q);
+        L.rockDamage.push_back(P.damage[a]);
+        const double d = (q - L.centre).norm();
+        L.samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
+        if (d < dmin) {
+            dmin = d;
+            L.wall = std::max(0.0, d - 0.5 * spacingOf(P, a));
+        }
+    }
+    std::stable_sort(L.samples.begin(), L.samples.end(),
+                     [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (!isMine[a] && project(a, q)) L.otherX.push_back(q);
+    return L;
+}
+
+/// The radial cracks of a layer (radialCracks) into hole, with its holeRadius and crushedRadius
+/// set, out to the distance dmax.
+void traceLayer(HoleReport& hole, const PlaneLayer& L, double dmax, double hbar, const FragmentOptions& opt) {
+    // The other particles within the circles' reach: where none is near, a sample is void.
+    const double reach = dmax + hbar;
+    std::vector<Eigen::Vector2d> others;
+    for (const Eigen::Vector2d& q : L.otherX)
+        if ((q - L.centre).norm() <= reach) others.push_back(q);
+    radialCracks(hole, L.centre, L.rockDamage, NearestPoint2(L.rockX, hbar), NearestPoint2(others, hbar),
+                 ExteriorVoid(L.rockX, others, L.centre, reach + hbar, hbar), dmax, hbar, opt);
+    hole.cracksTraced = true;
+}
+
+/// A cylindrical hole's profile along its axis (header "Profile along a cylindrical hole").
+template <int D>
+void profileAlongAxis(const Particles<D>& P, const std::vector<std::size_t>& mine, const PlaneFrame& frame,
+                      double measured, double hbar, const FragmentOptions& opt, std::size_t k, HoleReport& hole) {
+    for (int i = 0; i < opt.profilePlanes; ++i) {
+        PlaneProfile row;
+        row.along = measured * ((2.0 * i + 1.0) / opt.profilePlanes - 1.0);
+        const PlaneLayer L = planeLayer(P, mine, frame, row.along, opt);
+        row.rockParticles = static_cast<long>(L.rockX.size());
+        if (!L.samples.empty()) {
+            HoleReport plane;
+            plane.holeRadius = !opt.holeRadii.empty() ? opt.holeRadii[k] : L.wall;
+            plane.crushedRadius = crushedRadius(L.samples, plane.holeRadius, hbar, plane.crushedToEdge);
+            traceLayer(plane, L, L.samples.back().d, hbar, opt);
+            row.holeRadius = plane.holeRadius;
+            row.crushedRadius = plane.crushedRadius;
+            row.crushedToEdge = plane.crushedToEdge;
+            row.crackCount = plane.crackCount;
+            row.cracksToFace = plane.cracksToFace;
+            row.maxCrackLength = plane.maxCrackLength;
+        }
+        hole.profile.push_back(row);
+    }
+}
+
 template <int D>
 void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double hbar, const FragmentOptions& opt,
                   FragmentReport& report) {
@@ -468,14 +561,14 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.spacing = cylinder ? std::max(geometry.spacing, rockSpacing) : 0.0;
         // Cylinder: the rock beside the charge, a spacing in from each end (the rock beyond an end
         // sits at least half a spacing farther out, on the axis), and the mid-plane layer(s).
-        const double measured = geometry.halfLength - hole.spacing, slab = 0.75 * hole.spacing;
+        const double measured = geometry.halfLength - hole.spacing;
+        PlaneFrame frame{geometry.centre, cylinder ? geometry.axis : Vec3::Zero(), Vec3::Zero(), Vec3::Zero(),
+                         0.75 * hole.spacing};
+        if (cylinder) std::tie(frame.u, frame.w) = planeAxes(geometry.axis);
         const Vec3 c = geometry.centre;
         std::vector<RadialSample> samples;
         samples.reserve(rock.size());
-        std::vector<Eigen::Vector2d> planeX;  // the rock whose cracks are traced: 2D all of the hole's,
-        std::vector<double> planeDamage;      // a cylinder's near its mid-plane, in (u, w)
-        std::vector<char> inPlane(n, 0);      // particles in planeX
-        const auto [u, w] = cylinder ? planeAxes(geometry.axis) : std::pair<Vec3, Vec3>{};
+        std::vector<std::size_t> mine;  // the hole's measured rock, in id order
         double dmin = std::numeric_limits<double>::infinity(), wallFromNearest = 0.0;
         for (std::size_t i = 0; i < rock.size(); ++i) {
             if (owner[i] != k) continue;
@@ -486,16 +579,8 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                 const double along = r.dot(geometry.axis);
                 if (std::abs(along) > measured) continue;
                 d = (r - along * geometry.axis).norm();
-                if (std::abs(along) < slab) {
-                    planeX.emplace_back(r.dot(u), r.dot(w));
-                    planeDamage.push_back(P.damage[a]);
-                    inPlane[a] = 1;
-                }
-            } else if constexpr (D == 2) {
-                planeX.push_back(P.x[a]);
-                planeDamage.push_back(P.damage[a]);
-                inPlane[a] = 1;
             }
+            mine.push_back(a);
             samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
             ++hole.measuredParticles;
             if (d < dmin) {
@@ -507,28 +592,11 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         std::stable_sort(samples.begin(), samples.end(),
                          [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
         hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
-        if (!samples.empty() && (D == 2 || cylinder) && !planeX.empty()) {
-            // Every other particle of the plane (layer) within the circles' reach: where none is
-            // near, a sample is void.
-            const Eigen::Vector2d centre = D == 2 ? Eigen::Vector2d(c.head<2>()) : Eigen::Vector2d::Zero();
-            const double reach = samples.back().d + hbar;
-            std::vector<Eigen::Vector2d> otherX;
-            for (std::size_t a = 0; a < n; ++a) {
-                if (inPlane[a]) continue;
-                Eigen::Vector2d q;
-                if constexpr (D == 2) {
-                    q = P.x[a];
-                } else {
-                    const Vec3 r = embed<D>(typename Dim<D>::Vec(P.x[a] - c.template head<D>()));
-                    if (!(std::abs(r.dot(geometry.axis)) < slab)) continue;
-                    q = Eigen::Vector2d(r.dot(u), r.dot(w));
-                }
-                if ((q - centre).norm() <= reach) otherX.push_back(q);
-            }
-            radialCracks(hole, centre, planeDamage, NearestPoint2(planeX, hbar), NearestPoint2(otherX, hbar),
-                         ExteriorVoid(planeX, otherX, centre, reach + hbar, hbar), samples.back().d, hbar, opt);
-            hole.cracksTraced = true;
+        if (!samples.empty() && (D == 2 || cylinder)) {
+            const PlaneLayer mid = planeLayer(P, mine, frame, 0.0, opt);
+            if (!mid.rockX.empty()) traceLayer(hole, mid, samples.back().d, hbar, opt);
         }
+        if (cylinder && !samples.empty()) profileAlongAxis(P, mine, frame, measured, hbar, opt, k, hole);
         report.holes.push_back(std::move(hole));
     }
 }
@@ -713,6 +781,30 @@ JsonObject fragmentsJson(const FragmentReport& report) {
             .add("other_cracks", static_cast<long>(h.cracks.size()) - h.crackCount)
             .add("reference_radius", h.referenceRadius)
             .add("arcs_at_reference_radius", static_cast<long>(h.arcsAtReference));
+        if (!h.profile.empty()) {
+            std::vector<double> along, rock, wall, crushed, cracks, toFace, longest;
+            std::vector<bool> toEdge;
+            for (const PlaneProfile& p : h.profile) {
+                along.push_back(p.along);
+                rock.push_back(static_cast<double>(p.rockParticles));
+                wall.push_back(p.holeRadius);
+                crushed.push_back(p.crushedRadius);
+                toEdge.push_back(p.crushedToEdge);
+                cracks.push_back(p.crackCount);
+                toFace.push_back(p.cracksToFace);
+                longest.push_back(p.maxCrackLength);
+            }
+            JsonObject profile;
+            profile.add("along", along)
+                .add("rock_particles", rock)
+                .add("hole_radius", wall)
+                .add("crushed_radius", crushed)
+                .add("crushed_to_edge", toEdge)
+                .add("crack_count", cracks)
+                .add("cracks_to_free_face", toFace)
+                .add("max_crack_length", longest);
+            o.add("profile", profile);
+        }
         holes.add(std::to_string(k), o);
     }
     j.add("holes", holes);

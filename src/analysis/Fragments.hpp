@@ -88,6 +88,15 @@
 //   reported: the number of arcs on every circle, and on the circle nearest the reference radius
 //   max(1.5 R_c, r_s) (the plain "count on a circle").
 //
+// Profile along a cylindrical hole (3D). The crushed zone and cracks vary along a long charge (the
+//   primer's end, the stemming, a free face near the collar), so they are also measured in
+//   profilePlanes planes normal to the axis at s_i = L (2i + 1)/N - L, i = 0 .. N-1 (L = halfLength
+//   - Delta_h, the measured length's half; N odd puts one on the mid-plane), from the bottom up.
+//   Each plane is measured like a 2D hole from the hole's rock within 0.75 Delta_h of it: its own
+//   wall (the given hole radius, or its nearest rock's distance less half its spacing), crushed
+//   radius, and radial cracks beyond its own crushed zone. The hole's own crushed radius and
+//   cracks (above) stay those of the whole measured length and of the mid-plane.
+//
 // Units: those of the particles (SI: m, kg, m/s); angles in rad, atan2 convention (-pi, pi].
 #pragma once
 #include <cstdint>
@@ -110,6 +119,7 @@ struct FragmentOptions {
     double crushedThreshold = 0.99; ///< rock with damage > this is crushed (fully damaged)
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
     double minCrackLength = 3.0;    ///< shortest radial extent of a crack, in units of hbar
+    int profilePlanes = 5;          ///< planes of a cylindrical hole's profile along its axis (0: none)
 };
 
 struct Fragment {
@@ -133,6 +143,16 @@ struct RadialCrack {
     double faceRadius = 0;     ///< the circle radius where it first does (0 if it does not)
 };
 
+/// One plane of a cylindrical hole's profile along its axis (header "Profile along a cylindrical hole").
+struct PlaneProfile {
+    double along = 0;          ///< the plane's position along the axis from the hole's centre (up: +)
+    long rockParticles = 0;    ///< the hole's rock in its layer (0: the rest of the row is empty)
+    double holeRadius = 0, crushedRadius = 0;  ///< the layer's wall (given or estimated) and R_c
+    bool crushedToEdge = false;
+    int crackCount = 0, cracksToFace = 0;      ///< radial cracks from the layer's crushed zone
+    double maxCrackLength = 0;
+};
+
 struct HoleReport {
     Vec3 centre = Vec3::Zero();
     Vec3 axis = Vec3::Zero();  ///< unit axis of a cylindrical 3D hole, 0 for a compact one
@@ -151,6 +171,7 @@ struct HoleReport {
     std::vector<RadialCrack> cracks;   ///< all cracks kept, ordered by angle
     std::vector<double> circleRadius;  ///< scanned circles r_j
     std::vector<int> circleArcs;       ///< damaged arcs on each circle
+    std::vector<PlaneProfile> profile; ///< cylindrical: planes along the axis, from the bottom
 };
 
 struct FragmentReport {

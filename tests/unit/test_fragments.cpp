@@ -480,26 +480,41 @@ TEST(Fragments, CrushedSphere3D) {
 // axis gives the 2D field's report: the same wall, crushed radius and cracks (traced in the
 // mid-plane). Measured spherically (axis 0), the intact rock beyond the ends hides the crushed
 // zone, which is why a long charge needs its axis.
-TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
-    const CrackField f = crackField();
+namespace {
+
+/// The crack field extruded along z into `layers` layers of dx, the middle `charged` of them
+/// holding the field (its hole, crushed disc and cracks), the rest intact rock; in the charged
+/// layers for which `cracked(k)` is false only the field's crushed disc and hole (r < R0).
+Particles<3> extrude(const CrackField& f, int layers, int charged, const std::function<bool(int)>& cracked) {
     const double dx = f.dx;
-    constexpr int kLayers = 12, kCharged = 6;  // charged layers 3..8, the centre between 5 and 6
     Particles<3> P;
-    P.resize(f.P.size() * kLayers);
-    for (int k = 0; k < kLayers; ++k) {
-        const bool charged = k >= (kLayers - kCharged) / 2 && k < (kLayers + kCharged) / 2;
+    P.resize(f.P.size() * static_cast<std::size_t>(layers));
+    for (int k = 0; k < layers; ++k) {
+        const bool inCharge = k >= (layers - charged) / 2 && k < (layers + charged) / 2;
         for (std::size_t a = 0; a < f.P.size(); ++a) {
             const std::size_t b = a + f.P.size() * static_cast<std::size_t>(k);
+            const bool disc = (f.P.x[a] - f.centre.head<2>()).norm() < f.R0;
+            const bool field = inCharge && (cracked(k) || disc);
             P.x[b] = Vec3(f.P.x[a][0], f.P.x[a][1], (k + 0.5) * dx);
             P.v[b] = Vec3::Zero();
             P.id[b] = static_cast<std::int64_t>(b);
-            P.material[b] = charged ? f.P.material[a] : kRock;
-            P.damage[b] = charged ? f.P.damage[a] : 0.0;
+            P.material[b] = inCharge ? f.P.material[a] : kRock;
+            P.damage[b] = field ? f.P.damage[a] : 0.0;
             P.rho[b] = kRho;
             P.mass[b] = kRho * dx * dx * dx;
             P.h[b] = 1.2 * dx;
         }
     }
+    return P;
+}
+
+}  // namespace
+
+TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
+    const CrackField f = crackField();
+    const double dx = f.dx;
+    constexpr int kLayers = 12, kCharged = 6;  // charged layers 3..8, the centre between 5 and 6
+    Particles<3> P = extrude(f, kLayers, kCharged, [](int) { return true; });
     const BlastHole hole{Vec3(f.centre[0], f.centre[1], 0.5 * kLayers * dx), Vec3::UnitZ(), 0.5 * kCharged * dx, dx};
     FragmentOptions opt;
     opt.holes = {{f.centre}};
@@ -572,6 +587,45 @@ TEST(Fragments, CylindricalHole3DIsTheExtrudedCrossSection) {
     EXPECT_LT(round.crushedRadius, 0.5 * f.R0);
     EXPECT_TRUE(round.cracks.empty());
     EXPECT_FALSE(round.cracksTraced);
+}
+
+// The profile along a cylindrical hole: the crack field extruded over ten charged layers (two
+// intact ones beyond each end), the crushed disc in all of them, the radial cracks only in the
+// top four. Five planes 1.6 dx apart (the measured half-length 4 dx): the crushed radius in each,
+// the six cracks in the top two only, and none in the mid-plane, which the hole's own fields keep.
+TEST(Fragments, ProfileAlongACylindricalHole) {
+    const CrackField f = crackField();
+    const double dx = f.dx;
+    constexpr int kLayers = 14, kCharged = 10;  // charged layers 2..11, the centre at 7 dx
+    Particles<3> P = extrude(f, kLayers, kCharged, [](int k) { return k >= 8; });  // z > 8 dx
+    FragmentOptions opt;
+    opt.holes = {{Vec3(f.centre[0], f.centre[1], 7 * dx), Vec3::UnitZ(), 5 * dx, dx}};
+    const FragmentReport R = findFragments(P, {kRock}, opt);
+    const HoleReport& h = R.holes[0];
+    EXPECT_EQ(h.crackCount, 0);
+    ASSERT_EQ(h.profile.size(), 5u);
+    const int expected[5] = {0, 0, 0, 6, 6};
+    for (std::size_t i = 0; i < 5; ++i) {
+        const PlaneProfile& p = h.profile[i];
+        EXPECT_NEAR(p.along, (-3.2 + 1.6 * static_cast<double>(i)) * dx, 1e-12) << "plane " << i;
+        EXPECT_GT(p.rockParticles, 0) << "plane " << i;
+        EXPECT_NEAR(p.holeRadius, h.holeRadius, 1e-9 * dx) << "plane " << i;
+        EXPECT_NEAR(p.crushedRadius, f.R0, 1.0 * dx) << "plane " << i;
+        EXPECT_EQ(p.crackCount, expected[i]) << "plane " << i;
+        EXPECT_EQ(p.cracksToFace, 0) << "plane " << i;
+        if (expected[i] > 0) EXPECT_NEAR(p.maxCrackLength, f.tips[5] - f.holeRadius, 2.0 * dx) << "plane " << i;
+    }
+    const std::string json = fragmentsJson(R).str();
+    EXPECT_NE(json.find("\"profile\": {"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"crack_count\": [0, 0, 0, 6, 6]"), std::string::npos) << json;
+    opt.profilePlanes = 0;
+    EXPECT_TRUE(findFragments(P, {kRock}, opt).holes[0].profile.empty());
+    opt.profilePlanes = -1;
+    EXPECT_THROW(findFragments(P, {kRock}, opt), std::invalid_argument);
+    // A 2D hole has no profile.
+    opt.profilePlanes = 5;
+    opt.holes = {{f.centre}};
+    EXPECT_TRUE(findFragments(f.P, {kRock}, opt).holes[0].profile.empty());
 }
 
 // The mid-plane of a horizontal hole is drawn with w up: a hole along y with one damaged sheet
