@@ -1044,6 +1044,24 @@ def plot_fragments(args):
         a.set_xlabel(f"{names[0]} (mm)")
         a.set_ylabel(f"{names[1]} (mm)")
     savefig(fig, out / "fragments_map.png")
+    profiled = [(k, h) for k, h in rep.get("holes", {}).items() if h.get("profile")]
+    if profiled:
+        # cylindrical holes (3D): crushed radius and crack count along the axis, bottom to top
+        fig, ax = plt.subplots(1, 2, figsize=(10, 4.5), sharey=True)
+        for k, h in profiled:
+            p = h["profile"]
+            s = np.asarray(p["along"]) * 1e3
+            has = np.asarray(p["rock_particles"]) > 0
+            ax[0].plot(np.asarray(p["crushed_radius"])[has] * 1e3, s[has], "o-", label=f"hole {k}")
+            ax[1].plot(np.asarray(p["crack_count"])[has], s[has], "o-", label=f"hole {k}")
+        ax[0].set_xlabel("crushed radius (mm)")
+        ax[1].set_xlabel("radial cracks")
+        ax[0].set_ylabel("position along the axis from the hole's centre (mm, up +)")
+        for a in ax:
+            a.grid(True, alpha=0.3)
+            a.legend()
+        fig.suptitle("profile along the cylindrical holes")
+        savefig(fig, out / "fragments_profile.png")
     pc = fdir / "passing.csv"
     if pc.exists():
         d = np.genfromtxt(pc, delimiter=",", names=True)
