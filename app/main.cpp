@@ -98,12 +98,15 @@ int main(int argc, char** argv) {
     exact->add_option("--time", time, "time, s")->required()->check(within(0.0, 1e300, false, "a finite time >= 0"));
     exact->add_option("-n,--points", points, "number of sample points (default 2001)")->check(CLI::Range(2, 10000000));
 
-    auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot: sizes, crushed zone, cracks");
+    auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot, or of every snapshot of a run: sizes, "
+                                                 "crushed zone, cracks");
     std::string snapshot;
     double threshold = 0.9;
     frag->add_option("case", caseFile, "the case file of the run")->required();
-    frag->add_option("snapshot", snapshot, "snapshot .vtu written by the run")->required();
-    frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments)")->check(nonEmpty);
+    frag->add_option("snapshot", snapshot, "snapshot .vtu written by the run, or the run's folder (or its snapshots/) "
+                                           "for the history of every snapshot")->required();
+    frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments; for "
+                                            "a run, the run's folder)")->check(nonEmpty);
     frag->add_option("--threshold", threshold, "damage below which rock is intact, in (0, 1] (default 0.9)")
         ->check(within(0.0, 1.0, true, "a number in (0, 1]"));
 
@@ -144,10 +147,18 @@ int main(int argc, char** argv) {
             fmt::print("{}", exactSolutionCsv(spec, time, points));
         } else if (*frag) {
             std::filesystem::path snap(snapshot);
-            const auto dir = outDir.empty() ? snap.parent_path() / (snap.stem().string() + "_fragments")
-                                            : std::filesystem::path(outDir);
-            fmt::print("{}", fragmentsFromSnapshot(spec, snap, dir, threshold));
-            fmt::print("written to {}\n", dir.string());
+            if (std::filesystem::is_directory(snap)) {  // a run: every snapshot, and the holes' history
+                const std::filesystem::path run = snap.filename() == "snapshots" ? snap.parent_path() : snap;
+                const auto dir = outDir.empty() ? run : std::filesystem::path(outDir);
+                fmt::print("{}", fragmentHistory(spec, snap, dir, threshold));
+                fmt::print("written to {} and {}\n", (dir / "fragments_history.csv").string(),
+                           (dir / "fragments_history").string());
+            } else {
+                const auto dir = outDir.empty() ? snap.parent_path() / (snap.stem().string() + "_fragments")
+                                                : std::filesystem::path(outDir);
+                fmt::print("{}", fragmentsFromSnapshot(spec, snap, dir, threshold));
+                fmt::print("written to {}\n", dir.string());
+            }
         }
     } catch (const InputError& e) {
         fmt::print(stderr, "blastsph: error: {}\n", e.what());

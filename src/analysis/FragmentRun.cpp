@@ -20,14 +20,14 @@ constexpr std::size_t kFewFragments = 10;
 
 template <int D>
 std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<BlastHole>& holes,
-                                  const std::filesystem::path& dir, double damageThreshold) {
+                                  const std::filesystem::path& dir, double damageThreshold, FragmentReport* out) {
     std::vector<int> solids;
     for (std::size_t k = 0; k < spec.materials.size(); ++k)
         if (spec.materials[k].isSolid()) solids.push_back(static_cast<int>(k));
     FragmentOptions opt;
     opt.damageThreshold = damageThreshold;
     opt.holes = holes;
-    const FragmentReport report = findFragments<D>(P, solids, opt);
+    FragmentReport report = findFragments<D>(P, solids, opt);
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, report);
     {   // per-particle fragment ids with damage, for maps (tools/plot.py fragments) and ParaView
@@ -97,6 +97,7 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
             s += fmt::format("Swebrec: x50 {:.3g} mm, xmax {:.3g} mm, b {:.3g}, R^2 {:.4f}\n", sd.swebrec.x50 * 1e3,
                              sd.swebrec.xmax * 1e3, sd.swebrec.b, sd.swebrec.r2);
     }
+    if (out) *out = std::move(report);
     return s;
 }
 
@@ -157,44 +158,123 @@ static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) 
     return P;
 }
 
+/// The case's particles as set up and its holes: what every snapshot of a run is read against.
+template <int D>
+struct CaseLattice {
+    explicit CaseLattice(const CaseSpec& spec) : initial(setupParticles<D>(spec)), holes(chargeHoles<D>(spec, initial)) {}
+    Particles<D> initial;
+    std::vector<BlastHole> holes;
+};
+
 /// The snapshot's particles, analysed into `dir`. An error in the snapshot names it; one of the
 /// output folder (writing the results) names that folder only.
 template <int D>
-static std::string analyseSnapshot(const CaseSpec& spec, const VtuData& v, const std::filesystem::path& vtu,
-                                   const std::filesystem::path& dir, double thr) {
-    const Particles<D> initial = setupParticles<D>(spec);
+static std::string analyseSnapshot(const CaseSpec& spec, const CaseLattice<D>& lattice, const std::filesystem::path& vtu,
+                                   const std::filesystem::path& dir, double thr, FragmentReport* report = nullptr,
+                                   double* time = nullptr) {
+    const VtuData v = readVtu(vtu);
     Particles<D> P;
     try {
-        P = fromSnapshot<D>(v, initial);
+        P = fromSnapshot<D>(v, lattice.initial);
     } catch (const InputError&) {
         throw;
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(vtu.string() + ": " + e.what());
     }
+    if (time) *time = v.time;
     return fmt::format("snapshot at t = {:.6g} s\n", v.time) +
-           writeFragmentAnalysis<D>(P, spec, chargeHoles<D>(spec, initial), dir, thr);
+           writeFragmentAnalysis<D>(P, spec, lattice.holes, dir, thr, report);
 }
 
-std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
-                                  double thr) {
+/// The checks every analysis of a case makes before reading anything: rock, and an output folder
+/// that is one (or does not exist yet).
+static void checkAnalysis(const CaseSpec& spec, const std::filesystem::path& dir) {
     if (std::none_of(spec.materials.begin(), spec.materials.end(), [](const Material& m) { return m.isSolid(); }))
         throw InputError(spec.file.string(), 0, "material", "the case has no rock: there are no fragments to find");
     std::error_code ec;
     if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
         throw std::runtime_error(dir.string() + ": exists and is not a directory (the output folder, -o)");
-    const VtuData v = readVtu(vtu);
+}
+
+std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
+                                  double thr) {
+    checkAnalysis(spec, dir);
     switch (spec.dim) {
-        case 1: return analyseSnapshot<1>(spec, v, vtu, dir, thr);
-        case 2: return analyseSnapshot<2>(spec, v, vtu, dir, thr);
-        default: return analyseSnapshot<3>(spec, v, vtu, dir, thr);
+        case 1: return analyseSnapshot<1>(spec, CaseLattice<1>(spec), vtu, dir, thr);
+        case 2: return analyseSnapshot<2>(spec, CaseLattice<2>(spec), vtu, dir, thr);
+        default: return analyseSnapshot<3>(spec, CaseLattice<3>(spec), vtu, dir, thr);
+    }
+}
+
+std::vector<std::filesystem::path> runSnapshots(const std::filesystem::path& folder) {
+    std::error_code ec;
+    std::filesystem::path snaps = folder;
+    if (std::filesystem::is_directory(folder / "snapshots", ec)) snaps = folder / "snapshots";
+    if (!std::filesystem::is_directory(snaps, ec))
+        throw std::runtime_error(folder.string() + ": not a folder (a run's folder, or its snapshots/)");
+    std::vector<std::filesystem::path> list;
+    for (const auto& entry : std::filesystem::directory_iterator(snaps, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_regular_file() && name.rfind("snap_", 0) == 0 && entry.path().extension() == ".vtu")
+            list.push_back(entry.path());
+    }
+    if (list.empty())
+        throw std::runtime_error(snaps.string() + ": holds no snapshot (snap_*.vtu): was the run written with vtu = false?");
+    std::sort(list.begin(), list.end());
+    return list;
+}
+
+template <int D>
+static std::string history(const CaseSpec& spec, const std::vector<std::filesystem::path>& snaps,
+                           const std::filesystem::path& dir, double thr) {
+    const CaseLattice<D> lattice(spec);
+    std::string csv = "time,snapshot,hole,hole_radius,crushed_radius,crushed_to_edge,crack_count,cracks_to_free_face,"
+                      "max_crack_length,fragments,intact_mass_fraction\n";
+    std::string table = fmt::format("{:>12}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", "t (us)", "hole",
+                                    "wall (mm)", "crushed (mm)", "cracks", "to face", "longest (mm)", "fragments");
+    for (const std::filesystem::path& vtu : snaps) {
+        FragmentReport r;
+        double t = 0.0;
+        analyseSnapshot<D>(spec, lattice, vtu, dir / "fragments_history" / vtu.stem(), thr, &r, &t);
+        const double intact = r.solidMass > 0.0 ? r.intactMass / r.solidMass : 0.0;
+        if (r.holes.empty()) {  // no charge: the fragments alone
+            csv += fmt::format("{},{},,,,,,,,{},{}\n", t, vtu.filename().string(), r.fragments.size(), intact);
+            table += fmt::format("{:>12.4g}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", t * 1e6, "-", "", "", "",
+                                 "", "", r.fragments.size());
+        }
+        for (std::size_t k = 0; k < r.holes.size(); ++k) {
+            const HoleReport& h = r.holes[k];
+            csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", t, vtu.filename().string(), k, h.holeRadius,
+                               h.crushedRadius, h.crushedToEdge ? 1 : 0, h.crackCount, h.cracksToFace,
+                               h.maxCrackLength, r.fragments.size(), intact);
+            table += fmt::format("{:>12.4g}  {:>4}  {:>9.2f}  {:>11.2f}{}  {:>6}  {:>7}  {:>12.1f}  {:>9}\n", t * 1e6, k,
+                                 h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crushedToEdge ? "+" : " ",
+                                 h.cracksTraced ? std::to_string(h.crackCount) : "-",
+                                 h.cracksTraced ? std::to_string(h.cracksToFace) : "-", h.maxCrackLength * 1e3,
+                                 r.fragments.size());
+        }
+    }
+    std::filesystem::create_directories(dir);
+    writeFileAtomically(dir / "fragments_history.csv", csv);
+    return table + "(+: crushed out to the farthest rock, the block bounds it; -: no cracks traced, or no charge)\n";
+}
+
+std::string fragmentHistory(const CaseSpec& spec, const std::filesystem::path& run, const std::filesystem::path& dir,
+                            double thr) {
+    checkAnalysis(spec, dir);
+    const std::vector<std::filesystem::path> snaps = runSnapshots(run);
+    switch (spec.dim) {
+        case 1: return history<1>(spec, snaps, dir, thr);
+        case 2: return history<2>(spec, snaps, dir, thr);
+        default: return history<3>(spec, snaps, dir, thr);
     }
 }
 
 template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::vector<BlastHole>&,
-                                                 const std::filesystem::path&, double);
+                                                 const std::filesystem::path&, double, FragmentReport*);
 template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::vector<BlastHole>&,
-                                                 const std::filesystem::path&, double);
+                                                 const std::filesystem::path&, double, FragmentReport*);
 template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::vector<BlastHole>&,
-                                                 const std::filesystem::path&, double);
+                                                 const std::filesystem::path&, double, FragmentReport*);
 
 }  // namespace blastsph

@@ -1043,6 +1043,41 @@ TEST(FragmentRun, FewerThanTwoFragmentsRemoveAnEarlierDistribution) {
     EXPECT_FALSE(std::filesystem::exists(out / "size_distribution.json"));
 }
 
+// The history of a run: every snapshot in name order, each analysed into its own folder, one CSV
+// row per snapshot (the bar has no charge: the hole columns are empty); the run's folder or its
+// snapshots/ give the same. A folder without snapshots, or a file, is an error naming it.
+TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
+    const auto run = std::filesystem::temp_directory_path() / ("blastsph_history_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(run);
+    std::filesystem::create_directories(run / "snapshots");
+    CaseSpec spec;
+    {
+        const SnapshotOfABar intact(3);
+        std::filesystem::copy_file(intact.vtu, run / "snapshots" / "snap_0000.vtu");
+    }
+    {
+        const SnapshotOfABar cut(3, [](Particles<1>& P) { P.damage[25] = 1.0; });
+        std::filesystem::copy_file(cut.vtu, run / "snapshots" / "snap_0001.vtu");
+        spec = cut.spec;
+    }
+    std::filesystem::copy_file(run / "snapshots" / "snap_0000.vtu", run / "snapshots" / "stopped_state.vtu");
+    const std::string table = fragmentHistory(spec, run, run, 0.9);
+    std::ifstream in(run / "fragments_history.csv");
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(in, line);) rows.push_back(line);
+    ASSERT_EQ(rows.size(), 3u) << table;  // header, two snapshots (not the stopped state)
+    EXPECT_EQ(rows[1], "0,snap_0000.vtu,,,,,,,,1,1") << table;
+    EXPECT_EQ(rows[2].rfind("0,snap_0001.vtu,,,,,,,,2,", 0), 0u) << rows[2];
+    EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
+    EXPECT_EQ(runSnapshots(run / "snapshots"), runSnapshots(run));
+
+    std::filesystem::create_directories(run / "empty");
+    EXPECT_NE(errorOf([&] { fragmentHistory(spec, run / "empty", run / "out", 0.9); })
+                  .find((run / "empty").string() + ": holds no snapshot"), std::string::npos);
+    EXPECT_NE(errorOf([&] { runSnapshots(run / "fragments_history.csv"); }).find("not a folder"), std::string::npos);
+    std::filesystem::remove_all(run);
+}
+
 namespace {
 
 /// An empty temporary folder named prefix + the process id.

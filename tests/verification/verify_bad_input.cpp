@@ -452,10 +452,15 @@ TEST(BadFragmentsInput, SnapshotOfAnotherCaseOrNoRock) {
     EXPECT_NE(noRock.err.find(gas.string()), std::string::npos) << noRock.err;
     EXPECT_NE(noRock.err.find("no rock"), std::string::npos) << noRock.err;
     EXPECT_FALSE(fs::exists(out));
-    // a directory as the snapshot says so; an -o that is a regular file is named, not the snapshot
+    // a run's folder is the history of its snapshots, each of them checked: the other case's
+    // snapshot is named; an -o that is a regular file is named, not the snapshot
     const CliResult folder = runCli(dir, fmt::format("fragments {} {} -o {}", quote(rock.string()), quote(run.string()), quote(out.string())));
     EXPECT_EQ(folder.exitCode, 1) << folder.err;
-    EXPECT_NE(folder.err.find(run.string() + ": is a directory"), std::string::npos) << folder.err;
+    EXPECT_NE(folder.err.find(snap.string() + ": "), std::string::npos) << folder.err;
+    EXPECT_NE(folder.err.find("not a snapshot of this case"), std::string::npos) << folder.err;
+    const CliResult empty = runCli(dir, fmt::format("fragments {} {} -o {}", quote(rock.string()), quote(dir.string()), quote(out.string())));
+    EXPECT_EQ(empty.exitCode, 1) << empty.err;
+    EXPECT_NE(empty.err.find(dir.string() + ": holds no snapshot"), std::string::npos) << empty.err;
     const fs::path plain = dir / "plainfile";
     std::ofstream(plain) << "keep\n";
     const CliResult file = runCli(dir, fmt::format("fragments {} {} -o {}", quote(rock.string()), quote(snap.string()), quote(plain.string())));
@@ -464,6 +469,13 @@ TEST(BadFragmentsInput, SnapshotOfAnotherCaseOrNoRock) {
     EXPECT_EQ(file.err.find(snap.string()), std::string::npos) << file.err;
     EXPECT_EQ(readFile(plain), "keep\n");
     EXPECT_FALSE(fs::exists(out));
+    // the history of the rock case's own run: every snapshot's analysis and the CSV, in the run's folder
+    const fs::path rockRun = dir / "rock_run";
+    ASSERT_EQ(runCli(dir, fmt::format("run {} -o {} -q --threads 1", quote(rock.string()), quote(rockRun.string()))).exitCode, 0);
+    const CliResult history = runCli(dir, fmt::format("fragments {} {}", quote(rock.string()), quote(rockRun.string())));
+    EXPECT_EQ(history.exitCode, 0) << history.err;
+    EXPECT_TRUE(fs::exists(rockRun / "fragments_history.csv")) << history.out;
+    EXPECT_TRUE(fs::exists(rockRun / "fragments_history" / "snap_0000" / "fragments.json")) << history.out;
     fs::remove_all(dir);
 }
 
