@@ -9,6 +9,7 @@
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 #include "io/AtomicFile.hpp"
 #include "sph/NeighborGrid.hpp"
@@ -442,8 +443,10 @@ struct PlaneLayer {
     double wall = 0;                    ///< the nearest rock's distance less half its spacing
 };
 
+/// Where a hole's planes lie: its centre, its unit axis (zero in 2D) with the in-plane axes (u, w)
+/// of planeAxes, and the half-thickness of a plane's layer.
 struct PlaneFrame {
-    Vec3 c, axis, u, w;  ///< hole centre; axis zero in 2D
+    Vec3 c, axis, u, w;
     double slab = 0;
 };
 
@@ -453,7 +456,7 @@ PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& min
     PlaneLayer L;
     const bool cylinder = !f.axis.isZero(0.0);
     if (!cylinder) L.centre = Eigen::Vector2d(f.c.head<2>());
-    auto project = [&](std::size_t a, Eigen::Vector2d& q) {
+    auto project = [&](std::size_t a, Eigen::Vector2d& q) {  // (2D holes and cylinders only)
         if (!cylinder) {
             if constexpr (D == 2) q = P.x[a];
             return true;

@@ -65,7 +65,8 @@
 //   of the plane's layer) and the point is connected through such points to the edge of a square
 //   round the circles (on a raster of hbar/4: an exterior void, beyond a free face or in an open
 //   joint through the block), else "outside" (another hole's rock, gas, stemming, or a void
-//   enclosed by the rock, such as an opened crack). Samples with
+//   enclosed by the rock, such as an opened crack; products vented round the rock fill the void
+//   beyond a face, which is then not seen as one). Samples with
 //   damage >= damageThreshold are damaged; an outside or void run no longer than 4 hbar between two
 //   damaged runs is an open crack and counts as damaged; a circle without any intact sample has no
 //   arcs (a damaged ring, not cracks). An arc is a maximal run of damaged samples; a face arc is
