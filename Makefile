@@ -47,8 +47,10 @@ paper: build
 	$(PY) tools/lagrange_burn.py --geometry cylindrical > out/slab_front/lagrange_cylindrical.txt && cat out/slab_front/lagrange_cylindrical.txt
 	$(BIN) run cases/rock_blast_2d.toml -o out/rock_blast_2d
 	$(PY) tools/plot.py rock_2d out/rock_blast_2d cases/rock_blast_2d.toml --exe $(BIN)
+	$(BIN) fragments cases/rock_blast_2d.toml out/rock_blast_2d
 	$(BIN) run cases/rock_blast_2d_cube_root.toml -o out/rock_blast_2d_cube_root
 	$(PY) tools/plot.py rock_2d out/rock_blast_2d_cube_root cases/rock_blast_2d_cube_root.toml --exe $(BIN)
+	$(BIN) fragments cases/rock_blast_2d_cube_root.toml out/rock_blast_2d_cube_root
 
 bench: build
 	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_slab_2d.toml --end-time 2e-6 --repeat 3 --out out/bench_slab.json --record docs/benchmarks.md
