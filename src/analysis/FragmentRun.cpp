@@ -57,6 +57,10 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         else
             s += fmt::format("{} radial cracks{} (longest {:.1f} mm; {} reach a free face)\n", h.crackCount,
                              cylinder ? " in its mid-plane" : "", h.maxCrackLength * 1e3, h.cracksToFace);
+        if (h.ppvFitted)
+            s += fmt::format("  peak particle velocity {:.3g} m/s at {:.1f} mm; from {:.1f} to {:.1f} mm PPV = {:.3g} m/s "
+                             "(d / 1 m)^-{:.3g} ({} rings)\n", h.ppvMedian.front(), h.ppvDistance.front() * 1e3,
+                             h.ppvFitFrom * 1e3, h.ppvFitTo * 1e3, h.ppvCoefficient, h.ppvExponent, h.ppvRings);
         if (!h.profile.empty()) {
             std::vector<std::string> crushed, cracks;
             for (const PlaneProfile& p : h.profile) {
@@ -125,6 +129,9 @@ static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) 
     };
     const auto &id = field("id", 1), &mat = field("material", 1), &mass = field("mass", 1), &rho = field("density", 1),
                &h = field("smoothing_length", 1), &dmg = field("damage", 1), &vel = field("velocity", 3);
+    // peak_speed: written since 2026-12-20; without it the analysis reports no PPV
+    const std::vector<double>* peak = v.fields.count("peak_speed") ? &field("peak_speed", 1) : nullptr;
+    if (!peak) P.peakSpeed.clear();
     for (std::size_t a = 0; a < n; ++a) {
         P.id[a] = static_cast<std::int64_t>(id[a]);
         P.material[a] = static_cast<int>(mat[a]);
@@ -143,10 +150,11 @@ static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) 
         P.rho[a] = rho[a];
         P.h[a] = h[a];
         P.damage[a] = dmg[a];
+        if (peak) P.peakSpeed[a] = (*peak)[a];
         // A blow-up's last state may hold NaN or infinite values: the analysis's grids and radii
         // need finite positions and volumes (an infinite one made it loop for ever).
         if (!P.x[a].allFinite() || !(std::isfinite(mass[a]) && mass[a] > 0) || !(std::isfinite(rho[a]) && rho[a] > 0) ||
-            !(std::isfinite(h[a]) && h[a] > 0) || !std::isfinite(dmg[a]))
+            !(std::isfinite(h[a]) && h[a] > 0) || !std::isfinite(dmg[a]) || (peak && !std::isfinite((*peak)[a])))
             throw std::runtime_error(fmt::format("particle {} (id {}) has a non-finite position or a non-positive or "
                                                  "non-finite mass, density or smoothing length (the last state of a "
                                                  "blow-up?): the fragment analysis needs a sound state", a, id[a]));

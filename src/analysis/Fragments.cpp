@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -90,6 +91,7 @@ void checkInput(const Particles<D>& P, const FragmentOptions& opt) {
 struct RadialSample {
     double d, volume;
     bool crushed;
+    double peak = 0;  ///< peak particle speed (0 where not known)
 };
 
 /// R_c of the header; toEdge: f never dropped below 0.5 (R_c is the farthest rock's distance).
@@ -501,6 +503,52 @@ void traceLayer(HoleReport& hole, const PlaneLayer& L, double dmax, double hbar,
     hole.cracksTraced = true;
 }
 
+/// Peak particle velocity against distance (header "Peak particle velocity"); samples sorted by d,
+/// annulus(r0, r1) the volume of the space between distances r0 and r1 from the hole.
+void peakVelocityProfile(const std::vector<RadialSample>& samples, double hbar,
+                         const std::function<double(double, double)>& annulus, HoleReport& hole) {
+    const double width = 2.0 * hbar;
+    std::vector<double> ring;
+    std::vector<char> complete;
+    for (std::size_t i = 0; i < samples.size();) {
+        const long k = static_cast<long>(std::floor((samples[i].d - hole.holeRadius) / width));
+        double sumD = 0.0, largest = 0.0, volume = 0.0;
+        ring.clear();
+        for (; i < samples.size() && static_cast<long>(std::floor((samples[i].d - hole.holeRadius) / width)) == k; ++i) {
+            sumD += samples[i].d;
+            volume += samples[i].volume;
+            largest = std::max(largest, samples[i].peak);
+            ring.push_back(samples[i].peak);
+        }
+        const double r0 = hole.holeRadius + static_cast<double>(k) * width;
+        complete.push_back(volume >= 0.9 * annulus(r0, r0 + width));
+        hole.ppvDistance.push_back(sumD / static_cast<double>(ring.size()));
+        hole.ppvMedian.push_back(median(ring));
+        hole.ppvMax.push_back(largest);
+    }
+    // log PPV = log K - beta log d, least squares over the rings beyond the crushed zone, up to the
+    // first that a face cuts or that the wave has not reached
+    hole.ppvFitFrom = std::max(hole.crushedRadius, hole.holeRadius) + hbar;
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t r = 0; r < hole.ppvDistance.size(); ++r) {
+        if (hole.ppvDistance[r] < hole.ppvFitFrom) continue;
+        if (!complete[r] || !(hole.ppvMedian[r] > 0.0) || (n > 0 && hole.ppvMedian[r] < 0.5 * hole.ppvMedian[r - 1])) break;
+        hole.ppvFitTo = hole.ppvDistance[r];
+        const double x = std::log(hole.ppvDistance[r]), y = std::log(hole.ppvMedian[r]);
+        n += 1;
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+    }
+    hole.ppvRings = static_cast<int>(n);
+    if (n < 3 || !(n * sxx - sx * sx > 0.0)) return;
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    hole.ppvExponent = -slope;
+    hole.ppvCoefficient = std::exp((sy - slope * sx) / n);
+    hole.ppvFitted = true;
+}
+
 /// A cylindrical hole's profile along its axis (header "Profile along a cylindrical hole").
 template <int D>
 void profileAlongAxis(const Particles<D>& P, const std::vector<std::size_t>& mine, const PlaneFrame& frame,
@@ -584,7 +632,8 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                 d = (r - along * geometry.axis).norm();
             }
             mine.push_back(a);
-            samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold});
+            samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold,
+                               P.peakSpeed.size() == n ? P.peakSpeed[a] : 0.0});
             ++hole.measuredParticles;
             if (d < dmin) {
                 dmin = d;
@@ -595,6 +644,17 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         std::stable_sort(samples.begin(), samples.end(),
                          [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
         hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
+        if (P.peakSpeed.size() == n) {
+            // the volume of space between two distances from the hole, where its rock is measured
+            const double length = 2.0 * measured;
+            auto annulus = [&](double r0, double r1) {
+                if (cylinder) return kPi * (r1 * r1 - r0 * r0) * length;
+                if (D == 1) return 2.0 * (r1 - r0);
+                if (D == 2) return kPi * (r1 * r1 - r0 * r0);
+                return 4.0 / 3.0 * kPi * (r1 * r1 * r1 - r0 * r0 * r0);
+            };
+            peakVelocityProfile(samples, hbar, annulus, hole);
+        }
         if (!samples.empty() && (D == 2 || cylinder)) {
             const PlaneLayer mid = planeLayer(P, mine, frame, 0.0, opt);
             if (!mid.rockX.empty()) traceLayer(hole, mid, samples.back().d, hbar, opt);
@@ -807,6 +867,18 @@ JsonObject fragmentsJson(const FragmentReport& report) {
                 .add("cracks_to_free_face", toFace)
                 .add("max_crack_length", longest);
             o.add("profile", profile);
+        }
+        if (!h.ppvDistance.empty()) {
+            JsonObject ppv;
+            ppv.add("distance", h.ppvDistance)
+                .add("median", h.ppvMedian)
+                .add("max", h.ppvMax)
+                .add("fit_from", h.ppvFitFrom)
+                .add("fit_to", h.ppvFitTo)
+                .add("rings_fitted", static_cast<long>(h.ppvRings))
+                .add("fitted", h.ppvFitted);
+            if (h.ppvFitted) ppv.add("coefficient", h.ppvCoefficient).add("exponent", h.ppvExponent);
+            o.add("peak_particle_velocity", ppv);
         }
         holes.add(std::to_string(k), o);
     }

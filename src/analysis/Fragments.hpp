@@ -98,6 +98,18 @@
 //   radius, and radial cracks beyond its own crushed zone. The hole's own crushed radius and
 //   cracks (above) stay those of the whole measured length and of the mid-plane.
 //
+// Peak particle velocity (PPV; Particles::peakSpeed, the largest |v| a particle has had at the end
+//   of a step; a snapshot without `peak_speed` has none and no PPV is reported). Over the hole's
+//   measured rock, rings of width 2 hbar from the wall outwards (distances as above): per ring the
+//   mean distance, the median and the largest PPV. Beyond the crushed zone (rings with mean
+//   distance >= max(R_c, r_w) + hbar) the medians are fitted by least squares in log-log as
+//   PPV = K d^-beta, the attenuation law of blast vibration (K the PPV at 1 m; the charge-weight
+//   scaling of Holmberg-Persson or Devine is left to the user: one charge has one weight), up to
+//   the first ring that is not complete (its rock less than 0.9 of the annulus's volume: a face
+//   cuts it; for a cylinder the annulus over the measured length) or whose median is below half the
+//   ring before's (no geometric spreading falls so fast over 2 hbar: the wave has not got there
+//   yet); fitted when at least three rings are. Reflections from the block's faces are in the data.
+//
 // Units: those of the particles (SI: m, kg, m/s); angles in rad, atan2 convention (-pi, pi].
 #pragma once
 #include <cstdint>
@@ -173,6 +185,12 @@ struct HoleReport {
     std::vector<double> circleRadius;  ///< scanned circles r_j
     std::vector<int> circleArcs;       ///< damaged arcs on each circle
     std::vector<PlaneProfile> profile; ///< cylindrical: planes along the axis, from the bottom
+    // Peak particle velocity against distance (empty when the particles carry no peak speed)
+    std::vector<double> ppvDistance, ppvMedian, ppvMax;  ///< per ring: mean distance, median and largest PPV
+    double ppvFitFrom = 0, ppvFitTo = 0;  ///< the fitted rings' distances lie between these
+    int ppvRings = 0;          ///< rings fitted
+    bool ppvFitted = false;    ///< at least 3 rings with PPV > 0 beyond ppvFitFrom
+    double ppvCoefficient = 0, ppvExponent = 0;  ///< PPV = K d^-beta (K in m/s at d = 1 m, beta)
 };
 
 struct FragmentReport {

@@ -59,6 +59,7 @@ constexpr FieldInfo kFields[] = {
     {"damage", Kind::F64},
     {"damageRoot", Kind::F64},
     {"plasticStrain", Kind::F64},
+    {"peakSpeed", Kind::F64},
     // leapfrog half-step copies
     {"vHalf", Kind::Vec},
     {"rhoHalf", Kind::F64},

@@ -34,8 +34,9 @@
 
 namespace blastsph {
 
-/// 2: adds the per-particle `body` (open joints); version 1 files are refused.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+/// 2: adds the per-particle `body` (open joints); 3: adds `peakSpeed` (the peak particle velocity).
+/// Files of earlier versions are refused.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 /// A checkpoint that cannot be read: what() is "checkpoint '<file>': <problem>", where problem
 /// names the failure (bad magic, unsupported version, dimension mismatch, field list mismatch,

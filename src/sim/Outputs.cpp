@@ -43,6 +43,7 @@ std::vector<VtuField> particleFields(const Simulation<D>& sim) {
     out.push_back(scalar("mass", [&](std::size_t a) { return P.mass[a]; }));
     out.push_back(scalar("damage", [&](std::size_t a) { return P.damage[a]; }));
     out.push_back(scalar("plastic_strain", [&](std::size_t a) { return P.plasticStrain[a]; }));
+    out.push_back(scalar("peak_speed", [&](std::size_t a) { return P.peakSpeed[a]; }));
     VtuField stress{"stress", 9, std::vector<double>(9 * n)};
     VtuField principal{"principal_stress", 3, std::vector<double>(3 * n)};
     const auto& mats = sim.spec().materials;

@@ -13,7 +13,10 @@ namespace blastsph {
 template <int D>
 Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(spec), P_(std::move(particles)) {
     flaws_.resize(spec_.materials.size());
-    for (std::size_t a = 0; a < P_.size(); ++a) P_.flawSlot[a] = -1;
+    for (std::size_t a = 0; a < P_.size(); ++a) {
+        P_.flawSlot[a] = -1;
+        P_.peakSpeed[a] = P_.v[a].norm();  // the initial state counts (a projectile, a moving block)
+    }
     for (std::size_t k = 0; k < spec_.materials.size(); ++k) {
         const Material& m = spec_.materials[k];
         hasSolid_ |= m.isSolid();
@@ -206,7 +209,10 @@ template <int D>
 void Simulation<D>::kick(double dt) {
     const std::size_t n = P_.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) halfKickFluid(a, dt);
+    for (std::size_t a = 0; a < n; ++a) {
+        halfKickFluid(a, dt);
+        P_.peakSpeed[a] = std::max(P_.peakSpeed[a], P_.v[a].norm());  // the step's end state
+    }
     if (hasSolid_) {
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) halfKickSolid(a, dt);

@@ -37,6 +37,7 @@ struct Particles {
     std::vector<double> damage;       ///< tensile damage D in [0,1] (= damageRoot^3)
     std::vector<double> damageRoot;   ///< evolved variable D^(1/3) of the Grady-Kipp growth law
     std::vector<double> plasticStrain;///< accumulated plastic strain
+    std::vector<double> peakSpeed;    ///< the largest |v| the particle has had at the end of a step (PPV)
 
     // leapfrog half-step copies
     std::vector<Vec> vHalf;
@@ -70,7 +71,7 @@ struct Particles {
     template <class F>
     void forEachArray(F&& f) {
         f(id); f(material); f(mass); f(rho0); f(h0); f(spacing); f(burnTime); f(burnInterval); f(flawSlot); f(flawStrength); f(body);
-        f(x); f(v); f(rho); f(e); f(alpha); f(S); f(damage); f(damageRoot); f(plasticStrain);
+        f(x); f(v); f(rho); f(e); f(alpha); f(S); f(damage); f(damageRoot); f(plasticStrain); f(peakSpeed);
         f(vHalf); f(rhoHalf); f(eHalf); f(alphaHalf); f(damageRootHalf); f(SHalf);
         f(h); f(p); f(c); f(burnFraction); f(sigmaOverRho2); f(artificialStress); f(stress);
         f(interfaceSigmaOverRho2); f(touchesRock);

@@ -443,6 +443,47 @@ TEST(Fragments, CrushedRadiusAndRadialCracks) {
     EXPECT_NE(json.find("\"crushed_radius\""), std::string::npos);
 }
 
+// Peak particle velocity against distance: the crack field's rock given PPV = K d^-beta exactly
+// (K = 2 m/s, beta = 1.3): the fit over the complete rings beyond the crushed disc recovers both,
+// and stops before the first ring the block's faces cut (its inscribed circle, 60 dx). Where the
+// wave has not got yet (PPV 0 beyond 40 dx) the fit stops there. Without peak speeds, no PPV.
+TEST(Fragments, PeakParticleVelocityAttenuationIsFitted) {
+    CrackField f = crackField();
+    const double dx = f.dx, K = 2.0, beta = 1.3;
+    f.P.peakSpeed.resize(f.P.size());
+    for (std::size_t a = 0; a < f.P.size(); ++a)
+        f.P.peakSpeed[a] = K * std::pow((f.P.x[a] - f.centre.head<2>()).norm(), -beta);
+    FragmentOptions opt;
+    opt.holes = {{f.centre}};
+    const FragmentReport R = findFragments(f.P, {kRock}, opt);
+    const HoleReport& h = R.holes[0];
+    ASSERT_TRUE(h.ppvFitted);
+    EXPECT_NEAR(h.ppvExponent, beta, 0.01 * beta);
+    EXPECT_NEAR(h.ppvCoefficient, K, 0.05 * K);
+    EXPECT_NEAR(h.ppvFitFrom, h.crushedRadius + R.hbar, 1e-12);
+    EXPECT_GT(h.ppvFitTo, 50 * dx);
+    EXPECT_LT(h.ppvFitTo, 60 * dx);
+    EXPECT_GE(h.ppvRings, 10);
+    ASSERT_EQ(h.ppvDistance.size(), h.ppvMedian.size());
+    for (std::size_t r = 0; r < h.ppvDistance.size(); ++r) EXPECT_GE(h.ppvMax[r], h.ppvMedian[r]);
+    const std::string json = fragmentsJson(R).str();
+    EXPECT_NE(json.find("\"peak_particle_velocity\": {"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"exponent\": "), std::string::npos) << json;
+
+    for (std::size_t a = 0; a < f.P.size(); ++a)
+        if ((f.P.x[a] - f.centre.head<2>()).norm() > 40 * dx) f.P.peakSpeed[a] = 0.0;
+    const HoleReport early = findFragments(f.P, {kRock}, opt).holes[0];
+    ASSERT_TRUE(early.ppvFitted);
+    EXPECT_LT(early.ppvFitTo, 40 * dx);
+    EXPECT_NEAR(early.ppvExponent, beta, 0.01 * beta);
+
+    f.P.peakSpeed.clear();
+    const FragmentReport none = findFragments(f.P, {kRock}, opt);
+    EXPECT_TRUE(none.holes[0].ppvDistance.empty());
+    EXPECT_FALSE(none.holes[0].ppvFitted);
+    EXPECT_EQ(fragmentsJson(none).str().find("peak_particle_velocity"), std::string::npos);
+}
+
 TEST(Fragments, NoCrushedZoneAndNoCracks) {
     CrackField f = crackField();
     for (std::size_t a = 0; a < f.P.size(); ++a) f.P.damage[a] = std::min(f.P.damage[a], 0.5);

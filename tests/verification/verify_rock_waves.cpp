@@ -211,6 +211,46 @@ static double shearWaveSpeed(bool artificialStress, bool gradientCorrection = fa
     return c;
 }
 
+// The peak particle velocity (Particles::peakSpeed, VTU `peak_speed`): a right-going elastic
+// simple wave keeps its shape, so every particle it has crossed has had the pulse's amplitude v0
+// as its largest speed, and the rock ahead of it none. The compressive pulse of (a), 0.05 m/s,
+// from x0 = 0.1 m, after 80 us (its peak at x0 + c_p t = 0.35 m): particles from 0.1 to 0.27 m,
+// which the pulse's peak has crossed, within 2% of v0 (measured 0.982-1.000 v0: the pulse's peak
+// loses up to 1.8% to dispersion and viscosity on the way); beyond 0.47 m (12 w ahead of the
+// peak) below 1e-3 v0.
+TEST(RockWaves, PeakParticleVelocityIsThePulseAmplitude) {
+    CaseSpec spec = loadTestCase("rock_bar_1d.toml");
+    const Material& rock = spec.materials[0];
+    const double G = rock.solid->G, cp = refCp(), x0 = 0.1, w = 0.01, v0 = 0.05;
+    Particles<1> P = setupParticles<1>(spec);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const double v = v0 * gaussian(P.x[a][0], x0, w), eps = -v / cp;
+        P.v[a][0] = v;
+        P.rho[a] = rock.rho0 / (1.0 + eps);
+        P.S[a] = Mat3::Zero();
+        P.S[a].diagonal() << 4.0 * G / 3.0 * eps, -2.0 * G / 3.0 * eps, -2.0 * G / 3.0 * eps;
+    }
+    Simulation<1> sim(spec, std::move(P));
+    sim.initialise();
+    while (sim.time() < 80e-6 * (1 - 1e-13)) sim.step(80e-6 - sim.time());
+    const auto& Q = sim.particles();
+    double crossedMin = 1e300, crossedMax = 0, ahead = 0;
+    for (std::size_t a = 0; a < Q.size(); ++a) {
+        const double x0a = (static_cast<double>(Q.id[a]) + 0.5) * spec.regions[0].spacing;  // where it started
+        if (x0a > 0.1 && x0a < 0.27) {
+            crossedMin = std::min(crossedMin, Q.peakSpeed[a]);
+            crossedMax = std::max(crossedMax, Q.peakSpeed[a]);
+        } else if (x0a > 0.47) {
+            ahead = std::max(ahead, Q.peakSpeed[a]);
+        }
+    }
+    std::printf("RockWaves PPV: crossed particles %.5f-%.5f m/s (v0 %.3f), ahead at most %.2e m/s\n", crossedMin,
+                crossedMax, v0, ahead);
+    EXPECT_NEAR(crossedMin / v0, 1.0, 0.02);
+    EXPECT_NEAR(crossedMax / v0, 1.0, 0.02);
+    EXPECT_LT(ahead, 1e-3 * v0);
+}
+
 // The brief's case: a compressive pulse, default numerics (the artificial stress acts on tensile
 // principal stresses only and so does not enter).
 TEST(RockWaves, PWaveSpeed1DCompression) {
