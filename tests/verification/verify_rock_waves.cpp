@@ -117,16 +117,11 @@ TEST(RockWaves, ReferenceSpeedsOfThePapersRock) {
     EXPECT_NEAR(sum, 1.0224, 1e-4) << "the lattice factor that docs/validation.md quotes";
 }
 
-/// Fitted speed (m/s) of a right-going Gaussian P pulse in the 1D bar; v0 > 0 compressive,
-/// v0 < 0 tensile.
-static double pWaveSpeed(double v0, bool artificialStress, const char* label, bool gradientCorrection = false) {
-    const auto t0 = std::chrono::steady_clock::now();
-    CaseSpec spec = loadTestCase("rock_bar_1d.toml");
-    spec.numerics.artificialStress = artificialStress;
-    spec.numerics.gradientCorrection = gradientCorrection;
+/// The 1D bar of `spec` carrying the right-going Gaussian P pulse of (a): particle velocity
+/// v0 exp(-(x - 0.1 m)^2 / (2 (10 mm)^2)) with the matching strain.
+static Particles<1> rightGoingPulse(const CaseSpec& spec, double v0) {
     const Material& rock = spec.materials[0];
-    const double G = rock.solid->G, cp = refCp();
-    const double x0 = 0.1, w = 0.01;
+    const double G = rock.solid->G, cp = refCp(), x0 = 0.1, w = 0.01;
     Particles<1> P = setupParticles<1>(spec);
     for (std::size_t a = 0; a < P.size(); ++a) {
         const double v = v0 * gaussian(P.x[a][0], x0, w);
@@ -136,7 +131,18 @@ static double pWaveSpeed(double v0, bool artificialStress, const char* label, bo
         P.S[a] = Mat3::Zero();
         P.S[a].diagonal() << 4.0 * G / 3.0 * eps, -2.0 * G / 3.0 * eps, -2.0 * G / 3.0 * eps;
     }
-    Simulation<1> sim(spec, std::move(P));
+    return P;
+}
+
+/// Fitted speed (m/s) of a right-going Gaussian P pulse in the 1D bar; v0 > 0 compressive,
+/// v0 < 0 tensile.
+static double pWaveSpeed(double v0, bool artificialStress, const char* label, bool gradientCorrection = false) {
+    const auto t0 = std::chrono::steady_clock::now();
+    CaseSpec spec = loadTestCase("rock_bar_1d.toml");
+    spec.numerics.artificialStress = artificialStress;
+    spec.numerics.gradientCorrection = gradientCorrection;
+    const double cp = refCp();
+    Simulation<1> sim(spec, rightGoingPulse(spec, v0));
     sim.initialise();
     std::vector<double> ts, xs;
     double lastPeak = 0;
@@ -219,18 +225,9 @@ static double shearWaveSpeed(bool artificialStress, bool gradientCorrection = fa
 // loses up to 1.8% to dispersion and viscosity on the way); beyond 0.47 m (12 w ahead of the
 // peak) below 1e-3 v0.
 TEST(RockWaves, PeakParticleVelocityIsThePulseAmplitude) {
-    CaseSpec spec = loadTestCase("rock_bar_1d.toml");
-    const Material& rock = spec.materials[0];
-    const double G = rock.solid->G, cp = refCp(), x0 = 0.1, w = 0.01, v0 = 0.05;
-    Particles<1> P = setupParticles<1>(spec);
-    for (std::size_t a = 0; a < P.size(); ++a) {
-        const double v = v0 * gaussian(P.x[a][0], x0, w), eps = -v / cp;
-        P.v[a][0] = v;
-        P.rho[a] = rock.rho0 / (1.0 + eps);
-        P.S[a] = Mat3::Zero();
-        P.S[a].diagonal() << 4.0 * G / 3.0 * eps, -2.0 * G / 3.0 * eps, -2.0 * G / 3.0 * eps;
-    }
-    Simulation<1> sim(spec, std::move(P));
+    const CaseSpec spec = loadTestCase("rock_bar_1d.toml");
+    const double v0 = 0.05;
+    Simulation<1> sim(spec, rightGoingPulse(spec, v0));
     sim.initialise();
     while (sim.time() < 80e-6 * (1 - 1e-13)) sim.step(80e-6 - sim.time());
     const auto& Q = sim.particles();
