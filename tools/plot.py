@@ -1062,6 +1062,26 @@ def plot_fragments(args):
             a.legend()
         fig.suptitle("profile along the cylindrical holes")
         savefig(fig, out / "fragments_profile.png")
+    with_ppv = [(k, h["peak_particle_velocity"]) for k, h in rep.get("holes", {}).items()
+                if h.get("peak_particle_velocity")]
+    if with_ppv:
+        # peak particle velocity against distance (ring medians and largest), the fitted K d^-beta
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        for k, p in with_ppv:
+            d = np.asarray(p["distance"]) * 1e3
+            line, = ax.loglog(d, p["median"], "o", ms=3, label=f"hole {k}: ring median")
+            ax.loglog(d, p["max"], "+", ms=4, color=line.get_color(), alpha=0.5, label=f"hole {k}: ring largest")
+            if p.get("fitted"):
+                dd = np.linspace(p["fit_from"], p["fit_to"], 50)
+                ax.loglog(dd * 1e3, p["coefficient"] * dd ** -p["exponent"], "k--", lw=1.5,
+                          label=f"fit: PPV = {p['coefficient']:.3g} m/s (d / 1 m)^-{p['exponent']:.3g}")
+        top = max(max(p["max"]) for _, p in with_ppv)
+        ax.set_ylim(1e-3 * top, 2 * top)  # rings the wave has not reached fall off the bottom
+        ax.set_xlabel("distance from the hole (mm)")
+        ax.set_ylabel("peak particle velocity (m/s)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        savefig(fig, out / "fragments_ppv.png")
     pc = fdir / "passing.csv"
     if pc.exists():
         d = np.genfromtxt(pc, delimiter=",", names=True)
