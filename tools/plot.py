@@ -1056,7 +1056,7 @@ def plot_fragments(args):
             ax[1].plot(np.asarray(p["crack_count"])[has], s[has], "o-", label=f"hole {k}")
         ax[0].set_xlabel("crushed radius (mm)")
         ax[1].set_xlabel("radial cracks")
-        ax[0].set_ylabel("position along the axis from the hole's centre (mm, up +)")
+        ax[0].set_ylabel("along the axis from the hole's centre (mm; + up, or + axis)")
         for a in ax:
             a.grid(True, alpha=0.3)
             a.legend()

@@ -67,8 +67,9 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
                 crushed.push_back(p.rockParticles > 0 ? fmt::format("{:.1f}", p.crushedRadius * 1e3) : "-");
                 cracks.push_back(p.rockParticles > 0 ? std::to_string(p.crackCount) : "-");
             }
-            s += fmt::format("  along its axis, bottom to top ({} planes {:.1f} mm apart): crushed radius {} mm; "
-                             "radial cracks {}\n", h.profile.size(),
+            const bool horizontal = std::abs(h.axis.z()) <= BlastHole::kHorizontal;
+            s += fmt::format("  along its axis, {} ({} planes {:.1f} mm apart): crushed radius {} mm; "
+                             "radial cracks {}\n", horizontal ? "from its end at -axis" : "bottom to top", h.profile.size(),
                              h.profile.size() > 1 ? (h.profile[1].along - h.profile[0].along) * 1e3 : 0.0,
                              fmt::join(crushed, " / "), fmt::join(cracks, " / "));
         }

@@ -92,7 +92,8 @@
 // Profile along a cylindrical hole (3D). The crushed zone and cracks vary along a long charge (the
 //   primer's end, the stemming, a free face near the collar), so they are also measured in
 //   profilePlanes planes normal to the axis at s_i = L (2i + 1)/N - L, i = 0 .. N-1 (L = halfLength
-//   - Delta_h, the measured length's half; N odd puts one on the mid-plane), from the bottom up.
+//   - Delta_h, the measured length's half; N odd puts one on the mid-plane), along the axis: from
+//   the bottom up (the axis points up), for a horizontal hole from its end at -axis.
 //   Each plane is measured like a 2D hole from the hole's rock within 0.75 Delta_h of it: its own
 //   wall (the given hole radius, or its nearest rock's distance less half its spacing), crushed
 //   radius, and radial cracks beyond its own crushed zone. The hole's own crushed radius and
@@ -184,7 +185,7 @@ struct HoleReport {
     std::vector<RadialCrack> cracks;   ///< all cracks kept, ordered by angle
     std::vector<double> circleRadius;  ///< scanned circles r_j
     std::vector<int> circleArcs;       ///< damaged arcs on each circle
-    std::vector<PlaneProfile> profile; ///< cylindrical: planes along the axis, from the bottom
+    std::vector<PlaneProfile> profile; ///< cylindrical: planes along the axis (s increasing: from the bottom)
     // Peak particle velocity against distance (empty when the particles carry no peak speed)
     std::vector<double> ppvDistance, ppvMedian, ppvMax;  ///< per ring: mean distance, median and largest PPV
     double ppvFitFrom = 0, ppvFitTo = 0;  ///< the fitted rings' distances lie between these

@@ -1173,6 +1173,16 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
     EXPECT_NEAR((holes[0].centre - Vec3(0.015, 0.01, 0.016)).norm(), 0.0, 0.5e-3);
     const std::string summary = writeFragmentAnalysis<3>(P, spec, holes, dir / "out", 0.9);
     EXPECT_NE(summary.find("hole 0 (cylindrical, axis (0.6"), std::string::npos) << summary;
+    EXPECT_NE(summary.find("along its axis, bottom to top (5 planes"), std::string::npos) << summary;
+    // a horizontal hole's profile runs from its end at -axis, not "bottom to top"
+    std::ofstream(dir / "horizontal.toml")
+        << holeCaseHead(3) + region("granite", "{ type = \"box\", min = [0.0, 0.0, 0.0], max = [0.03, 0.02, 0.03] }") +
+           region("emulsion", "{ type = \"cylinder\", start = [0.004, 0.01, 0.015], end = [0.026, 0.01, 0.015], radius = 0.003 }") +
+           "[[detonator]]\nposition = [0.015, 0.01, 0.015]\n";
+    const CaseSpec flat = readCase(dir / "horizontal.toml");
+    const Particles<3> Q = setupParticles<3>(flat);
+    const std::string across = writeFragmentAnalysis<3>(Q, flat, chargeHoles<3>(flat, Q), dir / "out2", 0.9);
+    EXPECT_NE(across.find("along its axis, from its end at -axis (5 planes"), std::string::npos) << across;
     std::filesystem::remove_all(dir);
 }
 
