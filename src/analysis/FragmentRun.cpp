@@ -238,7 +238,7 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
                            const std::filesystem::path& dir, double thr) {
     const CaseLattice<D> lattice(spec);
     std::string csv = "time,snapshot,hole,hole_radius,crushed_radius,crushed_to_edge,crack_count,cracks_to_free_face,"
-                      "max_crack_length,fragments,intact_mass_fraction\n";
+                      "max_crack_length,fragments,intact_mass_fraction,ppv_coefficient,ppv_exponent\n";
     std::string table = fmt::format("{:>12}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", "t (us)", "hole",
                                     "wall (mm)", "crushed (mm)", "cracks", "to face", "longest (mm)", "fragments");
     for (const std::filesystem::path& vtu : snaps) {
@@ -247,15 +247,17 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
         analyseSnapshot<D>(spec, lattice, vtu, dir / "fragments_history" / vtu.stem(), thr, &r, &t);
         const double intact = r.solidMass > 0.0 ? r.intactMass / r.solidMass : 0.0;
         if (r.holes.empty()) {  // no charge: the fragments alone
-            csv += fmt::format("{},{},,,,,,,,{},{}\n", t, vtu.filename().string(), r.fragments.size(), intact);
+            csv += fmt::format("{},{},,,,,,,,{},{},,\n", t, vtu.filename().string(), r.fragments.size(), intact);
             table += fmt::format("{:>12.4g}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", t * 1e6, "-", "", "", "",
                                  "", "", r.fragments.size());
         }
         for (std::size_t k = 0; k < r.holes.size(); ++k) {
             const HoleReport& h = r.holes[k];
-            csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", t, vtu.filename().string(), k, h.holeRadius,
+            csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, vtu.filename().string(), k, h.holeRadius,
                                h.crushedRadius, h.crushedToEdge ? 1 : 0, h.crackCount, h.cracksToFace,
-                               h.maxCrackLength, r.fragments.size(), intact);
+                               h.maxCrackLength, r.fragments.size(), intact,
+                               h.ppvFitted ? fmt::format("{}", h.ppvCoefficient) : "",
+                               h.ppvFitted ? fmt::format("{}", h.ppvExponent) : "");
             table += fmt::format("{:>12.4g}  {:>4}  {:>9.2f}  {:>11.2f}{}  {:>6}  {:>7}  {:>12.1f}  {:>9}\n", t * 1e6, k,
                                  h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crushedToEdge ? "+" : " ",
                                  h.cracksTraced ? std::to_string(h.crackCount) : "-",

@@ -38,7 +38,8 @@ std::vector<std::filesystem::path> runSnapshots(const std::filesystem::path& run
 /// Every snapshot of a run analysed as fragmentsFromSnapshot does, each into
 /// dir/fragments_history/<snapshot name>/, and the history of each hole written to
 /// dir/fragments_history.csv (time,snapshot,hole,hole_radius,crushed_radius,crushed_to_edge,
-/// crack_count,cracks_to_free_face,max_crack_length,fragments,intact_mass_fraction; SI units, one
+/// crack_count,cracks_to_free_face,max_crack_length,fragments,intact_mass_fraction,ppv_coefficient,
+/// ppv_exponent (the fitted PPV = K d^-beta, empty where not fitted); SI units, one
 /// row per snapshot and hole, or one per snapshot with the hole columns empty in a case without a
 /// charge). Returns the same as a table in mm and us.
 std::string fragmentHistory(const CaseSpec& spec, const std::filesystem::path& run, const std::filesystem::path& dir,

@@ -1107,7 +1107,7 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
     std::vector<std::string> rows;
     for (std::string line; std::getline(in, line);) rows.push_back(line);
     ASSERT_EQ(rows.size(), 3u) << table;  // header, two snapshots (not the stopped state)
-    EXPECT_EQ(rows[1], "0,snap_0000.vtu,,,,,,,,1,1") << table;
+    EXPECT_EQ(rows[1], "0,snap_0000.vtu,,,,,,,,1,1,,") << table;
     EXPECT_EQ(rows[2].rfind("0,snap_0001.vtu,,,,,,,,2,", 0), 0u) << rows[2];
     EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
     EXPECT_EQ(runSnapshots(run / "snapshots"), runSnapshots(run));
