@@ -83,8 +83,8 @@
 //   dropped (isolated damaged particles, noise). A crack starting at rInner <= r_s + hbar is a
 //   radial crack from the crushed zone: crackCount counts these, and their length is rOuter - r_w
 //   (from the hole wall to the tip; cracksToFace counts those that reach a free face). Tips are
-//   where the circles last see damage, so a crack that reaches a face ends up to hbar beyond the
-//   face's outermost particles. Other cracks (initiated away from the hole, e.g. at free faces
+//   where the circles last see damage, so a crack that reaches a face ends up to 1.5 hbar beyond
+//   the face's outermost particles (hbar, the samples' reach, and the circles' spacing hbar/2). Other cracks (initiated away from the hole, e.g. at free faces
 //   or another hole) are listed with fromCrushedZone = false and length rOuter - rInner. Also
 //   reported: the number of arcs on every circle, and on the circle nearest the reference radius
 //   max(1.5 R_c, r_s) (the plain "count on a circle").
