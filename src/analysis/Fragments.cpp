@@ -453,8 +453,8 @@ struct PlaneFrame {
 };
 
 template <int D>
-PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& mine, const PlaneFrame& f, double s,
-                      const FragmentOptions& opt) {
+PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& mine, const std::vector<char>& isMine,
+                      const PlaneFrame& f, double s, const FragmentOptions& opt) {
     PlaneLayer L;
     const bool cylinder = !f.axis.isZero(0.0);
     if (!cylinder) L.centre = Eigen::Vector2d(f.c.head<2>());
@@ -468,8 +468,6 @@ PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& min
         q = Eigen::Vector2d(r.dot(f.u), r.dot(f.w));
         return true;
     };
-    std::vector<char> isMine(P.size(), 0);
-    for (std::size_t a : mine) isMine[a] = 1;
     double dmin = std::numeric_limits<double>::infinity();
     Eigen::Vector2d q;
     for (std::size_t a : mine) {
@@ -510,11 +508,12 @@ void peakVelocityProfile(const std::vector<RadialSample>& samples, double hbar,
     const double width = 2.0 * hbar;
     std::vector<double> ring;
     std::vector<char> complete;
+    auto ringOf = [&](const RadialSample& q) { return static_cast<long>(std::floor((q.d - hole.holeRadius) / width)); };
     for (std::size_t i = 0; i < samples.size();) {
-        const long k = static_cast<long>(std::floor((samples[i].d - hole.holeRadius) / width));
+        const long k = ringOf(samples[i]);
         double sumD = 0.0, largest = 0.0, volume = 0.0;
         ring.clear();
-        for (; i < samples.size() && static_cast<long>(std::floor((samples[i].d - hole.holeRadius) / width)) == k; ++i) {
+        for (; i < samples.size() && ringOf(samples[i]) == k; ++i) {
             sumD += samples[i].d;
             volume += samples[i].volume;
             largest = std::max(largest, samples[i].peak);
@@ -551,12 +550,13 @@ void peakVelocityProfile(const std::vector<RadialSample>& samples, double hbar,
 
 /// A cylindrical hole's profile along its axis (header "Profile along a cylindrical hole").
 template <int D>
-void profileAlongAxis(const Particles<D>& P, const std::vector<std::size_t>& mine, const PlaneFrame& frame,
-                      double measured, double hbar, const FragmentOptions& opt, std::size_t k, HoleReport& hole) {
+void profileAlongAxis(const Particles<D>& P, const std::vector<std::size_t>& mine, const std::vector<char>& isMine,
+                      const PlaneFrame& frame, double measured, double hbar, const FragmentOptions& opt, std::size_t k,
+                      HoleReport& hole) {
     for (int i = 0; i < opt.profilePlanes; ++i) {
         PlaneProfile row;
         row.along = measured * ((2.0 * i + 1.0) / opt.profilePlanes - 1.0);
-        const PlaneLayer L = planeLayer(P, mine, frame, row.along, opt);
+        const PlaneLayer L = planeLayer(P, mine, isMine, frame, row.along, opt);
         row.rockParticles = static_cast<long>(L.rockX.size());
         if (!L.samples.empty()) {
             HoleReport plane;
@@ -641,6 +641,8 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
             }
         }
         hole.holeRadius = !opt.holeRadii.empty() ? opt.holeRadii[k] : wallFromNearest;
+        std::vector<char> isMine(n, 0);  // for the planes: which particles are the hole's measured rock
+        for (std::size_t a : mine) isMine[a] = 1;
         std::stable_sort(samples.begin(), samples.end(),
                          [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
         hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
@@ -656,10 +658,10 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
             peakVelocityProfile(samples, hbar, annulus, hole);
         }
         if (!samples.empty() && (D == 2 || cylinder)) {
-            const PlaneLayer mid = planeLayer(P, mine, frame, 0.0, opt);
+            const PlaneLayer mid = planeLayer(P, mine, isMine, frame, 0.0, opt);
             if (!mid.rockX.empty()) traceLayer(hole, mid, samples.back().d, hbar, opt);
         }
-        if (cylinder && !samples.empty()) profileAlongAxis(P, mine, frame, measured, hbar, opt, k, hole);
+        if (cylinder && !samples.empty()) profileAlongAxis(P, mine, isMine, frame, measured, hbar, opt, k, hole);
         report.holes.push_back(std::move(hole));
     }
 }
