@@ -8,10 +8,10 @@
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <numeric>
 #include <stdexcept>
 #include <tuple>
 
+#include "core/UnionFind.hpp"
 #include "io/AtomicFile.hpp"
 #include "sph/NeighborGrid.hpp"
 
@@ -19,28 +19,6 @@ namespace blastsph {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-/// Union-find with path halving; the root of a set is its smallest index (deterministic).
-class UnionFind {
-public:
-    explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t(0)); }
-    std::size_t find(std::size_t a) {
-        while (parent_[a] != a) {
-            parent_[a] = parent_[parent_[a]];
-            a = parent_[a];
-        }
-        return a;
-    }
-    void unite(std::size_t a, std::size_t b) {
-        a = find(a);
-        b = find(b);
-        if (a < b) parent_[b] = a;
-        else if (b < a) parent_[a] = b;
-    }
-
-private:
-    std::vector<std::size_t> parent_;
-};
 
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
