@@ -34,11 +34,18 @@ Mat3 symmetrised(const Mat3& s) { return 0.5 * (s + s.transpose()); }
 bool zIsPrincipal(const Mat3& s) { return s(0, 2) == 0.0 && s(1, 2) == 0.0 && s(2, 0) == 0.0 && s(2, 1) == 0.0; }
 
 // Closed form for that case: the in-plane 2x2 block [[a, b], [b, d]] has the principal values
-// m +- r, m = (a + d)/2, r = hypot((a - d)/2, b), at the angle theta = atan2(2b, a - d)/2 (stable,
+// m +- r, m = (a + d)/2, r = sqrt(((a - d)/2)^2 + b^2), at the angle theta = atan2(2b, a - d)/2 (stable,
 // no cancellation in the directions); sigma_zz is the third. Sorted descending.
+struct PlaneBlock {
+    double a, d, b, dl, m, r;  // r = sqrt(dl^2 + b^2) underflows only below 1e-154 Pa
+    explicit PlaneBlock(const Mat3& s)
+        : a(s(0, 0)), d(s(1, 1)), b(0.5 * (s(0, 1) + s(1, 0))), dl(0.5 * (a - d)), m(0.5 * (a + d)),
+          r(std::sqrt(dl * dl + b * b)) {}
+};
+
 void planeFrame(const Mat3& s, Vec3& values, Mat3* vectors) {
-    const double a = s(0, 0), d = s(1, 1), b = 0.5 * (s(0, 1) + s(1, 0));
-    const double m = 0.5 * (a + d), r = std::hypot(0.5 * (a - d), b);
+    const PlaneBlock q(s);
+    const double a = q.a, d = q.d, b = q.b, m = q.m, r = q.r;
     double lam[3] = {m + r, m - r, s(2, 2)};
     Vec3 dir[3] = {Vec3::Zero(), Vec3::Zero(), Vec3::UnitZ()};
     if (vectors) {
@@ -52,6 +59,29 @@ void planeFrame(const Mat3& s, Vec3& values, Mat3* vectors) {
         values(k) = lam[order[k]];
         if (vectors) vectors->col(k) = dir[order[k]];
     }
+}
+
+// The tensile part of such a stress without its eigenvectors (no trigonometry: a third of the
+// cost of planeFrame). The in-plane block A = [[a, b], [b, d]] has the values l1 = m + r >= l2 =
+// m - r, and the projector on l1's direction is P1 = (A - l2 I)/(2r) = [[r + dl, b], [b, r - dl]]/(2r)
+// with dl = (a - d)/2; the smaller of r + dl and r - dl is b^2/(r + |dl|), free of cancellation.
+// So sigma+ = A in plane when l2 > 0, l1 P1 when l1 > 0 >= l2 (then r > 0), and 0 otherwise, plus
+// sigma_zz where it is positive.
+Mat3 planeTensilePart(const Mat3& s) {
+    const PlaneBlock q(s);
+    const double a = q.a, d = q.d, b = q.b, dl = q.dl, r = q.r;
+    const double l1 = q.m + r, l2 = q.m - r;
+    Mat3 plus = Mat3::Zero();
+    if (l2 > 0.0) {
+        plus(0, 0) = a, plus(1, 1) = d, plus(0, 1) = plus(1, 0) = b;
+    } else if (l1 > 0.0) {
+        const double big = r + std::abs(dl), small = b * b / big, f = l1 / (2.0 * r);
+        plus(0, 0) = f * (dl >= 0.0 ? big : small);
+        plus(1, 1) = f * (dl >= 0.0 ? small : big);
+        plus(0, 1) = plus(1, 0) = f * b;
+    }
+    if (s(2, 2) > 0.0) plus(2, 2) = s(2, 2);
+    return plus;
 }
 
 }  // namespace
@@ -85,6 +115,7 @@ Mat3 tensilePart(const Mat3& sigma) {
     const int def = definiteness(s);
     if (def < 0) return Mat3::Zero();
     if (def > 0) return s;
+    if (zIsPrincipal(s)) return planeTensilePart(s);
     Vec3 lam;
     Mat3 n;
     principalFrame(s, lam, n);

@@ -8,7 +8,7 @@
 // Units: stresses in Pa (any consistent unit works; the functions are homogeneous of degree 1).
 //
 // Eigen-decomposition: when z is a principal direction (sigma_xz = sigma_yz = 0, every 1D and 2D
-// plane-strain stress) the in-plane 2x2 block is solved in closed form (hypot/atan2, accurate to
+// plane-strain stress) the in-plane 2x2 block is solved in closed form (accurate to
 // round-off, ~10 times cheaper); otherwise Eigen::SelfAdjointEigenSolver::compute (Householder
 // tridiagonalisation + implicit QL). Eigen's computeDirect (closed-form 3x3) was measured to lose
 // up to ~1e-8 relative accuracy for nearly degenerate principal stresses (sigma_yy = sigma_zz in

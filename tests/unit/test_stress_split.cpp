@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -185,4 +186,23 @@ TEST(StressSplit, PlaneStrainClosedFormMatchesConstruction) {
         const Mat3 plusExact = rotatedDiagonal(Q, Vec3(std::max(a, 0.0), std::max(b, 0.0), std::max(c, 0.0)));
         EXPECT_LT((tensilePart(s) - plusExact).norm(), 1e-14 * 3e9);
     }
+}
+
+// The closed-form plane path's tensile part (no eigenvectors: the projector (A - l2 I)/(2r)) at
+// its hardest: a tiny in-plane tension beside a large compression, at every angle, and a tension
+// along an axis (b = 0, where one of the projector's diagonal terms is b^2/(r + |dl|) = 0).
+TEST(StressSplit, PlaneStrainTinyTensionNextToLargeCompression) {
+    for (int it = 0; it < 720; ++it) {
+        const double th = it * (std::numbers::pi / 360.0);
+        Mat3 Q = Mat3::Identity();
+        Q(0, 0) = std::cos(th), Q(0, 1) = -std::sin(th), Q(1, 0) = std::sin(th), Q(1, 1) = std::cos(th);
+        Mat3 s = rotatedDiagonal(Q, Vec3(1.0e-1, -1.0e9, -5.0e8));
+        s(0, 2) = s(1, 2) = s(2, 0) = s(2, 1) = 0.0;
+        const Mat3 expected = rotatedDiagonal(Q, Vec3(1.0e-1, 0.0, 0.0));
+        EXPECT_LT((tensilePart(s) - expected).norm(), 1e-6);  // absolute, Pa: ~1e-15 of |sigma|
+    }
+    Mat3 s = Vec3(-2.0e8, 3.0e6, 1.0e6).asDiagonal();
+    EXPECT_EQ(tensilePart(s), Mat3(Vec3(0.0, 3.0e6, 1.0e6).asDiagonal()));
+    s = Vec3(3.0e6, -2.0e8, -1.0e6).asDiagonal();
+    EXPECT_EQ(tensilePart(s), Mat3(Vec3(3.0e6, 0.0, 0.0).asDiagonal()));
 }
