@@ -27,6 +27,7 @@ find_package(CLI11 QUIET)
 
 set(BLASTSPH_CORE_SOURCES
   src/core/Error.cpp
+  src/io/DirectoryLock.cpp
   src/sph/NeighborGrid.cpp
   src/material/Jwl.cpp
   src/material/Material.cpp

@@ -4,6 +4,9 @@
 #include <fstream>
 #include <fmt/format.h>
 #include <numeric>
+#include <regex>
+
+#include <toml++/toml.h>
 
 #include "core/Error.hpp"
 #include "io/AtomicFile.hpp"
@@ -158,13 +161,86 @@ std::string gaugeRowsWithShear(const std::string& rows) {
     return out;
 }
 
+namespace {
+
+// What a run, a stop or `blastsph fragments` writes, by name (also as the temporary name
+// writeFileAtomically gives it, NAME.tmp.PID, which a killed run can leave).
+const std::regex kRunFile(R"((snap_\d+|stopped_state|blowup_last_state|max_steps_last_state)\.(vtu|csv)(\.tmp\.\d+)?)");
+const std::regex kCheckpointFile(R"(checkpoint_\d+\.bsph(\.tmp\.\d+)?)");
+const std::regex kFragmentFile(R"((fragments\.(vtu|csv|json)|passing\.csv|size_distribution\.json)(\.tmp\.\d+)?)");
+const std::regex kSnapshotFragmentsDir(R"(snap_\d+(_fragments)?)");
+
+bool isFile(const fs::directory_entry& e) { return e.is_regular_file() && !e.is_symlink(); }
+
+/// Removes the regular files of `dir` whose names match `re` (and for which `also` holds).
+template <class Pred>
+void removeFiles(const fs::path& dir, const std::regex& re, Pred also) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return;
+    std::vector<fs::path> doomed;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (isFile(e) && std::regex_match(e.path().filename().string(), re) && also(e.path())) doomed.push_back(e.path());
+    for (const auto& f : doomed) fs::remove(f);
+}
+void removeFiles(const fs::path& dir, const std::regex& re) {
+    removeFiles(dir, re, [](const fs::path&) { return true; });
+}
+
+/// A gauge CSV of a run (or its temporary): its first line is the gauge header.
+bool isGaugeCsv(const fs::path& file) {
+    std::ifstream in(file);
+    std::string first;
+    std::getline(in, first);
+    return first == kGaugeHeader;
+}
+
+/// The fragment files of dir's subfolders whose names match `re` (snap_NNNN_fragments of
+/// `fragments CASE SNAPSHOT`, snap_NNNN of fragments_history), and the subfolders left empty.
+void removeFragmentFolders(const fs::path& dir, const std::regex& re) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return;
+    std::vector<fs::path> sub;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_directory() && !e.is_symlink() && std::regex_match(e.path().filename().string(), re)) sub.push_back(e.path());
+    for (const auto& d : sub) {
+        removeFiles(d, kFragmentFile);
+        if (fs::is_empty(d, ec)) fs::remove(d, ec);
+    }
+}
+
+}  // namespace
+
+std::optional<std::string> earlierRunCaseName(const fs::path& dir) {
+    std::ifstream used(dir / "used_parameters.toml");
+    std::string first;
+    std::getline(used, first);
+    if (first.rfind(kUsedParametersHeader, 0) != 0) return std::nullopt;
+    try {
+        const toml::table t = toml::parse_file((dir / "used_parameters.toml").string());
+        return t["case"]["name"].value_or(std::string());
+    } catch (const toml::parse_error&) {
+        return std::string();
+    }
+}
+
 bool clearEarlierResults(const fs::path& dir) {
     std::ifstream used(dir / "used_parameters.toml");
     std::string first;
     std::getline(used, first);
     if (first.rfind(kUsedParametersHeader, 0) != 0) return false;
-    for (const char* name : {"snapshots", "snapshots.pvd", "profiles", "gauges", "fragments", "checkpoints", "summary.json"})
-        fs::remove_all(dir / name);
+    // Only files a run writes, by name: a file of the user's in these folders (notes, the case file
+    // itself) is kept, and so is every folder that still holds something.
+    removeFiles(dir / "snapshots", kRunFile);
+    removeFragmentFolders(dir / "snapshots", kSnapshotFragmentsDir);
+    removeFiles(dir / "profiles", kRunFile);
+    removeFiles(dir / "gauges", std::regex(R"(.*\.csv(\.tmp\.\d+)?)"), isGaugeCsv);
+    removeFiles(dir / "fragments", kFragmentFile);
+    removeFiles(dir / "checkpoints", kCheckpointFile);
+    removeFragmentFolders(dir / "fragments_history", kSnapshotFragmentsDir);
+    removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json|fragments_history\.csv)(\.tmp\.\d+)?)"));
+    std::error_code ec;
+    for (const char* sub : {"snapshots", "profiles", "gauges", "fragments", "checkpoints", "fragments_history"})
+        if (fs::is_directory(dir / sub, ec) && fs::is_empty(dir / sub, ec)) fs::remove(dir / sub, ec);
     return true;
 }
 

@@ -3,6 +3,7 @@
 // temporary name, then rename), so a killed run never leaves a truncated file.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,11 +59,18 @@ inline constexpr const char* kGaugeHeader = "t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,sz
 /// count. Other rows are returned unchanged.
 std::string gaugeRowsWithShear(const std::string& rows);
 
-/// Before a run that does not restart: removes what an earlier run wrote into `dir` (snapshots,
-/// the PVD series, profiles, gauges, fragments, checkpoints, summary.json), so that no result of it
-/// is left beside the new ones. Only in a folder whose used_parameters.toml a run wrote (a folder
-/// of other files is left alone); returns whether it did.
+/// Before a run that does not restart: removes what an earlier run wrote into `dir` (snapshots
+/// and the states of a stop or blow-up, the PVD series, profiles, gauge CSVs, fragments,
+/// checkpoints, summary.json, and what `blastsph fragments` wrote beside them), so that no result
+/// of it is left beside the new ones. Only in a folder whose used_parameters.toml a run wrote (a
+/// folder of other files is left alone); returns whether it did. Files are recognised by name (a
+/// gauge CSV by its header line), so anything else in these folders, a case file among them, is
+/// kept, with the folders that hold it.
 bool clearEarlierResults(const std::filesystem::path& dir);
+
+/// The case name ([case] name) in the used_parameters.toml of the run whose results `dir` holds;
+/// nullopt when no run wrote into it, "" when that file cannot be read as TOML.
+std::optional<std::string> earlierRunCaseName(const std::filesystem::path& dir);
 
 /// Throws unless the checkpoint state s holds every record Outputs::importState reads for this
 /// case: the snapshot counter and each gauge's followed particle and rows (a missing gauge is an

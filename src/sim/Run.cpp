@@ -17,6 +17,7 @@
 #include "io/Checkpoint.hpp"
 #include "io/Json.hpp"
 #include "sim/Outputs.hpp"
+#include "io/DirectoryLock.hpp"
 #include "sim/Restart.hpp"
 #include "sim/Setup.hpp"
 #include "sim/SetupReport.hpp"
@@ -124,6 +125,12 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     std::optional<RestartState<D>> restart;
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     ensureWritableDirectory(opt.outDir);
+    const DirectoryLock lock(opt.outDir);  // one run at a time in a folder
+    if (restart)
+        if (const auto other = earlierRunCaseName(opt.outDir); other && *other != spec.name)
+            throw std::runtime_error(fmt::format(
+                "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}': a restart continues "
+                "its own case's run; give another -o", opt.outDir.string(), *other, spec.name));
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
     // The blast holes of the closing fragment analysis, from the particles as set up.
     bool damagingRock = false;

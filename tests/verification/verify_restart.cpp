@@ -6,7 +6,9 @@
 //  - a run killed with SIGKILL at several moments leaves every file it wrote complete and readable;
 //  - a corrupted checkpoint is refused with a clear error.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -263,6 +265,49 @@ TEST(Restart, CheckpointOfAnotherCaseIsRefused) {
     fs::remove_all(d);
 }
 
+// A restart writes into the folder it is given: one holding another case's run (another [case]
+// name in its used_parameters.toml) is refused before anything in it changes, where it used to
+// mix the two runs' snapshots and overwrite the other's gauges.
+TEST(Restart, ARestartIntoAnotherCasesFolderIsRefused) {
+    const fs::path d = fresh("other_folder");
+    const fs::path ckpt = firstCheckpointOfAShortRun(d / "own");
+    const fs::path other = variantCase(d, {{"name = \"tnt_1d_short\"", "name = \"another_case\""}}, "other.toml");
+    const fs::path out = d / "theirs";
+    ASSERT_EQ(sh(exe + " run " + other.string() + " -o " + out.string() + " -q --threads 1"), 0);
+    const std::string gauge = slurp(out / "gauges" / "x50mm.csv"), pvd = slurp(out / "snapshots.pvd");
+    const auto [rc, log] = runLogged(cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --restart " +
+                                         ckpt.string(), d / "err.txt");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find("holds the results of case 'another_case'"), std::string::npos) << log;
+    EXPECT_EQ(slurp(out / "gauges" / "x50mm.csv"), gauge);
+    EXPECT_EQ(slurp(out / "snapshots.pvd"), pvd);
+    // into its own run's folder, or a new one, it goes on
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + (d / "own").string() + " -q --threads 1 --restart " +
+                 ckpt.string()), 0);
+    fs::remove_all(d);
+}
+
+// Two runs never write into one folder at once: while another process holds the folder's lock
+// (here the test itself, as a run does), a run into it stops with a clear error and leaves the
+// earlier results alone; once the lock is released the run goes ahead.
+TEST(Outputs, AFolderBeingWrittenByAnotherRunIsRefused) {
+    const fs::path d = fresh("locked");
+    const fs::path f = variantCase(d, {});
+    const fs::path out = d / "out";
+    ASSERT_EQ(sh(exe + " run " + f.string() + " -o " + out.string() + " -q --threads 1"), 0);
+    const std::string summary = slurp(out / "summary.json");
+    const int fd = ::open((out / ".blastsph.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    const auto [rc, log] = runLogged(f.string() + " -o " + out.string() + " -q --threads 1", d / "err.txt");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find("another blastsph run is writing to"), std::string::npos) << log;
+    EXPECT_EQ(slurp(out / "summary.json"), summary);
+    ::close(fd);
+    EXPECT_EQ(sh(exe + " run " + f.string() + " -o " + out.string() + " -q --threads 1"), 0);
+    fs::remove_all(d);
+}
+
 // A restart may change [output]: the next snapshot follows from the checkpoint's time, not from
 // the index it stored for the old list of times. Stopped at step 20 (t = 35 ns) of a run with
 // snapshots every 10 ns, then restarted with only the case's own times: the run must go on to
@@ -322,8 +367,9 @@ TEST(Restart, PruningKeepsTheCheckpointJustWritten) {
 
 // A run without --restart replaces an earlier run's results in its folder: a run with snapshots
 // every 0.1 us and a gauge, then one with the case's own times and the gauge renamed, into the
-// same folder: none of the first run's snapshots, gauges or checkpoints may be left. A folder
-// that no run wrote (no used_parameters.toml of blastsph's) is left alone.
+// same folder: none of the first run's snapshots, gauges or checkpoints may be left, nor what
+// `blastsph fragments` wrote beside them, while the user's own files there stay (the case being
+// run among them). A folder that no run wrote (no used_parameters.toml of blastsph's) is left alone.
 TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
     const fs::path d = fresh("replace");
     const fs::path a = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\nevery = 0.1e-6"}}, "a.toml");
@@ -332,7 +378,18 @@ TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
     ASSERT_EQ(sh(exe + " run " + a.string() + " -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
     ASSERT_TRUE(fs::exists(out / "snapshots" / "snap_0010.vtu"));
     ASSERT_TRUE(fs::exists(out / "checkpoints"));
-    const auto [rc, log] = runLogged(b.string() + " -o " + out.string() + " --threads 1", d / "err.txt");
+    // What `blastsph fragments` writes beside a run, and a user's files among the run's: the
+    // case being run lies in the snapshots folder, a logger's CSV among the gauges.
+    fs::create_directories(out / "snapshots" / "snap_0003_fragments");
+    std::ofstream(out / "snapshots" / "snap_0003_fragments" / "fragments.json") << "{}\n";
+    fs::create_directories(out / "fragments_history" / "snap_0003");
+    std::ofstream(out / "fragments_history" / "snap_0003" / "fragments.csv") << "id\n";
+    std::ofstream(out / "fragments_history.csv") << "time\n";
+    std::ofstream(out / "snapshots" / "notes.txt") << "mine\n";
+    std::ofstream(out / "gauges" / "field_logger.csv") << "time,ppv\n";
+    fs::copy_file(b, out / "snapshots" / "b.toml");
+    const auto [rc, log] = runLogged((out / "snapshots" / "b.toml").string() + " -o " + out.string() + " --threads 1",
+                                     d / "err.txt");
     ASSERT_EQ(rc, 0) << log;
     EXPECT_NE(log.find("replacing the results of an earlier run"), std::string::npos) << log;
     int snapshots = 0;
@@ -342,6 +399,13 @@ TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
     EXPECT_FALSE(fs::exists(out / "gauges" / "x50mm.csv")) << "the renamed gauge's old history";
     EXPECT_TRUE(fs::exists(out / "gauges" / "at50mm.csv"));
     EXPECT_FALSE(fs::exists(out / "checkpoints"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0003_fragments"));
+    EXPECT_FALSE(fs::exists(out / "fragments_history"));
+    EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
+    // the user's files are kept: only what a run writes is removed
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "notes.txt"));
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "b.toml"));
+    EXPECT_TRUE(fs::exists(out / "gauges" / "field_logger.csv"));
     // not a run's folder: its files stay
     const fs::path mine = d / "mine";
     fs::create_directories(mine / "snapshots");

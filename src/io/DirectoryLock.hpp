@@ -1,0 +1,26 @@
+// An exclusive lock on a run's output folder for the length of the run, so that two runs never
+// write into one folder at once (each would clear, number and overwrite the other's files).
+// POSIX flock(2) on DIR/.blastsph.lock: the lock goes with the process, so a killed run leaves
+// no stale lock, only the empty file.
+#pragma once
+#include <filesystem>
+
+namespace blastsph {
+
+class DirectoryLock {
+public:
+    /// Takes the lock on `dir` (which must exist). Throws std::runtime_error naming the folder
+    /// when another process holds it, or when the lock file cannot be made.
+    explicit DirectoryLock(const std::filesystem::path& dir);
+    ~DirectoryLock();
+    DirectoryLock(const DirectoryLock&) = delete;
+    DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+    /// The lock file's name in the folder.
+    static constexpr const char* kFileName = ".blastsph.lock";
+
+private:
+    int fd_ = -1;
+};
+
+}  // namespace blastsph
