@@ -52,6 +52,16 @@ static std::size_t firstTimeAfter(const std::vector<double>& times, double t) {
     return i;
 }
 
+/// The next checkpoint time of `--checkpoint-every every` after t: the first multiple of every past
+/// t (a checkpoint at t, within the step loop's tolerance, counts as passed). Computed, not stepped:
+/// an interval below the rounding of t would otherwise never get past it and stall the run; then
+/// a checkpoint comes every step, as asked.
+static double checkpointAfter(double t, double every) {
+    const double passed = t * (1 + 1e-12);
+    const double next = (std::floor(passed / every) + 1) * every;
+    return next > passed ? next : passed * (1 + 1e-12) + every;
+}
+
 /// The state files a stopped or failed run leaves for inspection (snapshots/NAME.vtu, and in 1D
 /// profiles/NAME.csv).
 static const char* const kLastStates[] = {"stopped_state", "blowup_last_state", "max_steps_last_state"};
@@ -190,7 +200,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             // time the checkpoint has passed is not written.
             next = firstTimeAfter(times, sim.time());
             out.importState(s, s.time);
-            while (opt.checkpointEvery > 0 && nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
+            if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
         } else {
             sim.initialise();
@@ -236,7 +246,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             if ((simDue || wallDue) && next < times.size()) {
                 writeCheckpointNow();
                 lastCheckpointWall = wall();
-                while (nextCheckpoint <= sim.time() * (1 + 1e-12)) nextCheckpoint += opt.checkpointEvery;
+                if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             }
         }
         progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);

@@ -124,6 +124,13 @@ fs::path firstCheckpointOfAShortRun(const fs::path& out) {
     return ckpt;
 }
 
+/// A checkpoint's file name (sim/Restart.cpp's checkpointPath).
+std::string checkpointName(long step) {
+    char name[64];
+    std::snprintf(name, sizeof name, "checkpoint_%010ld.bsph", step);
+    return name;
+}
+
 /// The single checkpoint file of a folder.
 fs::path onlyCheckpoint(const fs::path& dir) {
     fs::path ckpt;
@@ -305,6 +312,28 @@ TEST(Outputs, AFolderBeingWrittenByAnotherRunIsRefused) {
     EXPECT_EQ(slurp(out / "summary.json"), summary);
     ::close(fd);
     EXPECT_EQ(sh(exe + " run " + f.string() + " -o " + out.string() + " -q --threads 1"), 0);
+    fs::remove_all(d);
+}
+
+// A checkpoint interval far below the time step (1e-300 s, below the rounding of t) used to stall
+// the run in an endless loop that no signal reached: now a checkpoint comes every step, as asked,
+// and the run completes with the last two kept.
+TEST(Restart, ACheckpointIntervalBelowTheTimeStepWritesOneEveryStep) {
+    const fs::path d = fresh("tiny_interval");
+    const fs::path f = variantCase(d, {{"end_time = 4e-6", "end_time = 0.05e-6"}, {"times = [1e-6, 3e-6]", "times = [0.02e-6]"}});
+    const fs::path out = d / "out";
+    ASSERT_EQ(sh("timeout -s KILL 120 " + exe + " run " + f.string() + " -o " + out.string() +
+                 " -q --threads 1 --checkpoint-every 1e-300"), 0);
+    int kept = 0;
+    for (const auto& e : fs::directory_iterator(out / "checkpoints")) kept += e.path().extension() == ".bsph";
+    EXPECT_EQ(kept, 2);
+    const std::string summary = slurp(out / "summary.json");
+    const auto at = summary.find("\"steps\": ");
+    ASSERT_NE(at, std::string::npos);
+    const long steps = std::stol(summary.substr(at + 9));
+    // the last two steps before the end (none is written at end_time: the run is complete)
+    EXPECT_TRUE(fs::exists(out / "checkpoints" / checkpointName(steps - 1))) << summary;
+    EXPECT_TRUE(fs::exists(out / "checkpoints" / checkpointName(steps - 2))) << summary;
     fs::remove_all(d);
 }
 
