@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <unistd.h>
 
 #include "analysis/Fragments.hpp"
 #include "analysis/SizeDistribution.hpp"
@@ -241,10 +242,28 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
                       "max_crack_length,fragments,intact_mass_fraction,ppv_coefficient,ppv_exponent\n";
     std::string table = fmt::format("{:>12}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", "t (us)", "hole",
                                     "wall (mm)", "crushed (mm)", "cracks", "to face", "longest (mm)", "fragments");
+    // Every snapshot's files go to a staging folder that replaces fragments_history/ only once all
+    // are analysed: a bad snapshot stops the analysis with the earlier history intact, and no
+    // mixture of the two is left.
+    namespace fs = std::filesystem;
+    fs::create_directories(dir);
+    const fs::path final = dir / "fragments_history";
+    const fs::path stage = dir / fmt::format(".fragments_history.tmp.{}", ::getpid());
+    const fs::path old = dir / fmt::format(".fragments_history.old.{}", ::getpid());
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    struct Cleanup {
+        const fs::path& stage;
+        bool done = false;
+        ~Cleanup() {
+            std::error_code e;
+            if (!done) fs::remove_all(stage, e);
+        }
+    } cleanup{stage};
     for (const std::filesystem::path& vtu : snaps) {
         FragmentReport r;
         double t = 0.0;
-        analyseSnapshot<D>(spec, lattice, vtu, dir / "fragments_history" / vtu.stem(), thr, &r, &t);
+        analyseSnapshot<D>(spec, lattice, vtu, stage / vtu.stem(), thr, &r, &t);
         const double intact = r.solidMass > 0.0 ? r.intactMass / r.solidMass : 0.0;
         if (r.holes.empty()) {  // no charge: the fragments alone
             csv += fmt::format("{},{},,,,,,,,{},{},,\n", t, vtu.filename().string(), r.fragments.size(), intact);
@@ -265,8 +284,12 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
                                  r.fragments.size());
         }
     }
-    std::filesystem::create_directories(dir);
+    fs::remove_all(old, ec);
+    if (fs::exists(final, ec)) fs::rename(final, old);
+    fs::rename(stage, final);
+    cleanup.done = true;
     writeFileAtomically(dir / "fragments_history.csv", csv);
+    fs::remove_all(old, ec);
     return table + "(+: crushed out to the farthest rock, the block bounds it; -: no cracks traced, or no charge)\n";
 }
 

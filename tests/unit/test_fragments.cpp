@@ -17,11 +17,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <set>
@@ -1111,6 +1110,38 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
     EXPECT_EQ(rows[2].rfind("0,snap_0001.vtu,,,,,,,,2,", 0), 0u) << rows[2];
     EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
     EXPECT_EQ(runSnapshots(run / "snapshots"), runSnapshots(run));
+
+    // A damaged snapshot stops the analysis before anything is replaced: the earlier history (its
+    // CSV and every snapshot's folder, here one marked as older) is intact and no staging folder
+    // is left. (The analysis used to rewrite the snapshots' folders one by one up to the bad one.)
+    std::ofstream(run / "fragments_history" / "snap_0000" / "fragments.json") << "{\"older\": true}\n";
+    const auto csvBefore = [&] { std::ifstream f(run / "fragments_history.csv"); std::stringstream t; t << f.rdbuf(); return t.str(); }();
+    {
+        std::ifstream whole(run / "snapshots" / "snap_0001.vtu", std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
+        std::ofstream(run / "snapshots" / "snap_0002.vtu", std::ios::binary) << bytes.substr(0, 1000);
+    }
+    EXPECT_NE(errorOf([&] { fragmentHistory(spec, run, run, 0.9); }).find("snap_0002.vtu"), std::string::npos);
+    {
+        std::ifstream f(run / "fragments_history.csv");
+        std::stringstream t;
+        t << f.rdbuf();
+        EXPECT_EQ(t.str(), csvBefore);
+    }
+    {
+        std::ifstream f(run / "fragments_history" / "snap_0000" / "fragments.json");
+        std::string first;
+        std::getline(f, first);
+        EXPECT_EQ(first, "{\"older\": true}");
+    }
+    EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
+    EXPECT_FALSE(std::filesystem::exists(run / "fragments_history" / "snap_0002"));
+    for (const auto& e : std::filesystem::directory_iterator(run))
+        EXPECT_EQ(e.path().filename().string().find(".fragments_history"), std::string::npos) << e.path();
+    std::filesystem::remove(run / "snapshots" / "snap_0002.vtu");
+    // and the history made again replaces the old one whole
+    fragmentHistory(spec, run, run, 0.9);
+    EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
 
     std::filesystem::create_directories(run / "empty");
     EXPECT_NE(errorOf([&] { fragmentHistory(spec, run / "empty", run / "out", 0.9); })
