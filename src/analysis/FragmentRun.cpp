@@ -246,20 +246,22 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
     // are analysed: a bad snapshot stops the analysis with the earlier history intact, and no
     // mixture of the two is left.
     namespace fs = std::filesystem;
-    fs::create_directories(dir);
+    std::error_code ec;
+    const bool dirExisted = fs::exists(dir, ec);
     const fs::path final = dir / "fragments_history";
     const fs::path stage = dir / fmt::format(".fragments_history.tmp.{}", ::getpid());
     const fs::path old = dir / fmt::format(".fragments_history.old.{}", ::getpid());
-    std::error_code ec;
     fs::remove_all(stage, ec);
-    struct Cleanup {
-        const fs::path& stage;
-        bool done = false;
+    struct Cleanup {  // on failure: no staging folder left, nor an output folder made for it
+        const fs::path &stage, &dir;
+        bool dirExisted, done = false;
         ~Cleanup() {
             std::error_code e;
-            if (!done) fs::remove_all(stage, e);
+            if (done) return;
+            fs::remove_all(stage, e);
+            if (!dirExisted && fs::is_empty(dir, e)) fs::remove(dir, e);
         }
-    } cleanup{stage};
+    } cleanup{stage, dir, dirExisted};
     for (const std::filesystem::path& vtu : snaps) {
         FragmentReport r;
         double t = 0.0;

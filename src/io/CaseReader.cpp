@@ -357,6 +357,7 @@ CaseSpec readCase(const fs::path& file) {
             if (other.name == m.name) t.fail("name", "material '" + m.name + "' is defined twice");
         c.materials.push_back(std::move(m));
         c.minFlawsLines.push_back(t.line("min_flaws"));
+        c.materialLines.push_back(t.line());
     }
     if (c.materials.empty()) top.failMissing("material", "at least one [[material]] is required");
     for (const auto& t : top.tables("region")) c.regions.push_back(readRegion(t, c));

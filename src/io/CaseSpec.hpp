@@ -120,6 +120,7 @@ struct CaseSpec {
     double endTime = 0;
     std::vector<Material> materials;
     std::vector<long> minFlawsLines;  ///< of each material's min_flaws key (or its header), for messages
+    std::vector<long> materialLines;  ///< of each [[material]] header, for messages
     std::vector<RegionSpec> regions;
     std::vector<DetonatorSpec> detonators;
     std::vector<GaugeSpec> gauges;

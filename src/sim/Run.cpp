@@ -134,6 +134,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     Simulation<D> sim(spec, setupParticles<D>(spec));
     std::optional<RestartState<D>> restart;
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
+    else sim.checkInitialState();  // an initial state without a finite time step is the case's error
     ensureWritableDirectory(opt.outDir);
     const DirectoryLock lock(opt.outDir);  // one run at a time in a folder
     if (restart)

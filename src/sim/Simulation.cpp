@@ -79,7 +79,7 @@ void Simulation<D>::computeRates() {
     };
     buildGrid();
     const long every = spec_.numerics.reorderEvery;
-    if (every > 0 && steps_ % every == 0) {
+    if (reorderAllowed_ && every > 0 && steps_ % every == 0) {
         reorderByCell();
         buildGrid();
     }
@@ -116,7 +116,33 @@ void Simulation<D>::initialise() {
     computeRates();
     dt_ = stableTimeStep();
     dtInitial_ = dt_;
-    if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
+    checkState();
+}
+
+template <int D>
+void Simulation<D>::checkInitialState() {
+    reorderAllowed_ = false;
+    computeRates();
+    reorderAllowed_ = true;
+    dt_ = stableTimeStep();
+    checkState();
+}
+
+template <int D>
+void Simulation<D>::checkState() const {
+    // The initial state comes from the case alone: what is wrong with it is the input's, named by
+    // the [[material]] of the particle concerned.
+    const auto materialError = [&](std::size_t a, const std::string& what) {
+        const auto k = static_cast<std::size_t>(P_.material[a]);
+        return InputError(spec_.file.string(), k < spec_.materialLines.size() ? spec_.materialLines[k] : 0,
+                          fmt::format("material[{}]", k), what);
+    };
+    if (auto bad = findBlowUp(); !bad.empty())
+        throw materialError(firstInvalidParticle(), "the initial state is not valid: " + bad);
+    if (!(dt_ > 0) || !std::isfinite(dt_))
+        throw materialError(limitingParticle(),
+                            fmt::format("the initial time step is {:.3e} s, {}: the material's parameters (rho0, its "
+                                        "moduli or equation of state) give no finite sound speed", dt_, timeStepLimiter()));
 }
 
 template <int D>
@@ -265,7 +291,7 @@ std::string Simulation<D>::describe(std::size_t a, const std::string& what) cons
 }
 
 template <int D>
-std::string Simulation<D>::findBlowUp() const {
+std::size_t Simulation<D>::firstInvalidParticle() const {
     const std::size_t n = P_.size();
     const double vmax = spec_.numerics.maxVelocity, rhoMax = spec_.numerics.maxDensityRatio;
     std::size_t first = n;
@@ -276,6 +302,14 @@ std::string Simulation<D>::findBlowUp() const {
                          P_.rho[a] > rhoMax * P_.rho0[a];
         if (bad) first = std::min(first, a);
     }
+    return first;
+}
+
+template <int D>
+std::string Simulation<D>::findBlowUp() const {
+    const std::size_t n = P_.size();
+    const double vmax = spec_.numerics.maxVelocity, rhoMax = spec_.numerics.maxDensityRatio;
+    const std::size_t first = firstInvalidParticle();
     if (first == n) return {};
     const std::size_t a = first;
     std::string what;

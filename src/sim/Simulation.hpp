@@ -43,7 +43,12 @@ public:
     Simulation(const CaseSpec& spec, Particles<D> particles);
 
     /// Evaluate all rates at the current state and time (called once before the first step).
+    /// Throws InputError naming the [[material]] when the initial state is not finite or has no
+    /// finite time step.
     void initialise();
+    /// The checks of initialise, with the particles left in their order (it reorders them by cell):
+    /// a run makes them before it touches its output folder, and initialises after.
+    void checkInitialState();
     /// Advance by one step of at most maxDt. Throws BlowUpError on an unphysical state.
     void step(double maxDt);
 
@@ -72,6 +77,9 @@ public:
     double dtInitial() const { return dtInitial_; }
     /// Check the state; returns an empty string if fine, else a description of the first bad particle.
     std::string findBlowUp() const;
+    /// The first particle with a NaN, a non-positive density, a runaway velocity or compression
+    /// (size() if none): the one findBlowUp describes.
+    std::size_t firstInvalidParticle() const;
 
     /// Particles that reached the density cut-off and left the calculation (docs/design.md).
     std::size_t escapedCount() const { return escaped_; }
@@ -80,6 +88,7 @@ private:
     void markEscaped();
     void computeRates();
     void reorderByCell();
+    void checkState() const;  ///< initialise's checks of the state and time step
     void updateState();
     void pairForces();   ///< all pair sums of a rate evaluation (PairForces.cpp)
     void pairPass1();    ///< with solids: continuity, grad v, XSPH, interface stresses
@@ -125,6 +134,7 @@ private:
     std::vector<std::uint8_t> active_;  ///< 0: escaped (at the density cut-off); see markEscaped
     std::size_t escaped_ = 0;
     bool hasSolid_ = false;
+    bool reorderAllowed_ = true;  ///< false in checkInitialState
     double time_ = 0, dt_ = 0, dtInitial_ = 0;
     /// Per particle, the specific rate of gas-rock pair work that goes to the interface account
     /// (nonzero only for rock next to gas; pass 2), its mass-weighted sum and the account itself.

@@ -136,6 +136,18 @@ const BadCase kCases[] = {
     {"UnknownMaterialName",
      GAS_HEAD "[[region]]\nmaterial = \"steel\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
      "steel", "region[0].material"},
+    // Parameters each valid alone whose initial state has no finite time step (a rock of
+    // 1e-300 kg/m^3: infinite sound speed) or is not finite (a gas so thin that its energy
+    // overflows): errors of the [[material]], found before anything is written.
+    {"NoFiniteTimeStep",
+     "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+     "rho0 = 1e-300\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\n"
+     "spacing = 0.02\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
+     "[[material]]", "material[0]"},
+    {"InitialStateNotFinite",
+     "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\n"
+     "gamma = 1.4\nrho0 = 1e-320\n\n" GAS_REGION,
+     "[[material]]", "material[0]"},
     {"UnknownShapeType",
      GAS_HEAD "[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"hexagon\", min = 0.0, max = 1.0 }\n",
      "hexagon", "region[0].shape.type"},
