@@ -280,6 +280,8 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     if (n.cfl > 1.0) t.fail("cfl", "Courant number must not exceed 1");
     n.accelerationFactor = t.positive("acceleration_factor", n.accelerationFactor);
     n.xsphEpsilon = t.nonNegative("xsph_epsilon", n.xsphEpsilon);
+    // Beyond 1 a particle would move past its neighbours' mean velocity (Monaghan's XSPH: 0 <= eps <= 1)
+    if (n.xsphEpsilon > 1.0) t.fail("xsph_epsilon", "must not exceed 1 (XSPH moves a particle with at most its neighbours' mean velocity)");
     n.alphaInitial = t.nonNegative("alpha_initial", n.alphaInitial);
     n.alphaMin = t.nonNegative("alpha_min", n.alphaMin);
     n.alphaMax = t.nonNegative("alpha_max", n.alphaMax);
@@ -413,8 +415,10 @@ CaseSpec readCase(const fs::path& file) {
         if (t.has("reaction_zone")) {
             if (t.has("n_b")) t.fail("n_b", "give n_b or reaction_zone, not both");
             c.burn.reactionZone = t.nonNegative("reaction_zone", 0.0);
+            c.burn.line = t.line("reaction_zone");
         } else {
             c.burn.nb = t.positive("n_b", c.burn.nb);
+            c.burn.line = t.line("n_b");
         }
         t.finish();
     }

@@ -1,6 +1,7 @@
 // A validated case: everything a run needs, with defaults filled (architecture.md "Data flow").
 // Produced by readCase() from a TOML case file; the case-file keys are documented in README.md.
 #pragma once
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -68,6 +69,13 @@ struct JointSpec {
 struct BurnSpec {
     double nb = 4;                      ///< Eq. 2 multiplier
     std::optional<double> reactionZone; ///< reaction-zone length w: Delta t_b = w / D_CJ
+    long line = 0;                      ///< of the key given (n_b or reaction_zone; 0: neither)
+    /// Burn interval Delta t_b (s) of an explosive lattice of this spacing: w / D_CJ, or Eq. 2's
+    /// n_b spacing / (D_CJ sqrt(dim)).
+    double interval(double spacing, int dim, double Dcj) const {
+        if (reactionZone) return *reactionZone / Dcj;
+        return nb * spacing / (Dcj * std::sqrt(static_cast<double>(dim)));
+    }
 };
 
 struct NumericsSpec {

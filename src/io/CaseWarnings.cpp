@@ -58,6 +58,22 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
             out.push_back(fmt::format("{}:{}: key 'detonator[{}].time': {:g} s is not before end_time ({:g} s): "
                                       "it fires after the run ends", spec.file.string(), spec.detonators[k].line, k,
                                       spec.detonators[k].time, spec.endTime));
+    // A burn interval as long as the run: no particle of that charge burns completely.
+    for (std::size_t k = 0; k < spec.regions.size(); ++k) {
+        const RegionSpec& r = spec.regions[k];
+        const Jwl* j = std::get_if<Jwl>(&spec.materials[r.material].eos);
+        if (!j) continue;
+        const double dtb = spec.burn.interval(r.spacing, spec.dim, j->Dcj);
+        if (dtb >= spec.endTime) {
+            const char* key = spec.burn.reactionZone ? "burn.reaction_zone" : "burn.n_b";
+            const std::string at = spec.burn.line > 0 ? fmt::format("{}:{}", spec.file.string(), spec.burn.line)
+                                                      : spec.file.string();  // the default n_b
+            out.push_back(fmt::format("{}: key '{}': the burn interval of region {} ({:.3g} s) is not shorter than "
+                                      "end_time ({:g} s): none of its explosive burns completely",
+                                      at, key, k, dtb, spec.endTime));
+            break;
+        }
+    }
     if (!spec.gauges.empty() && spec.output.gaugeEvery >= spec.endTime)
         out.push_back(fmt::format("{}:{}: key 'output.gauge_every': {:g} s is not below end_time ({:g} s): the gauges "
                                   "record t = 0 and end_time only", spec.file.string(), spec.output.gaugeEveryLine,

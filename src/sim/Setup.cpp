@@ -12,11 +12,6 @@
 
 namespace blastsph {
 
-double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj) {
-    if (burn.reactionZone) return *burn.reactionZone / Dcj;
-    return burn.nb * spacing / (Dcj * std::sqrt(static_cast<double>(dim)));
-}
-
 /// Lattice indices [i0, i1] of a region's bounding box: points at origin + (i + 1/2) spacing.
 template <int D>
 static void latticeRange(const RegionSpec& r, Eigen::Vector3i& i0, Eigen::Vector3i& i1) {
@@ -195,7 +190,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                 }
             P.burnTime[a] = std::numeric_limits<double>::infinity();
             if (const Jwl* j = std::get_if<Jwl>(&mat.eos))
-                P.burnInterval[a] = burnInterval(spec.burn, r.spacing, D, j->Dcj);
+                P.burnInterval[a] = spec.burn.interval(r.spacing, D, j->Dcj);
             regionOf.push_back(static_cast<int>(ri));
         }
         if (pts.empty())

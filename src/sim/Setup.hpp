@@ -14,7 +14,5 @@ namespace blastsph {
 template <int D>
 Particles<D> setupParticles(const CaseSpec& spec);
 
-/// Burn interval Delta t_b of Eq. 2 (n_b form, generalised: n_b / (D_cj sqrt(sum 1/dx_i^2))) or w/D_cj.
-double burnInterval(const BurnSpec& burn, double spacing, int dim, double Dcj);
 
 }  // namespace blastsph

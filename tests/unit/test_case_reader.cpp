@@ -812,6 +812,28 @@ TEST_F(CaseReaderTest, PlaneFrontWarningReadsTheRegionTheDetonatorSitsIn) {
     EXPECT_NE(w[0].find("h_factor 1.2"), std::string::npos) << w[0];
 }
 
+TEST_F(CaseReaderTest, ABurnIntervalAsLongAsTheRunWarns) {
+    // A reaction zone or n_b so large that no particle burns completely within end_time used to
+    // pass silently (the charge then never detonates); the warning names the key and its line.
+    const std::string point = replaced(replaced(kPlaneDetonator, "normal = [0.0, 2.0]\n", ""), "time = 1e-7\n", "");
+    ASSERT_TRUE(caseWarnings(readCase(write("burn_ok.toml", point + "\n[burn]\nreaction_zone = 6e-4\n"))).empty());
+    for (const std::string key : {"reaction_zone = 7e-3", "n_b = 1e300"}) {
+        const std::string text = point + "\n[burn]\n" + key + "\n";
+        const fs::path f = write("burn_long.toml", text);
+        const std::vector<std::string> w = caseWarnings(readCase(f));
+        ASSERT_EQ(w.size(), 1u) << key;
+        const std::string name = key.substr(0, key.find(' '));
+        EXPECT_NE(w[0].find(fmt::format("{}:{}: key 'burn.{}'", f.string(), lineOf(text, key), name)), std::string::npos) << w[0];
+        EXPECT_NE(w[0].find("none of its explosive burns completely"), std::string::npos) << w[0];
+    }
+}
+
+TEST_F(CaseReaderTest, XsphEpsilonAboveOneIsRefused) {
+    const std::string text = kPlaneDetonator + "\n[numerics]\nxsph_epsilon = 1.5\n";
+    refused("xsph_big.toml", text, "xsph_epsilon", "numerics.xsph_epsilon");
+    EXPECT_NO_THROW(readCase(write("xsph_one.toml", kPlaneDetonator + "\n[numerics]\nxsph_epsilon = 1.0\n")));
+}
+
 TEST_F(CaseReaderTest, HugeNormalIsNormalisedNotZeroed) {
     // |n| overflows for such components; the reader scales before normalising.
     std::string text = kPlaneDetonator;
