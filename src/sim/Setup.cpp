@@ -57,10 +57,11 @@ static double initialEnergy(const RegionSpec& r, const Material& m, double rho) 
 }
 
 /// True where a joint with an aperture leaves an open gap (no rock particle there).
+static bool inGap(const JointSpec& jt, const Vec3& p) {
+    return jt.aperture > 0 && std::abs((p - jt.point).dot(jt.normal)) < 0.5 * jt.aperture;
+}
 static bool inJointGap(const std::vector<JointSpec>& joints, const Vec3& p) {
-    for (const auto& jt : joints)
-        if (jt.aperture > 0 && std::abs((p - jt.point).dot(jt.normal)) < 0.5 * jt.aperture) return true;
-    return false;
+    return std::any_of(joints.begin(), joints.end(), [&](const JointSpec& jt) { return inGap(jt, p); });
 }
 
 /// The rock body of a point between open joints: one bit per open joint (set on the side its
@@ -96,6 +97,15 @@ public:
         for (const Shape* s : later_)
             if (s->contains(p)) return false;
         return !(joints_ && inJointGap(*joints_, p));
+    }
+    /// The open joint whose gap alone keeps p out (-1 if none, or if a later region paints it over).
+    int gapJoint(const Vec3& p) const {
+        if (!joints_) return -1;
+        for (const Shape* s : later_)
+            if (s->contains(p)) return -1;
+        for (std::size_t k = 0; k < joints_->size(); ++k)
+            if (inGap((*joints_)[k], p)) return static_cast<int>(k);
+        return -1;
     }
 
 private:
@@ -151,9 +161,15 @@ Particles<D> setupParticles(const CaseSpec& spec) {
         const Material& mat = spec.materials[r.material];
         pts.clear();
         const Placement place(spec, ri, D);
+        int gapOnly = -1;  // an open joint whose gap took some of the region's points
         forEachLatticePoint<D>(r, [&](const Vec3& p) {
             if (place.places(p)) pts.push_back(p);
+            else if (gapOnly < 0) gapOnly = place.gapJoint(p);
         });
+        if (pts.empty() && gapOnly >= 0)
+            throw InputError(file, spec.joints[gapOnly].line, fmt::format("joint[{}].aperture", gapOnly),
+                             fmt::format("the joint's gap ({:g} m wide) takes every particle of region[{}]: check its "
+                                         "aperture, point and normal", spec.joints[gapOnly].aperture, ri));
         const double rho = r.density.value_or(mat.rho0);
         const double e = initialEnergy(r, mat, rho);
         const double vol = std::pow(r.spacing, D);

@@ -1154,6 +1154,38 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
     EXPECT_NO_THROW(setupParticles<1>(readCase(write("flaws_ok.toml", replaced(text, "min_flaws = 1000000", "min_flaws = 1000")))));
 }
 
+// An open joint whose gap takes every particle of a rock region: an error naming the joint's
+// aperture (it used to name the region's shape, "painted over by later regions").
+TEST_F(CaseReaderTest, AJointGapThatTakesAWholeRegionNamesTheJoint) {
+    const std::string text = R"([case]
+dimension = 1
+end_time = 1e-6
+
+[[material]]
+name = "granite"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+
+[[region]]
+material = "granite"
+spacing = 1e-2
+shape = { type = "segment", min = 0.0, max = 0.1 }
+
+[[joint]]
+point = 0.05
+normal = 1.0
+aperture = 10.0
+)";
+    const fs::path f = write("joint_gap.toml", text);
+    const InputError e = expectInputError([&] { setupParticles<1>(readCase(f)); });
+    expectNames(e, f, lineOf(text, "[[joint]]"), "joint[0].aperture");
+    EXPECT_NO_THROW(setupParticles<1>(readCase(write("joint_gap_ok.toml", replaced(text, "aperture = 10.0", "aperture = 0.02")))));
+}
+
 // A parameter of a material from a data file, set in the case: named as such, not as unknown.
 TEST_F(CaseReaderTest, DataFileMaterialParameterInTheCase) {
     const std::string text = "[case]\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"rock\"\n"
