@@ -84,6 +84,12 @@ VtuData readVtu(const std::filesystem::path& path) {
     const std::string text = ss.str();
     if (text.find("header_type=\"UInt64\"") == std::string::npos || text.find("LittleEndian") == std::string::npos)
         throw std::runtime_error(path.string() + ": not a blastsph VTU (UInt64 header, little-endian expected)");
+    // A complete file ends with </VTKFile>: a file cut short is damaged, not a smaller snapshot.
+    const std::string closing = "</VTKFile>";
+    const auto last = text.find_last_not_of(" \t\r\n");
+    if (last == std::string::npos || last + 1 < closing.size() ||
+        text.compare(last + 1 - closing.size(), closing.size(), closing) != 0)
+        throw std::runtime_error(path.string() + ": truncated (it does not end with </VTKFile>)");
     VtuData d;
     std::size_t pos = 0;
     for (;;) {
@@ -115,6 +121,14 @@ VtuData readVtu(const std::filesystem::path& path) {
         }
     }
     checkSizes(path, d);
+    // The Piece's NumberOfPoints must be the count the arrays hold.
+    const auto piece = text.find("<Piece");
+    const std::string declared = piece == std::string::npos ? std::string() : attribute(text.substr(piece, text.find('>', piece) - piece), "NumberOfPoints");
+    std::size_t count = 0;
+    const auto [end, perr] = std::from_chars(declared.data(), declared.data() + declared.size(), count);
+    if (declared.empty() || perr != std::errc() || end != declared.data() + declared.size() || count != d.numPoints())
+        throw std::runtime_error(path.string() + fmt::format(": the Piece's NumberOfPoints=\"{}\" is not the {} points its "
+                                                             "arrays hold", declared, d.numPoints()));
     return d;
 }
 

@@ -323,6 +323,23 @@ TEST_F(VtuTest, ReaderRejectsAFieldOfTheWrongLength) {
     expectReadError(p, "'velocity' holds 6 values, not 2");
 }
 
+// A file cut short by a few bytes (its closing tags gone) and a Piece whose NumberOfPoints is not
+// the arrays' count used to be read as if whole.
+TEST_F(VtuTest, ReaderRejectsACutEndAndAWrongPointCount) {
+    const fs::path p = writeSmallVtu(dir_ / "a.vtu");
+    const std::string text = readFile(p);
+    for (std::size_t cut : {2, 10, 25, 40}) {  // 1 would take only the final newline
+        writeText(p, text.substr(0, text.size() - cut));
+        expectReadError(p, "truncated");
+    }
+    writeText(p, text + "\n\n");
+    EXPECT_NO_THROW(readVtu(p));
+    for (const char* wrong : {"99999999", "-5", "", "2x"}) {
+        writeText(p, replacedOnce(text, "NumberOfPoints=\"2\"", std::string("NumberOfPoints=\"") + wrong + "\""));
+        expectReadError(p, "NumberOfPoints");
+    }
+}
+
 TEST_F(VtuTest, ReaderSaysADirectoryIsOne) {
     fs::create_directories(dir_ / "snap.vtu");
     expectReadError(dir_ / "snap.vtu", "is a directory");
