@@ -210,6 +210,24 @@ void removeFragmentFolders(const fs::path& dir, const std::regex& re) {
 
 }  // namespace
 
+void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
+    std::error_code ec;
+    const auto notA = [&](const fs::path& p, bool wantDirectory) {
+        if (!fs::exists(fs::symlink_status(p, ec))) return;
+        if (fs::is_directory(p, ec) != wantDirectory)
+            throw std::runtime_error(fmt::format("'{}' is {}: the run writes {} there; move it away or give another -o",
+                                                 p.string(), wantDirectory ? "not a directory" : "a directory",
+                                                 wantDirectory ? "a folder of results" : "a file"));
+    };
+    for (const char* sub : {"snapshots", "profiles", "gauges", "fragments", "checkpoints"}) notA(dir / sub, true);
+    for (const char* file : {"summary.json", "used_parameters.toml", "snapshots.pvd"}) notA(dir / file, false);
+    for (const GaugeSpec& g : spec.gauges) notA(dir / "gauges" / (g.name + ".csv"), false);
+    for (const char* file : {"fragments.vtu", "fragments.csv", "fragments.json", "passing.csv", "size_distribution.json"})
+        notA(dir / "fragments" / file, false);
+    for (const char* state : {"stopped_state", "blowup_last_state", "max_steps_last_state"})
+        notA(dir / "snapshots" / (std::string(state) + ".vtu"), false);
+}
+
 std::optional<std::string> earlierRunCaseName(const fs::path& dir) {
     std::ifstream used(dir / "used_parameters.toml");
     std::string first;

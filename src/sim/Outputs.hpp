@@ -68,6 +68,12 @@ std::string gaugeRowsWithShear(const std::string& rows);
 /// kept, with the folders that hold it.
 bool clearEarlierResults(const std::filesystem::path& dir);
 
+/// Throws std::runtime_error naming the path when something in `dir` stands where the run will
+/// write: a directory where it writes a file (summary.json, a gauge's CSV, ...), or a file where it
+/// makes a folder (snapshots/, gauges/, ...). Called before the run, so that it does not fail at
+/// its end.
+void checkOutputPaths(const std::filesystem::path& dir, const CaseSpec& spec);
+
 /// The case name ([case] name) in the used_parameters.toml of the run whose results `dir` holds;
 /// nullopt when no run wrote into it, "" when that file cannot be read as TOML.
 std::optional<std::string> earlierRunCaseName(const std::filesystem::path& dir);

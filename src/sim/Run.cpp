@@ -137,6 +137,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     else sim.checkInitialState();  // an initial state without a finite time step is the case's error
     ensureWritableDirectory(opt.outDir);
     const DirectoryLock lock(opt.outDir);  // one run at a time in a folder
+    checkOutputPaths(opt.outDir, spec);
     if (restart)
         if (const auto other = earlierRunCaseName(opt.outDir); other && *other != spec.name)
             throw std::runtime_error(fmt::format(

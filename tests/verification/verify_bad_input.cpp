@@ -294,6 +294,27 @@ TEST(BadOutputDirectory, UncreatableDirectoryIsAnErrorBeforeTheRun) {
     fs::remove_all(dir);
 }
 
+// Something standing where the run writes (a folder named summary.json, a file named gauges):
+// an error naming it before the run, where the run used to go to its end and then fail to write
+// its summary.
+TEST(BadOutputDirectory, AnObstacleInTheFolderIsAnErrorBeforeTheRun) {
+    const fs::path dir = freshDir("bad_output_obstacle");
+    const fs::path file = dir / "good.toml";
+    std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
+    const fs::path a = dir / "a", b = dir / "b";
+    fs::create_directories(a / "summary.json");
+    fs::create_directories(b);
+    std::ofstream(b / "snapshots") << "mine\n";
+    for (const auto& [out, obstacle] : {std::pair{a, a / "summary.json"}, std::pair{b, b / "snapshots"}}) {
+        const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet", quote(file.string()), quote(out.string())));
+        EXPECT_EQ(r.exitCode, 1) << r.err;
+        EXPECT_NE(r.err.find("'" + obstacle.string() + "' is "), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(out / "used_parameters.toml")) << "the run started";
+    }
+    EXPECT_EQ(readFile(b / "snapshots"), "mine\n");
+    fs::remove_all(dir);
+}
+
 // A disk that fills up during the run (simulated with a file-size limit, `ulimit -f`, and SIGXFSZ
 // ignored so that write() fails with EFBIG as it would with ENOSPC): a clear error naming the file
 // being written, exit 1, and no half-written file left behind (the temporary is removed; files
