@@ -71,6 +71,9 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
 
 void ensureWritableDirectory(const std::filesystem::path& dir) {
     std::error_code ec;
+    if (std::filesystem::is_symlink(dir, ec) && !std::filesystem::exists(dir, ec))
+        throw std::runtime_error("output directory '" + dir.string() + "' is a symbolic link to '" +
+                                 std::filesystem::read_symlink(dir, ec).string() + "', which does not exist");
     std::filesystem::create_directories(dir, ec);
     if (ec)
         throw std::runtime_error("cannot create output directory '" + dir.string() +

@@ -241,6 +241,14 @@ TEST_F(VtuTest, EnsureWritableDirectoryCreatesIt) {
     EXPECT_TRUE(fs::is_directory(out));
     EXPECT_TRUE(fs::is_empty(out));  // probe removed
     ensureWritableDirectory(out);    // existing directory is fine
+    // a link to a folder that does not exist is named as such ("File exists", before)
+    fs::create_directory_symlink(dir_ / "nowhere", dir_ / "link");
+    try {
+        ensureWritableDirectory(dir_ / "link");
+        ADD_FAILURE() << "no error for a dangling link";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("is a symbolic link to"), std::string::npos) << e.what();
+    }
 }
 
 namespace {
