@@ -448,6 +448,8 @@ CaseSpec readCase(const fs::path& file) {
     }
     if (top.has("exact")) {
         auto t = top.table("exact");
+        // The exact solutions are 1D (physics.md section 3; the Riemann problem of Toro ch. 4)
+        if (c.dim != 1) t.fail("type", "exact solutions are 1D only: an [exact] table needs dimension = 1");
         c.exact.type = t.string("type");
         if (c.exact.type != "riemann" && c.exact.type != "detonation")
             t.fail("type", "must be \"riemann\" or \"detonation\"");

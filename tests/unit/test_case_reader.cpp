@@ -828,6 +828,12 @@ TEST_F(CaseReaderTest, ABurnIntervalAsLongAsTheRunWarns) {
     }
 }
 
+// An [exact] table in a 2D case used to pass `check` and `run`, and only `exact` refused it,
+// naming no line.
+TEST_F(CaseReaderTest, AnExactTableOutside1DIsRefused) {
+    refused("exact_2d.toml", kPlaneDetonator + "\n[exact]\ntype = \"detonation\"\n", "type = \"detonation\"", "exact.type");
+}
+
 TEST_F(CaseReaderTest, XsphEpsilonAboveOneIsRefused) {
     const std::string text = kPlaneDetonator + "\n[numerics]\nxsph_epsilon = 1.5\n";
     refused("xsph_big.toml", text, "xsph_epsilon", "numerics.xsph_epsilon");
