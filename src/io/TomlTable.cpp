@@ -213,7 +213,13 @@ std::vector<double> TomlTable::numbers(std::string_view key, std::vector<double>
         const toml::array* a = n->as_array();
         if (!a) fail(key, "must be an array of numbers");
         v.clear();
-        for (const auto& el : *a) v.push_back(asNumber(*this, key, el));
+        for (std::size_t i = 0; i < a->size(); ++i) {
+            const toml::node& el = *a->get(i);
+            const auto d = el.value<double>();
+            if (!d || !std::isfinite(*d))  // which element, on which line: an array may span several
+                fail(key, fmt::format("element {} (line {}) must be a finite number", i + 1, el.source().begin.line));
+            v.push_back(*d);
+        }
     }
     toml::array out;
     for (double d : v) out.push_back(d);

@@ -834,6 +834,16 @@ TEST_F(CaseReaderTest, AnExactTableOutside1DIsRefused) {
     refused("exact_2d.toml", kPlaneDetonator + "\n[exact]\ntype = \"detonation\"\n", "type = \"detonation\"", "exact.type");
 }
 
+// A bad element of an array that spans lines: the key's line, and which element on which line.
+TEST_F(CaseReaderTest, ABadArrayElementIsNamedWithItsLine) {
+    const std::string text = kPlaneDetonator + "\n[output]\ntimes = [\n  0.1e-6,\n  0.2e-6,\n  nan,\n]\n";
+    const InputError e = refused("times_nan.toml", text, "times = [", "output.times");
+    EXPECT_NE(std::string(e.what()).find(fmt::format("element 3 (line {})", lineOf(text, "nan,"))), std::string::npos) << e.what();
+    const std::string word = kPlaneDetonator + "\n[output]\ntimes = [0.1e-6, \"soon\"]\n";
+    const InputError w = refused("times_word.toml", word, "times = [", "output.times");
+    EXPECT_NE(std::string(w.what()).find("element 2"), std::string::npos) << w.what();
+}
+
 TEST_F(CaseReaderTest, XsphEpsilonAboveOneIsRefused) {
     const std::string text = kPlaneDetonator + "\n[numerics]\nxsph_epsilon = 1.5\n";
     refused("xsph_big.toml", text, "xsph_epsilon", "numerics.xsph_epsilon");
