@@ -144,6 +144,13 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}': a restart continues "
                 "its own case's run; give another -o", opt.outDir.string(), *other, spec.name));
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
+    // A time step so small that the run cannot end within max_steps (check's estimate says so too;
+    // the run's steps have stayed within 0.89-1.34 times it, so ten times is certain).
+    if (!restart && spec.endTime / sim.dt() > 10.0 * static_cast<double>(spec.numerics.maxSteps))
+        fmt::print(stderr, "blastsph: warning: at its initial time step ({:.3e} s, {}) the run needs about {:.3g} "
+                           "steps to end_time, more than ten times numerics.max_steps ({}): it will stop there "
+                           "(exit 3); check the materials' density and moduli, or raise max_steps\n",
+                   sim.dt(), sim.timeStepLimiter(), spec.endTime / sim.dt(), spec.numerics.maxSteps);
     // The blast holes of the closing fragment analysis, from the particles as set up.
     bool damagingRock = false;
     for (const auto& m : spec.materials) damagingRock |= m.isSolid() && m.solid->damage;

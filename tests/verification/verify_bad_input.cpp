@@ -390,7 +390,8 @@ TEST(BlowUp, RunawayCompressionNamesTheParticle) {
 
 // A run that reaches numerics.max_steps stops with exit 3, like a blow-up, but is reported as what
 // it is: the message names the limit (also with --quiet), summary.json says "max_steps", and the
-// last state is snapshots/max_steps_last_state.vtu.
+// last state is snapshots/max_steps_last_state.vtu. A run whose initial time step needs more than
+// ten times the limit is warned of it before it starts.
 TEST(BlowUp, StepLimitIsReportedAsItself) {
     const fs::path dir = freshDir("step_limit");
     const fs::path file = dir / "limit.toml";
@@ -400,6 +401,8 @@ TEST(BlowUp, StepLimitIsReportedAsItself) {
     std::cout << "[StepLimit] exit " << r.exitCode << ", stderr: " << r.err;
     EXPECT_EQ(r.exitCode, 3) << r.err;
     EXPECT_NE(r.err.find("numerics.max_steps = 10 reached"), std::string::npos) << r.err;
+    // foretold at the start: the initial time step needs far more than ten times the limit
+    EXPECT_NE(r.err.find("more than ten times numerics.max_steps (10): it will stop there"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("max_steps_last_state.vtu"), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(outDir / "snapshots" / "max_steps_last_state.vtu"));
     EXPECT_FALSE(fs::exists(outDir / "snapshots" / "blowup_last_state.vtu"));
