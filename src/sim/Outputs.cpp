@@ -235,10 +235,10 @@ std::optional<std::string> earlierRunCaseName(const fs::path& dir) {
     if (first.rfind(kUsedParametersHeader, 0) != 0) return std::nullopt;
     try {
         const toml::table t = toml::parse_file((dir / "used_parameters.toml").string());
-        return t["case"]["name"].value_or(std::string());
+        if (auto name = t["case"]["name"].value<std::string>()) return *name;
     } catch (const toml::parse_error&) {
-        return std::string();
     }
+    return std::nullopt;  // a run's folder, but which case's cannot be read: not known to be another's
 }
 
 bool clearEarlierResults(const fs::path& dir) {

@@ -75,7 +75,7 @@ bool clearEarlierResults(const std::filesystem::path& dir);
 void checkOutputPaths(const std::filesystem::path& dir, const CaseSpec& spec);
 
 /// The case name ([case] name) in the used_parameters.toml of the run whose results `dir` holds;
-/// nullopt when no run wrote into it, "" when that file cannot be read as TOML.
+/// nullopt when no run wrote into it or that file cannot be read as TOML.
 std::optional<std::string> earlierRunCaseName(const std::filesystem::path& dir);
 
 /// Throws unless the checkpoint state s holds every record Outputs::importState reads for this

@@ -138,11 +138,18 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     ensureWritableDirectory(opt.outDir);
     const DirectoryLock lock(opt.outDir);  // one run at a time in a folder
     checkOutputPaths(opt.outDir, spec);
-    if (restart)
-        if (const auto other = earlierRunCaseName(opt.outDir); other && *other != spec.name)
+    // A restart continues the run its checkpoint came from: into that run's folder (the checkpoint's
+    // grandparent), a new one, or one holding a run of the same case name; another case's run is
+    // not mixed in.
+    if (restart) {
+        std::error_code ec;
+        const bool ownFolder = fs::equivalent(opt.restart.parent_path().parent_path(), opt.outDir, ec);
+        if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other && *other != spec.name)
             throw std::runtime_error(fmt::format(
-                "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}': a restart continues "
-                "its own case's run; give another -o", opt.outDir.string(), *other, spec.name));
+                "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}', and the checkpoint is "
+                "not one of its run's: a restart continues its own run; give another -o", opt.outDir.string(), *other,
+                spec.name));
+    }
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
     // A time step so small that the run cannot end within max_steps (check's estimate says so too;
     // the run's steps have stayed within 0.89-1.34 times it, so ten times is certain).

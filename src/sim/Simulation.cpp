@@ -121,10 +121,15 @@ void Simulation<D>::initialise() {
 
 template <int D>
 void Simulation<D>::checkInitialState() {
+    // The velocity gradient is the one rate that the state update reads (the rate-dependent
+    // Drucker-Prager apex): it goes back to its value before, so that initialise() sees the state
+    // it would have seen without this check, and the run is unchanged to the bit.
+    const std::vector<Tensor> gradv = P_.gradv;
     reorderAllowed_ = false;
     computeRates();
     reorderAllowed_ = true;
     dt_ = stableTimeStep();
+    P_.gradv = gradv;
     checkState();
 }
 
@@ -139,6 +144,17 @@ void Simulation<D>::checkState() const {
     };
     if (auto bad = findBlowUp(); !bad.empty())
         throw materialError(firstInvalidParticle(), "the initial state is not valid: " + bad);
+    const std::size_t n = P_.size();
+    std::size_t firstBadRate = n;
+#pragma omp parallel for schedule(static) reduction(min : firstBadRate)
+    for (std::size_t a = 0; a < n; ++a)
+        if (!std::isfinite(P_.drhodt[a]) || !std::isfinite(P_.divv[a]) || !P_.dvdt[a].allFinite() ||
+            !std::isfinite(P_.dedt[a]))
+            firstBadRate = std::min(firstBadRate, a);
+    if (firstBadRate < n)
+        throw materialError(firstBadRate, "the initial rates are not finite: " +
+                                              describe(firstBadRate, "a NaN or infinite rate") +
+                                              ": the material's or region's density, energy or moduli are out of range");
     if (!(dt_ > 0) || !std::isfinite(dt_))
         throw materialError(limitingParticle(),
                             fmt::format("the initial time step is {:.3e} s, {}: the material's parameters (rho0, its "

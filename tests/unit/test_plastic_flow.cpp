@@ -107,3 +107,59 @@ TEST(PlasticFlow, RockAtRestBeyondTheApexAccruesNoPlasticStrain) {
     }
     EXPECT_GT(checked, 10);
 }
+
+// `run` checks the initial state (Simulation::checkInitialState) before it touches its output
+// folder, and then initialises as before. The check must leave the run unchanged to the bit. A
+// review found that it did not: its velocity gradient stayed behind and moved the rate-dependent
+// Drucker-Prager apex of the first state update. Here are two rock regions meeting at -10 m/s,
+// slightly below rho0 (p under the apex), with rate dependence on.
+TEST(PlasticFlow, CheckingTheInitialStateLeavesTheRunUnchanged) {
+    const std::string file = ::testing::TempDir() + "/check_initial_state.toml";
+    std::ofstream(file) << R"([case]
+dimension = 1
+end_time = 1e-5
+
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+damage = false
+
+[[region]]
+material = "rock"
+spacing = 0.5e-3
+density = 2258.0
+shape = { type = "segment", min = 0.0, max = 0.05 }
+
+[[region]]
+material = "rock"
+spacing = 0.5e-3
+density = 2258.0
+velocity = -10.0
+shape = { type = "segment", min = 0.05, max = 0.1 }
+)";
+    const CaseSpec spec = readCase(file);
+    Simulation<1> plain(spec, setupParticles<1>(spec)), checked(spec, setupParticles<1>(spec));
+    checked.checkInitialState();
+    plain.initialise();
+    checked.initialise();
+    for (int k = 0; k < 5; ++k) {
+        plain.step(1.0);
+        checked.step(1.0);
+    }
+    const auto &A = plain.particles(), &B = checked.particles();
+    ASSERT_EQ(A.size(), B.size());
+    int moved = 0;
+    for (std::size_t a = 0; a < A.size(); ++a) {
+        EXPECT_EQ(A.id[a], B.id[a]);
+        EXPECT_EQ(A.p[a], B.p[a]) << "particle " << A.id[a];
+        EXPECT_EQ(A.v[a][0], B.v[a][0]) << "particle " << A.id[a];
+        EXPECT_EQ(A.e[a], B.e[a]) << "particle " << A.id[a];
+        moved += A.v[a][0] != 0.0 && A.v[a][0] != -10.0;
+    }
+    EXPECT_GT(moved, 0) << "the regions did not interact";
+}

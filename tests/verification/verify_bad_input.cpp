@@ -144,6 +144,11 @@ const BadCase kCases[] = {
      "rho0 = 1e-300\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\n"
      "spacing = 0.02\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
      "[[material]]", "material[0]"},
+    {"InitialRatesNotFinite",
+     "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+     "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\n"
+     "spacing = 0.02\ndensity = 1e-290\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
+     "[[material]]", "material[0]"},
     {"InitialStateNotFinite",
      "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\n"
      "gamma = 1.4\nrho0 = 1e-320\n\n" GAS_REGION,

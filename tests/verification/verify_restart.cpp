@@ -288,8 +288,18 @@ TEST(Restart, ARestartIntoAnotherCasesFolderIsRefused) {
     EXPECT_NE(log.find("holds the results of case 'another_case'"), std::string::npos) << log;
     EXPECT_EQ(slurp(out / "gauges" / "x50mm.csv"), gauge);
     EXPECT_EQ(slurp(out / "snapshots.pvd"), pvd);
-    // into its own run's folder, or a new one, it goes on
-    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + (d / "own").string() + " -q --threads 1 --restart " +
+    // into its own run's folder it goes on, also as a renamed copy of the case that runs longer
+    // (the checkpoint's own folder: its grandparent)
+    const fs::path longer = variantCase(d, {{"name = \"tnt_1d_short\"", "name = \"tnt_1d_longer\""},
+                                            {"end_time = 4e-6", "end_time = 5e-6"}}, "longer.toml");
+    EXPECT_EQ(sh(exe + " run " + longer.string() + " -o " + (d / "own").string() + " -q --threads 1 --restart " +
+                 ckpt.string()), 0);
+    // and into a new folder
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + (d / "new").string() + " -q --threads 1 --restart " +
+                 ckpt.string()), 0);
+    // a used_parameters.toml that cannot be read as TOML does not say whose the folder is: no refusal
+    std::ofstream(out / "used_parameters.toml", std::ios::app) << "this is = = not toml\n";
+    EXPECT_EQ(sh(exe + " run " + cases + "tnt_1d_short.toml -o " + out.string() + " -q --threads 1 --restart " +
                  ckpt.string()), 0);
     fs::remove_all(d);
 }
