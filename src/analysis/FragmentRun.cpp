@@ -287,8 +287,14 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
         }
     }
     fs::remove_all(old, ec);
-    if (fs::exists(final, ec)) fs::rename(final, old);
-    fs::rename(stage, final);
+    const bool hadHistory = fs::exists(final, ec);
+    if (hadHistory) fs::rename(final, old);
+    try {
+        fs::rename(stage, final);
+    } catch (...) {
+        if (hadHistory) fs::rename(old, final, ec);  // the earlier history back in its place
+        throw;
+    }
     cleanup.done = true;
     writeFileAtomically(dir / "fragments_history.csv", csv);
     fs::remove_all(old, ec);

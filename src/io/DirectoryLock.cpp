@@ -14,8 +14,11 @@ namespace blastsph {
 DirectoryLock::DirectoryLock(const std::filesystem::path& dir) {
     const std::filesystem::path file = dir / kFileName;
     fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0)
-        throw std::runtime_error("cannot create the lock file '" + file.string() + "': " + std::strerror(errno));
+    if (fd_ < 0) {
+        warning_ = "cannot create the lock file '" + file.string() + "' (" + std::strerror(errno) +
+                   "): the run goes on without a lock on its folder";
+        return;
+    }
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
         const int err = errno;
         ::close(fd_);
@@ -23,7 +26,8 @@ DirectoryLock::DirectoryLock(const std::filesystem::path& dir) {
         if (err == EWOULDBLOCK)
             throw std::runtime_error("another blastsph run is writing to '" + dir.string() + "' (it holds " +
                                      file.string() + "): wait for it to finish, or give another -o");
-        throw std::runtime_error("cannot lock '" + file.string() + "': " + std::strerror(err));
+        warning_ = "cannot lock '" + file.string() + "' (" + std::strerror(err) +
+                   "): the run goes on without a lock on its folder";
     }
 }
 

@@ -4,14 +4,18 @@
 // no stale lock, only the empty file.
 #pragma once
 #include <filesystem>
+#include <string>
 
 namespace blastsph {
 
 class DirectoryLock {
 public:
     /// Takes the lock on `dir` (which must exist). Throws std::runtime_error naming the folder
-    /// when another process holds it, or when the lock file cannot be made.
+    /// when another process holds it. Where the lock file cannot be made or the file system has no
+    /// locks (some network or FUSE file systems), the run goes on unlocked: warning() says why.
     explicit DirectoryLock(const std::filesystem::path& dir);
+    /// Empty when the lock is held; otherwise why it is not (for a warning).
+    const std::string& warning() const { return warning_; }
     ~DirectoryLock();
     DirectoryLock(const DirectoryLock&) = delete;
     DirectoryLock& operator=(const DirectoryLock&) = delete;
@@ -21,6 +25,7 @@ public:
 
 private:
     int fd_ = -1;
+    std::string warning_;
 };
 
 }  // namespace blastsph

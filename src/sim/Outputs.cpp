@@ -168,7 +168,8 @@ namespace {
 const std::regex kRunFile(R"((snap_\d+|stopped_state|blowup_last_state|max_steps_last_state)\.(vtu|csv)(\.tmp\.\d+)?)");
 const std::regex kCheckpointFile(R"(checkpoint_\d+\.bsph(\.tmp\.\d+)?)");
 const std::regex kFragmentFile(R"((fragments\.(vtu|csv|json)|passing\.csv|size_distribution\.json)(\.tmp\.\d+)?)");
-const std::regex kSnapshotFragmentsDir(R"(snap_\d+(_fragments)?)");
+const std::regex kSnapshotFragmentsDir(R"((snap_\d+|stopped_state|blowup_last_state|max_steps_last_state)(_fragments)?)");
+const std::regex kStagedHistoryDir(R"(\.fragments_history\.(tmp|old)\.\d+)");
 
 bool isFile(const fs::directory_entry& e) { return e.is_regular_file() && !e.is_symlink(); }
 
@@ -186,12 +187,15 @@ void removeFiles(const fs::path& dir, const std::regex& re) {
     removeFiles(dir, re, [](const fs::path&) { return true; });
 }
 
-/// A gauge CSV of a run (or its temporary): its first line is the gauge header.
+/// A gauge CSV of a run: its first line is the gauge header (or the 15-column one of runs before
+/// 2026-12-17, without sxz and syz: the same start). A temporary NAME.csv.tmp.PID counts whatever
+/// it holds (a killed run can leave it empty).
 bool isGaugeCsv(const fs::path& file) {
+    if (std::regex_match(file.filename().string(), std::regex(R"(.*\.csv\.tmp\.\d+)"))) return true;
     std::ifstream in(file);
     std::string first;
     std::getline(in, first);
-    return first == kGaugeHeader;
+    return first.rfind("t,x,y,z,rho,p,vx,vy,vz,Y,", 0) == 0 && std::string(kGaugeHeader).rfind(first, 0) == 0;
 }
 
 /// The fragment files of dir's subfolders whose names match `re` (snap_NNNN_fragments of
@@ -208,6 +212,23 @@ void removeFragmentFolders(const fs::path& dir, const std::regex& re) {
     }
 }
 
+/// What `blastsph fragments CASE RUN` wrote into `base` (the run's folder, or its snapshots/ when
+/// that was named): fragments_history.csv, the snapshots' folders in fragments_history/, and the
+/// staging folders a killed analysis left.
+void removeFragmentHistory(const fs::path& base) {
+    removeFiles(base, std::regex(R"(fragments_history\.csv(\.tmp\.\d+)?)"));
+    removeFragmentFolders(base / "fragments_history", kSnapshotFragmentsDir);
+    std::error_code ec;
+    if (fs::is_directory(base / "fragments_history", ec) && fs::is_empty(base / "fragments_history", ec))
+        fs::remove(base / "fragments_history", ec);
+    if (!fs::is_directory(base, ec)) return;
+    std::vector<fs::path> staged;
+    for (const auto& e : fs::directory_iterator(base))
+        if (e.is_directory() && !e.is_symlink() && std::regex_match(e.path().filename().string(), kStagedHistoryDir))
+            staged.push_back(e.path());
+    for (const auto& d : staged) fs::remove_all(d, ec);  // named by the analysis for itself alone
+}
+
 }  // namespace
 
 void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
@@ -219,11 +240,21 @@ void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
                                                  p.string(), wantDirectory ? "not a directory" : "a directory",
                                                  wantDirectory ? "a folder of results" : "a file"));
     };
-    for (const char* sub : {"snapshots", "profiles", "gauges", "fragments", "checkpoints"}) notA(dir / sub, true);
+    // only what this run writes: snapshots/ and checkpoints/ always (a stop writes its state and a
+    // checkpoint), profiles/ in 1D, gauges/ with gauges, fragments/ with damaging rock
+    notA(dir / "snapshots", true);
+    notA(dir / "checkpoints", true);
+    if (spec.dim == 1 && spec.output.profiles) notA(dir / "profiles", true);
+    if (!spec.gauges.empty()) notA(dir / "gauges", true);
     for (const char* file : {"summary.json", "used_parameters.toml", "snapshots.pvd"}) notA(dir / file, false);
     for (const GaugeSpec& g : spec.gauges) notA(dir / "gauges" / (g.name + ".csv"), false);
-    for (const char* file : {"fragments.vtu", "fragments.csv", "fragments.json", "passing.csv", "size_distribution.json"})
-        notA(dir / "fragments" / file, false);
+    const bool damagingRock = std::any_of(spec.materials.begin(), spec.materials.end(),
+                                          [](const Material& m) { return m.isSolid() && m.solid->damage; });
+    if (damagingRock) {
+        notA(dir / "fragments", true);
+        for (const char* file : {"fragments.vtu", "fragments.csv", "fragments.json", "passing.csv", "size_distribution.json"})
+            notA(dir / "fragments" / file, false);
+    }
     for (const char* state : {"stopped_state", "blowup_last_state", "max_steps_last_state"})
         notA(dir / "snapshots" / (std::string(state) + ".vtu"), false);
 }
@@ -254,10 +285,11 @@ bool clearEarlierResults(const fs::path& dir) {
     removeFiles(dir / "gauges", std::regex(R"(.*\.csv(\.tmp\.\d+)?)"), isGaugeCsv);
     removeFiles(dir / "fragments", kFragmentFile);
     removeFiles(dir / "checkpoints", kCheckpointFile);
-    removeFragmentFolders(dir / "fragments_history", kSnapshotFragmentsDir);
-    removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json|fragments_history\.csv)(\.tmp\.\d+)?)"));
+    removeFragmentHistory(dir);
+    removeFragmentHistory(dir / "snapshots");
+    removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json)(\.tmp\.\d+)?)"));
     std::error_code ec;
-    for (const char* sub : {"snapshots", "profiles", "gauges", "fragments", "checkpoints", "fragments_history"})
+    for (const char* sub : {"snapshots", "profiles", "gauges", "fragments", "checkpoints"})
         if (fs::is_directory(dir / sub, ec) && fs::is_empty(dir / sub, ec)) fs::remove(dir / sub, ec);
     return true;
 }

@@ -27,8 +27,13 @@ namespace blastsph {
 namespace fs = std::filesystem;
 
 std::string usedParametersToml(const CaseSpec& spec) {
+    // The case's path in a comment: as ASCII (other bytes as '?'), so that a file name that is not
+    // UTF-8 cannot make the file unreadable as TOML.
+    std::string path = spec.file.string();
+    for (char& ch : path)
+        if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
     std::ostringstream s;
-    s << kUsedParametersHeader << spec.file.string() << " (defaults included)\n";
+    s << kUsedParametersHeader << path << " (defaults included)\n";
     s << toml::toml_formatter(spec.used) << "\n";
     return s.str();
 }
@@ -137,6 +142,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     else sim.checkInitialState();  // an initial state without a finite time step is the case's error
     ensureWritableDirectory(opt.outDir);
     const DirectoryLock lock(opt.outDir);  // one run at a time in a folder
+    if (!lock.warning().empty()) fmt::print(stderr, "blastsph: warning: {}\n", lock.warning());
     checkOutputPaths(opt.outDir, spec);
     // A restart continues the run its checkpoint came from: into that run's folder (the checkpoint's
     // grandparent), a new one, or one holding a run of the same case name; another case's run is

@@ -191,6 +191,7 @@ TEST(Restart, SigkillLeavesEveryFileIntact) {
         for (const fs::path& f : files) {
             const std::string name = f.filename().string();
             if (name.find(".tmp.") != std::string::npos) continue;  // an unfinished temporary, never a target name
+            if (name == ".blastsph.lock") continue;                   // the run's lock: empty, not a result
             const std::string text = slurp(f);
             ++filesChecked;
             if (f.extension() == ".vtu") {
@@ -424,6 +425,14 @@ TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
     fs::create_directories(out / "fragments_history" / "snap_0003");
     std::ofstream(out / "fragments_history" / "snap_0003" / "fragments.csv") << "id\n";
     std::ofstream(out / "fragments_history.csv") << "time\n";
+    fs::create_directories(out / "snapshots" / "stopped_state_fragments");
+    std::ofstream(out / "snapshots" / "stopped_state_fragments" / "fragments.csv") << "id\n";
+    fs::create_directories(out / "snapshots" / "fragments_history" / "snap_0001");  // `fragments CASE RUN/snapshots`
+    std::ofstream(out / "snapshots" / "fragments_history" / "snap_0001" / "fragments.json") << "{}\n";
+    std::ofstream(out / "snapshots" / "fragments_history.csv") << "time\n";
+    fs::create_directories(out / ".fragments_history.tmp.4242" / "snap_0000");  // a killed analysis's staging
+    std::ofstream(out / "gauges" / "old15.csv") << "t,x,y,z,rho,p,vx,vy,vz,Y,sxx,syy,szz,sxy,damage\n0,0,0,0,1,1,0,0,0,0,0,0,0,0,0\n";
+    std::ofstream(out / "gauges" / "x50mm.csv.tmp.4242");  // a killed run's empty temporary
     std::ofstream(out / "snapshots" / "notes.txt") << "mine\n";
     std::ofstream(out / "gauges" / "field_logger.csv") << "time,ppv\n";
     fs::copy_file(b, out / "snapshots" / "b.toml");
@@ -441,6 +450,12 @@ TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
     EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0003_fragments"));
     EXPECT_FALSE(fs::exists(out / "fragments_history"));
     EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "stopped_state_fragments"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "fragments_history"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "fragments_history.csv"));
+    EXPECT_FALSE(fs::exists(out / ".fragments_history.tmp.4242"));
+    EXPECT_FALSE(fs::exists(out / "gauges" / "old15.csv")) << "a gauge CSV of a run before sxz and syz";
+    EXPECT_FALSE(fs::exists(out / "gauges" / "x50mm.csv.tmp.4242"));
     // the user's files are kept: only what a run writes is removed
     EXPECT_TRUE(fs::exists(out / "snapshots" / "notes.txt"));
     EXPECT_TRUE(fs::exists(out / "snapshots" / "b.toml"));
