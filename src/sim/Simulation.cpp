@@ -124,12 +124,14 @@ void Simulation<D>::checkInitialState() {
     // The velocity gradient is the one rate that the state update reads (the rate-dependent
     // Drucker-Prager apex): it goes back to its value before, so that initialise() sees the state
     // it would have seen without this check, and the run is unchanged to the bit.
-    const std::vector<Tensor> gradv = P_.gradv;
+    // (Only solids read it: a gas-only run keeps no copy, and no more memory.)
+    std::vector<Tensor> gradv;
+    if (hasSolid_) gradv = P_.gradv;
     reorderAllowed_ = false;
     computeRates();
     reorderAllowed_ = true;
     dt_ = stableTimeStep();
-    P_.gradv = gradv;
+    if (hasSolid_) P_.gradv = std::move(gradv);
     checkState();
 }
 
