@@ -1143,8 +1143,9 @@ TEST_F(CaseReaderTest, ExactRiemannNeedsPressureEitherSide) {
 
 // More flaws than a table holds: an error naming the material's min_flaws when the particles are
 // set up (it used to come from the flaw assignment, naming nothing).
-TEST_F(CaseReaderTest, TooManyFlaws) {
-    const std::string text = R"([case]
+namespace {
+/// A 1D case head with the paper's rock as "granite" (its [[material]] table left open for more keys).
+const std::string kGranite1d = R"([case]
 dimension = 1
 end_time = 1e-6
 
@@ -1156,7 +1157,11 @@ E = 17.83e9
 nu = 0.271
 sigma_c = 106e6
 sigma_t = 5e6
-min_flaws = 1000000
+)";
+}  // namespace
+
+TEST_F(CaseReaderTest, TooManyFlaws) {
+    const std::string text = kGranite1d + R"(min_flaws = 1000000
 
 [[region]]
 material = "granite"
@@ -1173,19 +1178,7 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
 // An open joint whose gap takes every particle of a rock region: an error naming the joint's
 // aperture (it used to name the region's shape, "painted over by later regions").
 TEST_F(CaseReaderTest, AJointGapThatTakesAWholeRegionNamesTheJoint) {
-    const std::string text = R"([case]
-dimension = 1
-end_time = 1e-6
-
-[[material]]
-name = "granite"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-
+    const std::string text = kGranite1d + R"(
 [[region]]
 material = "granite"
 spacing = 1e-2

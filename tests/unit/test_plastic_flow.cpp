@@ -23,9 +23,10 @@ using namespace blastsph;
 
 namespace {
 
-/// A case of the paper's rock (static strength, no damage) in `dimension` dimensions with the
-/// given region and numerics lines.
-CaseSpec rockCase(const std::string& name, int dimension, const std::string& region, const std::string& numerics = "") {
+/// A case of the paper's rock (no damage; static strength unless rateDependent) in `dimension`
+/// dimensions with the given region and numerics lines (`region` may add further regions).
+CaseSpec rockCase(const std::string& name, int dimension, const std::string& region, const std::string& numerics = "",
+                  bool rateDependent = false) {
     const std::string file = ::testing::TempDir() + "/" + name + ".toml";
     std::ofstream(file) << "[case]\ndimension = " << dimension << R"(
 end_time = 1e-5
@@ -38,7 +39,7 @@ E = 17.83e9
 nu = 0.271
 sigma_c = 106e6
 sigma_t = 5e6
-rate_dependent = false
+rate_dependent = )" << (rateDependent ? "true" : "false") << R"(
 damage = false
 
 [[region]]
@@ -114,35 +115,11 @@ TEST(PlasticFlow, RockAtRestBeyondTheApexAccruesNoPlasticStrain) {
 // Drucker-Prager apex of the first state update. Here are two rock regions meeting at -10 m/s,
 // slightly below rho0 (p under the apex), with rate dependence on.
 TEST(PlasticFlow, CheckingTheInitialStateLeavesTheRunUnchanged) {
-    const std::string file = ::testing::TempDir() + "/check_initial_state.toml";
-    std::ofstream(file) << R"([case]
-dimension = 1
-end_time = 1e-5
-
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-damage = false
-
-[[region]]
-material = "rock"
-spacing = 0.5e-3
-density = 2258.0
-shape = { type = "segment", min = 0.0, max = 0.05 }
-
-[[region]]
-material = "rock"
-spacing = 0.5e-3
-density = 2258.0
-velocity = -10.0
-shape = { type = "segment", min = 0.05, max = 0.1 }
-)";
-    const CaseSpec spec = readCase(file);
+    const CaseSpec spec = rockCase("check_initial_state", 1,
+                                   "density = 2258.0\nshape = { type = \"segment\", min = 0.0, max = 0.05 }\n\n"
+                                   "[[region]]\nmaterial = \"rock\"\nspacing = 1e-3\ndensity = 2258.0\nvelocity = -10.0\n"
+                                   "shape = { type = \"segment\", min = 0.05, max = 0.1 }\n",
+                                   "", true);
     Simulation<1> plain(spec, setupParticles<1>(spec)), checked(spec, setupParticles<1>(spec));
     checked.checkInitialState();
     plain.initialise();
