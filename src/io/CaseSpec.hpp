@@ -140,6 +140,13 @@ struct CaseSpec {
     toml::table used;  ///< parameters actually used, defaults included (used_parameters.toml)
 };
 
+/// Whether a rock of the case damages (the run then analyses its fragments when it completes).
+inline bool hasDamagingRock(const CaseSpec& spec) {
+    for (const Material& m : spec.materials)
+        if (m.isSolid() && m.solid->damage) return true;
+    return false;
+}
+
 /// Read and validate a case file. Throws InputError (file, line, key) on any problem.
 CaseSpec readCase(const std::filesystem::path& file);
 

@@ -170,6 +170,8 @@ const std::regex kCheckpointFile(R"(checkpoint_\d+\.bsph(\.tmp\.\d+)?)");
 const std::regex kFragmentFile(R"((fragments\.(vtu|csv|json)|passing\.csv|size_distribution\.json)(\.tmp\.\d+)?)");
 const std::regex kSnapshotFragmentsDir(R"((snap_\d+|stopped_state|blowup_last_state|max_steps_last_state)(_fragments)?)");
 const std::regex kStagedHistoryDir(R"(\.fragments_history\.(tmp|old)\.\d+)");
+const std::regex kGaugeFile(R"(.*\.csv(\.tmp\.\d+)?)");
+const std::regex kGaugeTemporary(R"(.*\.csv\.tmp\.\d+)");
 
 bool isFile(const fs::directory_entry& e) { return e.is_regular_file() && !e.is_symlink(); }
 
@@ -191,11 +193,12 @@ void removeFiles(const fs::path& dir, const std::regex& re) {
 /// 2026-12-17, without sxz and syz: the same start). A temporary NAME.csv.tmp.PID counts whatever
 /// it holds (a killed run can leave it empty).
 bool isGaugeCsv(const fs::path& file) {
-    if (std::regex_match(file.filename().string(), std::regex(R"(.*\.csv\.tmp\.\d+)"))) return true;
+    if (std::regex_match(file.filename().string(), kGaugeTemporary)) return true;
     std::ifstream in(file);
     std::string first;
     std::getline(in, first);
-    return first.rfind("t,x,y,z,rho,p,vx,vy,vz,Y,", 0) == 0 && std::string(kGaugeHeader).rfind(first, 0) == 0;
+    const std::string header = kGaugeHeader;
+    return first == header || first == header.substr(0, header.rfind(",sxz,syz"));
 }
 
 /// The fragment files of dir's subfolders whose names match `re` (snap_NNNN_fragments of
@@ -248,9 +251,7 @@ void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
     if (!spec.gauges.empty()) notA(dir / "gauges", true);
     for (const char* file : {"summary.json", "used_parameters.toml", "snapshots.pvd"}) notA(dir / file, false);
     for (const GaugeSpec& g : spec.gauges) notA(dir / "gauges" / (g.name + ".csv"), false);
-    const bool damagingRock = std::any_of(spec.materials.begin(), spec.materials.end(),
-                                          [](const Material& m) { return m.isSolid() && m.solid->damage; });
-    if (damagingRock) {
+    if (hasDamagingRock(spec)) {
         notA(dir / "fragments", true);
         for (const char* file : {"fragments.vtu", "fragments.csv", "fragments.json", "passing.csv", "size_distribution.json"})
             notA(dir / "fragments" / file, false);
@@ -282,7 +283,7 @@ bool clearEarlierResults(const fs::path& dir) {
     removeFiles(dir / "snapshots", kRunFile);
     removeFragmentFolders(dir / "snapshots", kSnapshotFragmentsDir);
     removeFiles(dir / "profiles", kRunFile);
-    removeFiles(dir / "gauges", std::regex(R"(.*\.csv(\.tmp\.\d+)?)"), isGaugeCsv);
+    removeFiles(dir / "gauges", kGaugeFile, isGaugeCsv);
     removeFiles(dir / "fragments", kFragmentFile);
     removeFiles(dir / "checkpoints", kCheckpointFile);
     removeFragmentHistory(dir);

@@ -165,8 +165,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                            "(exit 3); check the materials' density and moduli, or raise max_steps\n",
                    sim.dt(), sim.timeStepLimiter(), spec.endTime / sim.dt(), spec.numerics.maxSteps);
     // The blast holes of the closing fragment analysis, from the particles as set up.
-    bool damagingRock = false;
-    for (const auto& m : spec.materials) damagingRock |= m.isSolid() && m.solid->damage;
+    const bool damagingRock = hasDamagingRock(spec);
     const std::vector<BlastHole> holes = damagingRock ? chargeHoles<D>(spec, sim.particles()) : std::vector<BlastHole>{};
     std::vector<std::string> placementWarnings;
     gaugePlacement<D>(spec, sim.particles(), placementWarnings);
