@@ -4,12 +4,13 @@
 #   make paper  the paper's cases at paper resolution (long)
 #   make bench  benchmarks, recorded in docs/benchmarks.md
 #   make fuzz   libFuzzer runs of the case-file and checkpoint readers (clang)
+#   make test-clang  the whole suite built with clang 14, and its outputs compared with g++'s
 PY      := /usr/bin/python3
 BUILD   := build
 JOBS    := $(shell nproc)
 BIN     := $(BUILD)/blastsph
 
-.PHONY: all deps build demo test test-sanitize paper bench fuzz clean
+.PHONY: all deps build demo test test-sanitize test-clang paper bench fuzz clean
 
 all: build
 
@@ -31,9 +32,15 @@ test: build
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure --timeout 1200
 
 test-sanitize: deps
-	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DBLASTSPH_SANITIZE=ON -DBLASTSPH_BENCH=OFF
+	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DBLASTSPH_SANITIZE=ON
 	cmake --build build-sanitize -j$(JOBS)
 	cd build-sanitize && ctest --output-on-failure -L unit
+
+test-clang: build
+	CXX=clang++-14 CC=clang-14 cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release
+	cmake --build build-clang -j$(JOBS)
+	cd build-clang && OMP_NUM_THREADS=1 ctest --output-on-failure --timeout 1200
+	tools/compare_builds.sh $(BIN) build-clang/blastsph
 
 paper: build
 	$(BIN) run cases/tnt_1d.toml -o out/tnt_1d

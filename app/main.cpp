@@ -10,6 +10,9 @@
 #include <cctype>
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
 #include <fmt/format.h>
 
 #include "analysis/ExactCase.hpp"
@@ -147,7 +150,11 @@ int main(int argc, char** argv) {
             fmt::print("{}", exactSolutionCsv(spec, time, points));
         } else if (*frag) {
             std::filesystem::path snap(snapshot);
-            if (std::filesystem::is_directory(snap)) {  // a run: every snapshot, and the holes' history
+            std::error_code ec;  // a symlink loop or an unreadable folder: named, not the library's message
+            const bool isRun = std::filesystem::is_directory(snap, ec);
+            if (ec && ec != std::errc::no_such_file_or_directory)
+                throw std::runtime_error(snapshot + ": cannot read it: " + ec.message());
+            if (isRun) {  // a run: every snapshot, and the holes' history
                 const std::filesystem::path run = snap.filename() == "snapshots" ? snap.parent_path() : snap;
                 const auto dir = outDir.empty() ? run : std::filesystem::path(outDir);
                 fmt::print("{}", fragmentHistory(spec, snap, dir, threshold));

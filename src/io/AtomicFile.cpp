@@ -71,9 +71,13 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
 
 void ensureWritableDirectory(const std::filesystem::path& dir) {
     std::error_code ec;
-    if (std::filesystem::is_symlink(dir, ec) && !std::filesystem::exists(dir, ec))
+    if (std::filesystem::is_symlink(dir, ec) && !std::filesystem::exists(dir, ec)) {
+        // exists() fails with ELOOP on a loop of links, and is false on a dangling one
+        const bool loop = ec == std::errc::too_many_symbolic_link_levels;
         throw std::runtime_error("output directory '" + dir.string() + "' is a symbolic link to '" +
-                                 std::filesystem::read_symlink(dir, ec).string() + "', which does not exist");
+                                 std::filesystem::read_symlink(dir, ec).string() +
+                                 (loop ? "', a loop of symbolic links" : "', which does not exist"));
+    }
     std::filesystem::create_directories(dir, ec);
     if (ec)
         throw std::runtime_error("cannot create output directory '" + dir.string() +

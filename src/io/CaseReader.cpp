@@ -330,7 +330,13 @@ CaseSpec readCase(const fs::path& file) {
     CaseSpec c;
     c.file = file;
     const std::string fname = file.string();
-    if (!fs::exists(file)) throw InputError(fname, 0, "", "case file not found");
+    std::error_code ec;
+    const fs::file_status status = fs::status(file, ec);
+    // a symlink loop or an unreadable folder on the way: name the file and the reason, not
+    // the library's message
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        throw InputError(fname, 0, "", "cannot read the case file: " + ec.message());
+    if (!fs::exists(status)) throw InputError(fname, 0, "", "case file not found");
     const toml::table root = parseTomlFile(fname);
     TomlTable top(root, fname, "", &c.used);
 

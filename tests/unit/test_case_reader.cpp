@@ -1112,6 +1112,18 @@ TEST_F(CaseReaderTest, DataFileThatIsADirectory) {
     EXPECT_NE(std::string(c.what()).find("not a regular file"), std::string::npos) << c.what();
 }
 
+// A case file that is a symlink loop: an input error naming the file and the reason.
+TEST_F(CaseReaderTest, CaseFileThatIsASymlinkLoop) {
+    const fs::path loop = dir_ / "loop.toml";
+    fs::create_symlink(loop.filename(), loop);
+    const InputError e = expectInputError([&] { readCase(loop); });
+    EXPECT_NE(std::string(e.what()).find(loop.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot read the case file"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("filesystem error"), std::string::npos) << e.what();
+    const InputError m = expectInputError([&] { readCase(dir_ / "missing.toml"); });
+    EXPECT_NE(std::string(m.what()).find("case file not found"), std::string::npos) << m.what();
+}
+
 TEST_F(CaseReaderTest, InitialVelocityAtTheRunawayLimit) {
     const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", "spacing = 0.01\nvelocity = 2e5\n");
     const InputError e = refused("fast.toml", text, "velocity = 2e5", "region[0].velocity");

@@ -248,6 +248,15 @@ TEST_F(VtuTest, EnsureWritableDirectoryCreatesIt) {
         ADD_FAILURE() << "no error for a dangling link";
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("is a symbolic link to"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("which does not exist"), std::string::npos) << e.what();
+    }
+    // a link to itself is named as a loop ("which does not exist" would be wrong)
+    fs::create_directory_symlink("loop", dir_ / "loop");
+    try {
+        ensureWritableDirectory(dir_ / "loop");
+        ADD_FAILURE() << "no error for a loop of links";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("a loop of symbolic links"), std::string::npos) << e.what();
     }
 }
 
