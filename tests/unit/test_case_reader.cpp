@@ -648,7 +648,7 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
 TEST_F(CaseReaderTest, NegativeMaterialDensity) {
     std::string text = kGasHead;
     text.replace(text.find("rho0 = 1.2"), 10, "rho0 = -1.2");
-    text += "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+    text += kGasRegion;
     refused("negative_rho0.toml", text, "rho0 = -1.2", "material[0].rho0");
 }
 
@@ -968,7 +968,7 @@ shape = { type = "hexagon", min = 0.0, max = 1.0 }
 TEST_F(CaseReaderTest, UnknownMaterialType) {
     std::string text = kGasHead;
     text.replace(text.find("\"ideal_gas\""), 11, "\"plasma\"");
-    text += "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n";
+    text += kGasRegion;
     refused("mattype.toml", text, "plasma", "material[0].type");
 }
 
