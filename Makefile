@@ -32,7 +32,7 @@ test: build
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure --timeout 1200
 
 test-sanitize: deps
-	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DBLASTSPH_SANITIZE=ON
+	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DBLASTSPH_SANITIZE=ON -DBLASTSPH_BENCH=OFF
 	cmake --build build-sanitize -j$(JOBS)
 	cd build-sanitize && ctest --output-on-failure -L unit
 
