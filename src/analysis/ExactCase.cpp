@@ -40,6 +40,9 @@ static GasState gasState(const CaseSpec& spec, const RegionSpec& r) {
 }
 
 std::string exactSolutionCsv(const CaseSpec& spec, double t, int points) {
+    if (spec.exact.type.empty())
+        throw InputError(spec.file.string(), 0, "exact",
+                         "the case has no [exact] section (exact solutions are 1D: type = \"riemann\" or \"detonation\")");
     if (spec.dim != 1) throw InputError(spec.file.string(), 0, "case.dimension", "exact solutions are 1D only");
     double lo, hi;
     caseExtent(spec, lo, hi);
@@ -81,8 +84,6 @@ std::string exactSolutionCsv(const CaseSpec& spec, double t, int points) {
             const DetonationPoint s = wave.sample(x - xd, t - td);
             csv += fmt::format("{},{},{},{},{}\n", x, s.rho, s.p, s.u, s.Y);
         }
-    } else {
-        throw InputError(spec.file.string(), 0, "exact", "the case has no [exact] section");
     }
     return csv;
 }

@@ -47,6 +47,13 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
                               : "a plane front along a lattice axis",
                 hFactor));
     }
+    for (std::size_t k = 0; k < spec.materials.size(); ++k) {
+        const auto uses = [&](const RegionSpec& r) { return static_cast<std::size_t>(r.material) == k; };
+        if (std::none_of(spec.regions.begin(), spec.regions.end(), uses))
+            out.push_back(fmt::format("{}:{}: key 'material[{}]': no [[region]] uses material '{}': it is not in the run",
+                                      spec.file.string(), k < spec.materialLines.size() ? spec.materialLines[k] : 0, k,
+                                      spec.materials[k].name));
+    }
     bool rock = false;
     for (const auto& r : spec.regions) rock |= spec.materials[r.material].isSolid();
     if (!rock)

@@ -160,6 +160,7 @@ FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s) {
         P.flawSlot[members[k]] = static_cast<int>(k);
         volume += std::pow(P.spacing[members[k]], 3);
     }
+    if (members.empty()) return {};  // a material no region uses (caseWarnings says so)
     return FlawTable::assign(members.size(), volume, Weibull{s.weibullK, s.weibullM}, s.seed, s.minFlaws);
 }
 

@@ -257,9 +257,10 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 out.snapshot(sim, kLastStates[0]);
                 if (stopFile) fs::remove(opt.outDir / "STOP");
                 res.stopped = true;
-                fmt::print(stderr, "\nblastsph: stopped at t = {:.6e} s (step {}); checkpoint {}\n"
-                               "blastsph: resume with: blastsph run {} -o {} --restart {}\n",
-                               sim.time(), sim.steps(), file.string(), spec.file.string(), opt.outDir.string(), file.string());
+                res.message = fmt::format("stopped by {} at t = {:.6e} s (step {}); checkpoint {}",
+                                          stopFile ? "a STOP file" : "a signal", sim.time(), sim.steps(), file.string());
+                fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: blastsph run {} -o {} --restart {}\n",
+                           res.message, spec.file.string(), opt.outDir.string(), file.string());
                 break;
             }
             const bool simDue = sim.time() >= nextCheckpoint * (1 - 1e-12);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <limits>
 #include <unistd.h>
 
@@ -261,9 +262,15 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             const double dist = (x[a] - d.position).norm();
             if (dist < best) { best = dist; nearest = a; }
         }
-        if (nearest == P.size() || best > P.spacing[nearest] * (1.0 + 1e-9))
+        if (nearest == P.size())
             throw InputError(file, d.line, fmt::format("detonator[{}].position", k),
-                             "the detonator lies outside every explosive region");
+                             "the case has no explosive particles for the detonator to light");
+        if (best > P.spacing[nearest] * (1.0 + 1e-9))
+            throw InputError(file, d.line, fmt::format("detonator[{}].position", k),
+                             fmt::format("the detonator is {:.4g} m from the nearest explosive particle, at "
+                                         "({:.6g}): it must lie within one particle spacing ({:g} m) of one",
+                                         best, fmt::join(x[nearest].data(), x[nearest].data() + D, ", "),
+                                         P.spacing[nearest]));
         const int charge = chargeOf[nearest];
         const bool plane = d.normal.squaredNorm() > 0;
         for (std::size_t a = 0; a < P.size(); ++a)

@@ -884,7 +884,13 @@ shape = { type = "segment", min = 0.02, max = 0.04 }
 )";
     const fs::path f = write("detonator_gas.toml", text);
     const CaseSpec c = readCase(f);
-    expectNames(expectInputError([&] { setupParticles<1>(c); }), f, lineOf(text, "[[detonator]]"), "detonator[0].position");
+    const InputError e = expectInputError([&] { setupParticles<1>(c); });
+    expectNames(e, f, lineOf(text, "[[detonator]]"), "detonator[0].position");
+    // the rule and the distances, not "outside every explosive region" (a detonator half a
+    // spacing beyond a region's edge is inside the rule, and one a spacing and more is not)
+    EXPECT_NE(std::string(e.what()).find("is 0.0105 m from the nearest explosive particle, at (0.0195)"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("within one particle spacing (0.001 m)"), std::string::npos) << e.what();
 }
 
 TEST_F(CaseReaderTest, ZeroParticles) {
@@ -1137,6 +1143,25 @@ TEST_F(CaseReaderTest, ExactKeysOfTheOtherType) {
     const std::string detonationX0 = kTnt + "\n[exact]\ntype = \"detonation\"\nx0 = 0.3\n";
     const fs::path g = write("detonation_x0.toml", detonationX0);
     expectNames(expectInputError([&] { readCase(g); }), g, lineOf(detonationX0, "x0 = "), "exact.x0");
+}
+
+// A Riemann discontinuity inside one region used to give that region's state everywhere, and one
+// outside every region an error without a line from `exact` alone; both are input errors now.
+TEST_F(CaseReaderTest, ExactRiemannDiscontinuityWhereTwoRegionsMeet) {
+    const std::string tube = kGasHead +
+                             "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e5\n"
+                             "shape = { type = \"segment\", min = 0.0, max = 0.5 }\n"
+                             "\n[[region]]\nmaterial = \"air\"\nspacing = 0.01\npressure = 1e4\n"
+                             "shape = { type = \"segment\", min = 0.5, max = 1.0 }\n"
+                             "\n[exact]\ntype = \"riemann\"\n";
+    EXPECT_NO_THROW(readCase(write("tube.toml", tube + "x0 = 0.5\n")));
+    EXPECT_NO_THROW(readCase(write("tube_default.toml", tube)));  // the default x0, 0.5
+    const InputError inside = refused("inside.toml", tube + "x0 = 0.8\n", "x0 = 0.8", "exact.x0");
+    EXPECT_NE(std::string(inside.what()).find("inside region[1]"), std::string::npos) << inside.what();
+    const InputError beyond = refused("beyond.toml", tube + "x0 = 5.0\n", "x0 = 5.0", "exact.x0");
+    EXPECT_NE(std::string(beyond.what()).find("no region lies on either side"), std::string::npos) << beyond.what();
+    const InputError edge = refused("edge.toml", tube + "x0 = 1.0\n", "x0 = 1.0", "exact.x0");
+    EXPECT_NE(std::string(edge.what()).find("to the right"), std::string::npos) << edge.what();
 }
 
 // A Riemann problem with a side at zero pressure: an error naming that region, not the solver's.

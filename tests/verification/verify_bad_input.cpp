@@ -254,6 +254,27 @@ TEST(BadInputCliControl, WarningsOfAValidCaseArePrintedByCheckAndRun) {
     fs::remove_all(dir);
 }
 
+// A damaging rock that no region uses (a region commented out) used to stop `check` and `run`
+// with the flaw assignment's internal message and no file, line or key. It is a warning now, and
+// the run goes on without it.
+TEST(BadInputCliControl, AMaterialNoRegionUsesIsAWarning) {
+    const fs::path dir = freshDir("bad_input_unused_material");
+    const fs::path file = dir / "unused.toml";
+    const std::string text = GAS_HEAD GAS_REGION "\n[[material]]\nname = \"spare\"\nfile = \"data/rocks/paper_rock.toml\"\n";
+    std::ofstream(file, std::ios::binary) << text;
+    const std::string warning = fmt::format("blastsph: warning: {}:{}: key 'material[1]': no [[region]] uses material 'spare'",
+                                            file.string(), lineOf(text, "name = \"spare\"") - 1);
+    const CliResult c = runCli(dir, "check " + quote(file.string()));
+    EXPECT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_NE(c.err.find(warning), std::string::npos) << c.err;
+    const fs::path outDir = dir / "out";
+    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 1", quote(file.string()), quote(outDir.string())));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find(warning), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(outDir / "summary.json"));
+    fs::remove_all(dir);
+}
+
 // `check` gives the steps to end_time as a range, from the time step once the viscosity switch has
 // relaxed to alpha* and from the initial one (alpha(0) = 1: about half as long); the run's count
 // falls in it.

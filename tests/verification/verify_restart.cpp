@@ -77,6 +77,9 @@ void stopAndRestartIsBitwiseIdentical(const std::string& caseFile) {
     std::ofstream(b / "STOP") << "stop\n";  // stops at the first check (step 20)
     ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1"), 4);
     ASSERT_FALSE(fs::exists(b / "STOP")) << "the STOP file is consumed";
+    const std::string stopped = slurp(b / "summary.json");  // says why and where (it used to be empty)
+    EXPECT_NE(stopped.find("\"message\": \"stopped by a STOP file at t = "), std::string::npos) << stopped;
+    EXPECT_NE(stopped.find("(step 20); checkpoint "), std::string::npos) << stopped;
     fs::path ckpt;
     for (const auto& e : fs::directory_iterator(b / "checkpoints")) ckpt = e.path();
     ASSERT_FALSE(ckpt.empty());
@@ -166,6 +169,8 @@ TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
     EXPECT_EQ(WEXITSTATUS(status), 4) << "stopped runs exit with code 4";
     EXPECT_TRUE(fs::exists(d / "checkpoints"));
     EXPECT_TRUE(fs::exists(d / "snapshots" / "stopped_state.vtu"));
+    const std::string summary = slurp(d / "summary.json");
+    EXPECT_NE(summary.find("\"message\": \"stopped by a signal at t = "), std::string::npos) << summary;
     fs::remove_all(d);
 }
 
