@@ -92,6 +92,11 @@ int main(int argc, char** argv) {
                     "checkpoint interval: simulated seconds (e.g. 5e-6) or wall-clock minutes (e.g. 10min)")
         ->check(nonEmpty);
     run->add_option("--restart", restart, "continue from this checkpoint (checkpoints/checkpoint_*.bsph)")->check(nonEmpty);
+    run->footer("A file named STOP in the output directory, SIGINT or SIGTERM stops the run with a checkpoint and\n"
+                "prints the command that resumes it.\n"
+                "Exit status: 0 completed; 1 bad input (found before anything is written) or another error, such\n"
+                "as a full disk; 2 bad command line; 3 blow-up or max_steps (the last state in snapshots/);\n"
+                "4 stopped (a checkpoint written).");
 
     auto* check = app.add_subcommand("check", "validate a case; print particle count, steps and memory");
     check->add_option("case", caseFile, "case file (TOML)")->required();

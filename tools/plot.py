@@ -31,6 +31,16 @@ KIND:
              Figures whose snapshots are missing are skipped with a note.
              -> fig13_explosive_pressure.png, fig14_stress_damage.png, fig15_damage.png,
                 fig16_peak_pressure_line.png, fig17_gauge_stress.png, rock_2d_metrics.json
+    fragments  a rock run's fragment analysis (RUN_DIR/fragments, written by the run): fragments
+             coloured by id and the damage with the crushed zone and cracks marked (2D; 3D in the
+             mid-plane of the first cylindrical hole), the peak particle velocity against distance
+             with its fitted attenuation law, the passing curve with its Rosin-Rammler and Swebrec
+             fits, and in 3D the crushed radius and cracks along each cylindrical hole.
+             -> fragments_map.png, fragments_ppv.png, fragments_passing.png (two fragments or
+                more), fragments_profile.png (3D cylindrical holes)
+    slice_3d  damage and pressure of a 3D run in a plane (the first cylindrical hole's mid-plane,
+             or --plane-normal x|y|z --plane-at M) at --times (default: its snapshots, at most
+             four). -> slice_3d.png
 
 The exact solutions come from ``blastsph exact CASE --time T``; the CJ state, Hugoniot and
 Rayleigh line are computed here (tools/plotlib/jwl.py) from the explosive's data file.

@@ -295,6 +295,32 @@ bool clearEarlierResults(const fs::path& dir) {
     return true;
 }
 
+void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
+    static const std::regex kNumbered(R"(snap_(\d+)(\.(vtu|csv)(\.tmp\.\d+)?|_fragments))");
+    const auto rewritten = [&](const fs::path& p) {
+        std::smatch m;
+        const std::string name = p.filename().string();
+        return std::regex_match(name, m, kNumbered) && std::stoll(m[1].str()) >= firstRewritten;
+    };
+    removeFiles(dir / "snapshots", kRunFile, rewritten);
+    removeFiles(dir / "profiles", kRunFile, rewritten);
+    std::error_code ec;
+    if (fs::is_directory(dir / "snapshots", ec)) {
+        std::vector<fs::path> analyses;
+        for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+            if (e.is_directory() && !e.is_symlink() && rewritten(e.path()) &&
+                std::regex_match(e.path().filename().string(), kSnapshotFragmentsDir))
+                analyses.push_back(e.path());
+        for (const auto& d : analyses) {
+            removeFiles(d, kFragmentFile);
+            if (fs::is_empty(d, ec)) fs::remove(d, ec);
+        }
+    }
+    removeFiles(dir / "fragments", kFragmentFile);
+    removeFragmentHistory(dir);
+    removeFragmentHistory(dir / "snapshots");
+}
+
 // The keys of the outputs' records in a checkpoint.
 static const char* const kSnapshotIndexKey = "outputs.snapshot_index";
 static const char* const kLastGaugeTimeKey = "outputs.last_gauge_time";
@@ -363,6 +389,7 @@ void Outputs<D>::importState(const CheckpointState& s, double t) {
         return *record;
     };
     snapshotIndex_ = static_cast<int>(require(findRecord(s.numbers, kSnapshotIndexKey), kSnapshotIndexKey));
+    clearResultsAfterCheckpoint(dir_, snapshotIndex_);
     lastGaugeTime_ = require(findRecord(s.numbers, kLastGaugeTimeKey), kLastGaugeTimeKey);
     for (auto& g : gauges_) {
         g.particleId = static_cast<std::int64_t>(require(findRecord(s.numbers, gaugeParticleKey(g.spec)), gaugeParticleKey(g.spec)));

@@ -68,6 +68,12 @@ std::string gaugeRowsWithShear(const std::string& rows);
 /// kept, with the folders that hold it.
 bool clearEarlierResults(const std::filesystem::path& dir);
 
+/// Before a restart: removes what the run being continued wrote after its checkpoint, which the
+/// continued run writes again or would leave stale: the snapshots from index `firstRewritten` on
+/// (and their profiles and fragment analyses), the closing fragment analysis (fragments/) and the
+/// history of `blastsph fragments CASE RUN`, which describes snapshots that are rewritten.
+void clearResultsAfterCheckpoint(const std::filesystem::path& dir, int firstRewritten);
+
 /// Throws std::runtime_error naming the path when something in `dir` stands where the run will
 /// write: a directory where it writes a file (summary.json, a gauge's CSV, ...), or a file where it
 /// makes a folder (snapshots/, gauges/, ...). Called before the run, so that it does not fail at

@@ -410,6 +410,48 @@ TEST(Restart, PruningKeepsTheCheckpointJustWritten) {
     fs::remove_all(d);
 }
 
+// A restart drops what the continued run wrote after its checkpoint: with fewer output times the
+// old later snapshots used to stay beside the new ones, and the analyses of `blastsph fragments`
+// described snapshots that had been replaced (a README walkthrough found both). Snapshots and
+// analyses before the checkpoint stay.
+TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
+    const fs::path d = fresh("after_checkpoint");
+    const fs::path dense = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\nevery = 0.1e-6"}}, "dense.toml");
+    const fs::path sparse = variantCase(d, {}, "sparse.toml");  // the case's own times: 1 and 3 us
+    const fs::path out = d / "out";
+    ASSERT_EQ(sh(exe + " run " + dense.string() + " -o " + out.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    ASSERT_TRUE(fs::exists(out / "snapshots" / "snap_0030.vtu"));
+    std::vector<fs::path> ckpts;
+    for (const auto& e : fs::directory_iterator(out / "checkpoints")) ckpts.push_back(e.path());
+    std::sort(ckpts.begin(), ckpts.end());
+    ASSERT_EQ(ckpts.size(), 1u);  // at 2 us (none at the end)
+    for (const char* snap : {"snap_0003", "snap_0030"}) {
+        fs::create_directories(out / "snapshots" / (std::string(snap) + "_fragments"));
+        std::ofstream(out / "snapshots" / (std::string(snap) + "_fragments") / "fragments.json") << "{}\n";
+    }
+    fs::create_directories(out / "fragments_history" / "snap_0030");
+    std::ofstream(out / "fragments_history" / "snap_0030" / "fragments.csv") << "id\n";
+    std::ofstream(out / "fragments_history.csv") << "time\n";
+    fs::create_directories(out / "fragments");
+    std::ofstream(out / "fragments" / "fragments.json") << "{}\n";
+    std::ofstream(out / "snapshots" / "notes.txt") << "mine\n";
+    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + out.string() + " -q --threads 1 --restart " + ckpts.front().string()), 0);
+    // t = 0, 0.1, ..., 2 us before the checkpoint (snap_0000-snap_0020), then 3 us and the end
+    int snapshots = 0;
+    for (const auto& e : fs::directory_iterator(out / "snapshots")) snapshots += e.path().extension() == ".vtu";
+    EXPECT_EQ(snapshots, 23);
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "snap_0020.vtu"));
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "snap_0022.vtu"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0023.vtu")) << "an old snapshot after the checkpoint";
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "snap_0003_fragments" / "fragments.json")) << "before the checkpoint";
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0030_fragments"));
+    EXPECT_FALSE(fs::exists(out / "fragments_history"));
+    EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
+    EXPECT_FALSE(fs::exists(out / "fragments" / "fragments.json"));
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "notes.txt"));
+    fs::remove_all(d);
+}
+
 // A run without --restart replaces an earlier run's results in its folder: a run with snapshots
 // every 0.1 us and a gauge, then one with the case's own times and the gauge renamed, into the
 // same folder: none of the first run's snapshots, gauges or checkpoints may be left, nor what
