@@ -235,35 +235,15 @@ TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
     fs::remove_all(dir);
 }
 
-// A valid case with a warning (a joint in a case without rock) runs, and both `check` and `run`
-// print the warning, naming file, line and key; it comes after the set-up, so a case that the
-// set-up refuses prints its error alone (BadInputCli above counts one line).
-TEST(BadInputCliControl, WarningsOfAValidCaseArePrintedByCheckAndRun) {
-    const fs::path dir = freshDir("bad_input_warning");
-    const fs::path file = dir / "joint.toml";
-    const std::string text = GAS_HEAD GAS_REGION "\n[[joint]]\npoint = 0.5\nnormal = 1.0\n";
+/// Writes `text` as DIR/FILE, then expects `check` and `run` on it to exit 0 and print the
+/// warning "blastsph: warning: FILE" + `after` (line and key) on stderr, and the run to write its
+/// summary.
+static void expectWarnedByCheckAndRun(const std::string& dirName, const std::string& fileName, const std::string& text,
+                                      const std::string& after) {
+    const fs::path dir = freshDir(dirName);
+    const fs::path file = dir / fileName;
     std::ofstream(file, std::ios::binary) << text;
-    const std::string warning = fmt::format("blastsph: warning: {}:{}: key 'joint[0]'", file.string(), lineOf(text, "[[joint]]"));
-    const CliResult c = runCli(dir, "check " + quote(file.string()));
-    EXPECT_EQ(c.exitCode, 0) << c.err;
-    EXPECT_NE(c.err.find(warning), std::string::npos) << c.err;
-    const fs::path outDir = dir / "out";
-    const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet --threads 1", quote(file.string()), quote(outDir.string())));
-    EXPECT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.err.find(warning), std::string::npos) << r.err;
-    fs::remove_all(dir);
-}
-
-// A damaging rock that no region uses (a region commented out) used to stop `check` and `run`
-// with the flaw assignment's internal message and no file, line or key. It is a warning now, and
-// the run goes on without it.
-TEST(BadInputCliControl, AMaterialNoRegionUsesIsAWarning) {
-    const fs::path dir = freshDir("bad_input_unused_material");
-    const fs::path file = dir / "unused.toml";
-    const std::string text = GAS_HEAD GAS_REGION "\n[[material]]\nname = \"spare\"\nfile = \"data/rocks/paper_rock.toml\"\n";
-    std::ofstream(file, std::ios::binary) << text;
-    const std::string warning = fmt::format("blastsph: warning: {}:{}: key 'material[1]': no [[region]] uses material 'spare'",
-                                            file.string(), lineOf(text, "name = \"spare\"") - 1);
+    const std::string warning = "blastsph: warning: " + file.string() + after;
     const CliResult c = runCli(dir, "check " + quote(file.string()));
     EXPECT_EQ(c.exitCode, 0) << c.err;
     EXPECT_NE(c.err.find(warning), std::string::npos) << c.err;
@@ -273,6 +253,24 @@ TEST(BadInputCliControl, AMaterialNoRegionUsesIsAWarning) {
     EXPECT_NE(r.err.find(warning), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(outDir / "summary.json"));
     fs::remove_all(dir);
+}
+
+// A valid case with a warning (a joint in a case without rock) runs, and both `check` and `run`
+// print the warning, naming file, line and key; it comes after the set-up, so a case that the
+// set-up refuses prints its error alone (BadInputCli above counts one line).
+TEST(BadInputCliControl, WarningsOfAValidCaseArePrintedByCheckAndRun) {
+    const std::string text = GAS_HEAD GAS_REGION "\n[[joint]]\npoint = 0.5\nnormal = 1.0\n";
+    expectWarnedByCheckAndRun("bad_input_warning", "joint.toml", text, fmt::format(":{}: key 'joint[0]'", lineOf(text, "[[joint]]")));
+}
+
+// A damaging rock that no region uses (a region commented out) used to stop `check` and `run`
+// with the flaw assignment's internal message and no file, line or key. It is a warning now, and
+// the run goes on without it.
+TEST(BadInputCliControl, AMaterialNoRegionUsesIsAWarning) {
+    const std::string text = GAS_HEAD GAS_REGION "\n[[material]]\nname = \"spare\"\nfile = \"data/rocks/paper_rock.toml\"\n";
+    expectWarnedByCheckAndRun("bad_input_unused_material", "unused.toml", text,
+                              fmt::format(":{}: key 'material[1]': no [[region]] uses material 'spare'",
+                                          lineOf(text, "name = \"spare\"") - 1));
 }
 
 // `check` gives the steps to end_time as a range, from the time step once the viscosity switch has
