@@ -37,7 +37,7 @@ test-sanitize: deps
 	cd build-sanitize && ctest --output-on-failure -L unit
 
 test-clang: build
-	CXX=clang++-14 CC=clang-14 cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14
 	cmake --build build-clang -j$(JOBS)
 	cd build-clang && OMP_NUM_THREADS=1 ctest --output-on-failure --timeout 1200
 	tools/compare_builds.sh $(BIN) build-clang/blastsph

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     run->add_option("--restart", restart, "continue from this checkpoint (checkpoints/checkpoint_*.bsph)")->check(nonEmpty);
     run->footer("A file named STOP in the output directory, SIGINT or SIGTERM stops the run with a checkpoint and\n"
                 "prints the command that resumes it.\n"
-                "Exit status: 0 completed; 1 bad input (found before anything is written) or another error, such\n"
+                "Exit status: 0 completed; 1 bad input (found before any result is written) or another error, such\n"
                 "as a full disk; 2 bad command line; 3 blow-up or max_steps (the last state in snapshots/);\n"
                 "4 stopped (a checkpoint written).");
 

@@ -346,11 +346,13 @@ static void checkRiemannDiscontinuity(const TomlTable& t, const CaseSpec& c) {
     };
     const int left = regionAt(x0 - eps), right = regionAt(x0 + eps);
     if (left < 0 || right < 0)
-        t.fail("x0", fmt::format("no region lies {} of x0 = {:g}: the discontinuity must lie where two regions meet",
-                                 left < 0 && right < 0 ? "on either side" : left < 0 ? "to the left" : "to the right", x0));
+        t.fail("x0", fmt::format("no region lies {} of x0 = {:g}{}: the discontinuity must lie where two regions meet",
+                                 left < 0 && right < 0 ? "on either side" : left < 0 ? "to the left" : "to the right", x0,
+                                 t.has("x0") ? "" : " (the default)"));
     if (left == right)
-        t.fail("x0", fmt::format("x0 = {:g} lies inside region[{}], which would give both sides its state: the "
-                                 "discontinuity must lie where two regions meet", x0, left));
+        t.fail("x0", fmt::format("x0 = {:g}{} lies inside region[{}], which would give both sides its state: the "
+                                 "discontinuity must lie where two regions meet", x0,
+                                 t.has("x0") ? "" : " (the default)", left));
 }
 
 CaseSpec readCase(const fs::path& file) {

@@ -140,10 +140,13 @@ struct CaseSpec {
     toml::table used;  ///< parameters actually used, defaults included (used_parameters.toml)
 };
 
-/// Whether a rock of the case damages (the run then analyses its fragments when it completes).
+/// Whether a region of the case is of a rock that damages (the run then analyses its fragments
+/// when it completes); a damaging rock that no region uses does not count.
 inline bool hasDamagingRock(const CaseSpec& spec) {
-    for (const Material& m : spec.materials)
+    for (const RegionSpec& r : spec.regions) {
+        const Material& m = spec.materials[static_cast<std::size_t>(r.material)];
         if (m.isSolid() && m.solid->damage) return true;
+    }
     return false;
 }
 

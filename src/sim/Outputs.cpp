@@ -260,11 +260,15 @@ void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
         notA(dir / "snapshots" / (std::string(state) + ".vtu"), false);
 }
 
-std::optional<std::string> earlierRunCaseName(const fs::path& dir) {
+bool writtenByARun(const fs::path& dir) {
     std::ifstream used(dir / "used_parameters.toml");
     std::string first;
     std::getline(used, first);
-    if (first.rfind(kUsedParametersHeader, 0) != 0) return std::nullopt;
+    return first.rfind(kUsedParametersHeader, 0) == 0;
+}
+
+std::optional<std::string> earlierRunCaseName(const fs::path& dir) {
+    if (!writtenByARun(dir)) return std::nullopt;
     try {
         const toml::table t = toml::parse_file((dir / "used_parameters.toml").string());
         if (auto name = t["case"]["name"].value<std::string>()) return *name;
@@ -274,10 +278,7 @@ std::optional<std::string> earlierRunCaseName(const fs::path& dir) {
 }
 
 bool clearEarlierResults(const fs::path& dir) {
-    std::ifstream used(dir / "used_parameters.toml");
-    std::string first;
-    std::getline(used, first);
-    if (first.rfind(kUsedParametersHeader, 0) != 0) return false;
+    if (!writtenByARun(dir)) return false;
     // Only files a run writes, by name: a file of the user's in these folders (notes, the case file
     // itself) is kept, and so is every folder that still holds something.
     removeFiles(dir / "snapshots", kRunFile);
@@ -296,29 +297,41 @@ bool clearEarlierResults(const fs::path& dir) {
 }
 
 void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
-    static const std::regex kNumbered(R"(snap_(\d+)(\.(vtu|csv)(\.tmp\.\d+)?|_fragments))");
+    // snap_NNNN from firstRewritten on (a number too long for an integer is past it), and the
+    // states of the stop or blow-up that ended the run being continued (removed by the restart)
+    static const std::regex kNumbered(R"(snap_0*(\d+)(\.(vtu|csv)(\.tmp\.\d+)?|_fragments))");
+    static const std::regex kLastState(R"((stopped_state|blowup_last_state|max_steps_last_state)(_fragments)?)");
+    const std::string first = std::to_string(firstRewritten);
     const auto rewritten = [&](const fs::path& p) {
         std::smatch m;
         const std::string name = p.filename().string();
-        return std::regex_match(name, m, kNumbered) && std::stoll(m[1].str()) >= firstRewritten;
+        if (std::regex_match(name, kLastState)) return true;
+        if (!std::regex_match(name, m, kNumbered)) return false;
+        const std::string n = m[1].str();  // no leading zeros: compare by length, then digits
+        return n.size() != first.size() ? n.size() > first.size() : n >= first;
     };
-    removeFiles(dir / "snapshots", kRunFile, rewritten);
-    removeFiles(dir / "profiles", kRunFile, rewritten);
-    std::error_code ec;
-    if (fs::is_directory(dir / "snapshots", ec)) {
-        std::vector<fs::path> analyses;
-        for (const auto& e : fs::directory_iterator(dir / "snapshots"))
-            if (e.is_directory() && !e.is_symlink() && rewritten(e.path()) &&
-                std::regex_match(e.path().filename().string(), kSnapshotFragmentsDir))
-                analyses.push_back(e.path());
-        for (const auto& d : analyses) {
-            removeFiles(d, kFragmentFile);
-            if (fs::is_empty(d, ec)) fs::remove(d, ec);
+    try {
+        removeFiles(dir / "snapshots", kRunFile, rewritten);
+        removeFiles(dir / "profiles", kRunFile, rewritten);
+        std::error_code ec;
+        if (fs::is_directory(dir / "snapshots", ec)) {
+            std::vector<fs::path> analyses;
+            for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+                if (e.is_directory() && !e.is_symlink() && rewritten(e.path()) &&
+                    std::regex_match(e.path().filename().string(), kSnapshotFragmentsDir))
+                    analyses.push_back(e.path());
+            for (const auto& d : analyses) {
+                removeFiles(d, kFragmentFile);
+                if (fs::is_empty(d, ec)) fs::remove(d, ec);
+            }
         }
+        removeFiles(dir / "fragments", kFragmentFile);
+        removeFragmentHistory(dir);
+        removeFragmentHistory(dir / "snapshots");
+    } catch (const fs::filesystem_error& e) {
+        throw std::runtime_error(fmt::format("cannot remove '{}', a result of the run being continued: {}",
+                                             e.path1().string(), e.code().message()));
     }
-    removeFiles(dir / "fragments", kFragmentFile);
-    removeFragmentHistory(dir);
-    removeFragmentHistory(dir / "snapshots");
 }
 
 // The keys of the outputs' records in a checkpoint.
@@ -389,7 +402,6 @@ void Outputs<D>::importState(const CheckpointState& s, double t) {
         return *record;
     };
     snapshotIndex_ = static_cast<int>(require(findRecord(s.numbers, kSnapshotIndexKey), kSnapshotIndexKey));
-    clearResultsAfterCheckpoint(dir_, snapshotIndex_);
     lastGaugeTime_ = require(findRecord(s.numbers, kLastGaugeTimeKey), kLastGaugeTimeKey);
     for (auto& g : gauges_) {
         g.particleId = static_cast<std::int64_t>(require(findRecord(s.numbers, gaugeParticleKey(g.spec)), gaugeParticleKey(g.spec)));

@@ -27,6 +27,8 @@ public:
     /// Rewrite the gauge CSV files with everything recorded so far.
     void flushGauges() const;
     const std::filesystem::path& dir() const { return dir_; }
+    /// The number of the next snapshot (snap_NNNN).
+    int nextSnapshotIndex() const { return snapshotIndex_; }
     /// Bookkeeping for a checkpoint (gauge rows, followed particles, snapshot counter).
     void exportState(CheckpointState& s) const;
     /// Continue after a restart at time t: reload the PVD series (entries after t dropped) and
@@ -68,10 +70,16 @@ std::string gaugeRowsWithShear(const std::string& rows);
 /// kept, with the folders that hold it.
 bool clearEarlierResults(const std::filesystem::path& dir);
 
-/// Before a restart: removes what the run being continued wrote after its checkpoint, which the
-/// continued run writes again or would leave stale: the snapshots from index `firstRewritten` on
-/// (and their profiles and fragment analyses), the closing fragment analysis (fragments/) and the
-/// history of `blastsph fragments CASE RUN`, which describes snapshots that are rewritten.
+/// Whether `dir` holds a run's results: its used_parameters.toml starts with kUsedParametersHeader.
+bool writtenByARun(const std::filesystem::path& dir);
+
+/// At a restart into a run's folder (writtenByARun before the restart writes into it): removes
+/// what the run being continued wrote after its checkpoint, which the continued run writes again
+/// or would leave stale: the snapshots from number `firstRewritten` on (with their profiles and
+/// the analyses of `blastsph fragments`), the analyses of the stop or blow-up state that ended it,
+/// the closing fragment analysis (fragments/), and the fragment history of `blastsph fragments
+/// CASE RUN` (which the continued run leaves incomplete: run it again). Only by name, like
+/// clearEarlierResults. A file that cannot be removed is a std::runtime_error naming it.
 void clearResultsAfterCheckpoint(const std::filesystem::path& dir, int firstRewritten);
 
 /// Throws std::runtime_error naming the path when something in `dir` stands where the run will

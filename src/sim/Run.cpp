@@ -158,7 +158,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     }
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
     // A time step so small that the run cannot end within max_steps (check's estimate says so too;
-    // the run's steps have stayed within 0.89-1.34 times it, so ten times is certain).
+    // the shipped cases' steps have stayed within 0.89-2.0 times its lower end, so ten times is certain).
     if (!restart && spec.endTime / sim.dt() > 10.0 * static_cast<double>(spec.numerics.maxSteps))
         fmt::print(stderr, "blastsph: warning: at its initial time step ({:.3e} s, {}) the run needs about {:.3g} "
                            "steps to end_time, more than ten times numerics.max_steps ({}): it will stop there "
@@ -171,8 +171,11 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     gaugePlacement<D>(spec, sim.particles(), placementWarnings);
     chargeWarnings<D>(spec, sim.particles(), placementWarnings);
     for (const std::string& w : placementWarnings) fmt::print(stderr, "blastsph: warning: {}\n", w);
+    // A restart into a run's folder removes what that run wrote after the checkpoint (below); a
+    // folder that no run wrote is left alone, as without --restart.
+    const bool intoARunsFolder = restart && writtenByARun(opt.outDir);
     if (restart) {
-        removeLastStates(opt.outDir);  // of the run being continued: superseded
+        if (intoARunsFolder) removeLastStates(opt.outDir);  // of the run being continued: superseded
         for (const std::string& change : numericsChanges(spec, restart->state))
             fmt::print(stderr, "blastsph: warning: [numerics] differs from the checkpoint's: {}; the continued run is not "
                                "the uninterrupted one\n", change);
@@ -221,6 +224,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             // time the checkpoint has passed is not written.
             next = firstTimeAfter(times, sim.time());
             out.importState(s, s.time);
+            if (intoARunsFolder) clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex());
             if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
         } else {

@@ -267,7 +267,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                              "the case has no explosive particles for the detonator to light");
         if (best > P.spacing[nearest] * (1.0 + 1e-9))
             throw InputError(file, d.line, fmt::format("detonator[{}].position", k),
-                             fmt::format("the detonator is {:.4g} m from the nearest explosive particle, at "
+                             fmt::format("the detonator is {:.6g} m from the nearest explosive particle, at "
                                          "({:.6g}): it must lie within one particle spacing ({:g} m) of one",
                                          best, fmt::join(x[nearest].data(), x[nearest].data() + D, ", "),
                                          P.spacing[nearest]));

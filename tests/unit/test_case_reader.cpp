@@ -1162,6 +1162,19 @@ TEST_F(CaseReaderTest, ExactRiemannDiscontinuityWhereTwoRegionsMeet) {
     EXPECT_NE(std::string(beyond.what()).find("no region lies on either side"), std::string::npos) << beyond.what();
     const InputError edge = refused("edge.toml", tube + "x0 = 1.0\n", "x0 = 1.0", "exact.x0");
     EXPECT_NE(std::string(edge.what()).find("to the right"), std::string::npos) << edge.what();
+    // one region [0, 1]: the default x0 = 0.5 is inside it, and the message says whose 0.5 it is
+    const InputError byDefault = refused("default_inside.toml", kGasHead + kGasRegion + "\n[exact]\ntype = \"riemann\"\n",
+                                         "[exact]", "exact.x0");
+    EXPECT_NE(std::string(byDefault.what()).find("x0 = 0.5 (the default) lies inside region[0]"), std::string::npos)
+        << byDefault.what();
+}
+
+// `exact` on a case without an [exact] table names the missing table (a 2D case used to be told
+// only that exact solutions are 1D).
+TEST_F(CaseReaderTest, ExactWithoutAnExactTable) {
+    const fs::path f = write("no_exact.toml", kGasHead + kGasRegion);
+    const InputError e = expectInputError([&] { exactSolutionCsv(readCase(f), 1e-4, 11); });
+    EXPECT_NE(std::string(e.what()).find("key 'exact': the case has no [exact] section"), std::string::npos) << e.what();
 }
 
 // A Riemann problem with a side at zero pressure: an error naming that region, not the solver's.

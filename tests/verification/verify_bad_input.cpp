@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <vector>
@@ -237,9 +238,10 @@ TEST(BadInputCliControl, ValidCaseRunsAndWritesOutput) {
 
 /// Writes `text` as DIR/FILE, then expects `check` and `run` on it to exit 0 and print the
 /// warning "blastsph: warning: FILE" + `after` (line and key) on stderr, and the run to write its
-/// summary.
+/// summary (and `alsoOfTheRun`, given its output folder, to hold).
 static void expectWarnedByCheckAndRun(const std::string& dirName, const std::string& fileName, const std::string& text,
-                                      const std::string& after) {
+                                      const std::string& after,
+                                      const std::function<void(const fs::path&)>& alsoOfTheRun = {}) {
     const fs::path dir = freshDir(dirName);
     const fs::path file = dir / fileName;
     std::ofstream(file, std::ios::binary) << text;
@@ -252,6 +254,7 @@ static void expectWarnedByCheckAndRun(const std::string& dirName, const std::str
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find(warning), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(outDir / "summary.json"));
+    if (alsoOfTheRun) alsoOfTheRun(outDir);
     fs::remove_all(dir);
 }
 
@@ -270,7 +273,11 @@ TEST(BadInputCliControl, AMaterialNoRegionUsesIsAWarning) {
     const std::string text = GAS_HEAD GAS_REGION "\n[[material]]\nname = \"spare\"\nfile = \"data/rocks/paper_rock.toml\"\n";
     expectWarnedByCheckAndRun("bad_input_unused_material", "unused.toml", text,
                               fmt::format(":{}: key 'material[1]': no [[region]] uses material 'spare'",
-                                          lineOf(text, "name = \"spare\"") - 1));
+                                          lineOf(text, "name = \"spare\"") - 1),
+                              [](const fs::path& out) {
+                                  // no rock in the run: no fragment analysis of it
+                                  EXPECT_FALSE(fs::exists(out / "fragments")) << "a fragment analysis without rock";
+                              });
 }
 
 // `check` gives the steps to end_time as a range, from the time step once the viscosity switch has

@@ -434,7 +434,17 @@ TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
     std::ofstream(out / "fragments_history.csv") << "time\n";
     fs::create_directories(out / "fragments");
     std::ofstream(out / "fragments" / "fragments.json") << "{}\n";
+    fs::create_directories(out / "snapshots" / "stopped_state_fragments");  // of a stop's state, which the restart removes
+    std::ofstream(out / "snapshots" / "stopped_state_fragments" / "fragments.json") << "{}\n";
     std::ofstream(out / "snapshots" / "notes.txt") << "mine\n";
+    // The same restart into a folder that no run wrote: nothing of it is removed.
+    const fs::path mine = d / "mine";
+    fs::create_directories(mine / "fragments");
+    std::ofstream(mine / "fragments" / "fragments.json") << "{}\n";
+    std::ofstream(mine / "fragments_history.csv") << "time\n";
+    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + mine.string() + " -q --threads 1 --restart " + ckpts.front().string()), 0);
+    EXPECT_TRUE(fs::exists(mine / "fragments" / "fragments.json"));
+    EXPECT_TRUE(fs::exists(mine / "fragments_history.csv"));
     ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + out.string() + " -q --threads 1 --restart " + ckpts.front().string()), 0);
     // t = 0, 0.1, ..., 2 us before the checkpoint (snap_0000-snap_0020), then 3 us and the end
     int snapshots = 0;
@@ -445,6 +455,7 @@ TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
     EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0023.vtu")) << "an old snapshot after the checkpoint";
     EXPECT_TRUE(fs::exists(out / "snapshots" / "snap_0003_fragments" / "fragments.json")) << "before the checkpoint";
     EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0030_fragments"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "stopped_state_fragments"));
     EXPECT_FALSE(fs::exists(out / "fragments_history"));
     EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
     EXPECT_FALSE(fs::exists(out / "fragments" / "fragments.json"));
