@@ -138,11 +138,19 @@ void Simulation<D>::checkInitialState() {
 template <int D>
 void Simulation<D>::checkState() const {
     // The initial state comes from the case alone: what is wrong with it is the input's, named by
-    // the [[material]] of the particle concerned.
+    // the [[material]] of the particle concerned, and the message names the [[region]] that set it
+    // up (whose density, pressure or energy may be the cause instead).
     const auto materialError = [&](std::size_t a, const std::string& what) {
         const auto k = static_cast<std::size_t>(P_.material[a]);
+        const Vec3 x = embed<D>(P_.x[a]);
+        std::string region;
+        for (std::size_t r = spec_.regions.size(); r-- > 0;)  // later regions paint over earlier ones
+            if (static_cast<std::size_t>(spec_.regions[r].material) == k && spec_.regions[r].shape.contains(x)) {
+                region = fmt::format(" (the particle was set up by region[{}], line {})", r, spec_.regions[r].line);
+                break;
+            }
         return InputError(spec_.file.string(), k < spec_.materialLines.size() ? spec_.materialLines[k] : 0,
-                          fmt::format("material[{}]", k), what);
+                          fmt::format("material[{}]", k), what + region);
     };
     if (auto bad = findBlowUp(); !bad.empty())
         throw materialError(firstInvalidParticle(), "the initial state is not valid: " + bad);

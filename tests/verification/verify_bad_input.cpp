@@ -139,7 +139,8 @@ const BadCase kCases[] = {
      "steel", "region[0].material"},
     // Parameters each valid alone whose initial state has no finite time step (a rock of
     // 1e-300 kg/m^3: infinite sound speed) or is not finite (a gas so thin that its energy
-    // overflows): errors of the [[material]], found before anything is written.
+    // overflows): errors of the [[material]] (the message also names the region), found before
+    // anything is written.
     {"NoFiniteTimeStep",
      "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
      "rho0 = 1e-300\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\n"
@@ -208,6 +209,22 @@ TEST(BadInputCliCheck, CheckSubcommandReportsTheSameError) {
     const CliResult r = runCli(dir, "check " + quote(file.string()));
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_NE(r.err.find(fmt::format("{}:{}: key 'numerics.cfll'", file.string(), lineOf(text, "cfll"))), std::string::npos) << r.err;
+    fs::remove_all(dir);
+}
+
+// An initial-state error names the [[material]] and, in its message, the [[region]] that set the
+// particle up (the region's own density is the cause in this case).
+TEST(BadInputCliCheck, AnInitialStateErrorAlsoNamesTheRegion) {
+    const auto c = std::find_if(std::begin(kCases), std::end(kCases),
+                                [](const BadCase& b) { return std::string(b.name) == "InitialRatesNotFinite"; });
+    ASSERT_NE(c, std::end(kCases));
+    const fs::path dir = freshDir("bad_input_state_region");
+    const fs::path file = dir / "bad.toml";
+    std::ofstream(file, std::ios::binary) << c->text;
+    const CliResult r = runCli(dir, "check " + quote(file.string()));
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find(fmt::format("(the particle was set up by region[0], line {})", lineOf(c->text, "[[region]]"))),
+              std::string::npos) << r.err;
     fs::remove_all(dir);
 }
 
