@@ -8,23 +8,11 @@
 
 namespace blastsph {
 
-static void caseExtent(const CaseSpec& spec, double& lo, double& hi) {
-    lo = 1e300;
-    hi = -1e300;
-    for (const auto& r : spec.regions) {
-        Vec3 l, h;
-        r.shape.bounds(l, h);
-        lo = std::min(lo, l[0]);
-        hi = std::max(hi, h[0]);
-    }
-}
-
+/// The region at x on the line (readCase has checked that both sides of exact.x0 lie in one).
 static const RegionSpec& regionAt(const CaseSpec& spec, double x) {
-    const RegionSpec* found = nullptr;
-    for (const auto& r : spec.regions)
-        if (r.shape.contains(Vec3(x, 0, 0))) found = &r;  // later regions paint over earlier ones
-    if (!found) throw InputError(spec.file.string(), 0, "exact.x0", fmt::format("no region contains x = {}", x));
-    return *found;
+    const int r = regionAt(spec, Vec3(x, 0, 0));
+    if (r < 0) throw InputError(spec.file.string(), 0, "exact.x0", fmt::format("no region contains x = {}", x));
+    return spec.regions[static_cast<std::size_t>(r)];
 }
 
 static GasState gasState(const CaseSpec& spec, const RegionSpec& r) {
@@ -45,7 +33,7 @@ std::string exactSolutionCsv(const CaseSpec& spec, double t, int points) {
                          "the case has no [exact] section (exact solutions are 1D: type = \"riemann\" or \"detonation\")");
     if (spec.dim != 1) throw InputError(spec.file.string(), 0, "case.dimension", "exact solutions are 1D only");
     double lo, hi;
-    caseExtent(spec, lo, hi);
+    regionsExtentX(spec, lo, hi);
     std::string csv = fmt::format("# exact solution ({}) at t = {}\nx,rho,p,v,Y\n", spec.exact.type, t);
     if (spec.exact.type == "riemann") {
         const double x0 = spec.exact.x0, eps = 1e-9 * (hi - lo);

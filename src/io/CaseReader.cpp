@@ -330,21 +330,10 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
 /// region where they overlap, as the particles do): both sides must lie in a region, and in two
 /// different ones, or the "solution" is one region's state everywhere.
 static void checkRiemannDiscontinuity(const TomlTable& t, const CaseSpec& c) {
-    double lo = 1e300, hi = -1e300;
-    for (const auto& r : c.regions) {
-        Vec3 l, h;
-        r.shape.bounds(l, h);
-        lo = std::min(lo, l[0]);
-        hi = std::max(hi, h[0]);
-    }
+    double lo, hi;
+    regionsExtentX(c, lo, hi);
     const double x0 = c.exact.x0, eps = 1e-9 * (hi - lo);
-    const auto regionAt = [&](double x) {
-        int found = -1;
-        for (std::size_t i = 0; i < c.regions.size(); ++i)
-            if (c.regions[i].shape.contains(Vec3(x, 0, 0))) found = static_cast<int>(i);
-        return found;
-    };
-    const int left = regionAt(x0 - eps), right = regionAt(x0 + eps);
+    const int left = regionAt(c, Vec3(x0 - eps, 0, 0)), right = regionAt(c, Vec3(x0 + eps, 0, 0));
     if (left < 0 || right < 0)
         t.fail("x0", fmt::format("no region lies {} of x0 = {:g}{}: the discontinuity must lie where two regions meet",
                                  left < 0 && right < 0 ? "on either side" : left < 0 ? "to the left" : "to the right", x0,

@@ -1,6 +1,7 @@
 // A validated case: everything a run needs, with defaults filled (architecture.md "Data flow").
 // Produced by readCase() from a TOML case file; the case-file keys are documented in README.md.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -139,6 +140,26 @@ struct CaseSpec {
     ExactSpec exact;
     toml::table used;  ///< parameters actually used, defaults included (used_parameters.toml)
 };
+
+/// The region a point belongs to: the last that contains it (later regions paint over earlier
+/// ones, as the particles are set up); -1 if none does.
+inline int regionAt(const CaseSpec& spec, const Vec3& x) {
+    for (std::size_t r = spec.regions.size(); r-- > 0;)
+        if (spec.regions[r].shape.contains(x)) return static_cast<int>(r);
+    return -1;
+}
+
+/// The bounds [lo, hi] of the regions' shapes along x (the extent of a 1D case).
+inline void regionsExtentX(const CaseSpec& spec, double& lo, double& hi) {
+    lo = 1e300;
+    hi = -1e300;
+    for (const RegionSpec& r : spec.regions) {
+        Vec3 l, h;
+        r.shape.bounds(l, h);
+        lo = std::min(lo, l[0]);
+        hi = std::max(hi, h[0]);
+    }
+}
 
 /// Whether a region of the case is of a rock that damages (the run then analyses its fragments
 /// when it completes); a damaging rock that no region uses does not count.

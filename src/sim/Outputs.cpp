@@ -203,16 +203,21 @@ bool isGaugeCsv(const fs::path& file) {
 
 /// The fragment files of dir's subfolders whose names match `re` (snap_NNNN_fragments of
 /// `fragments CASE SNAPSHOT`, snap_NNNN of fragments_history), and the subfolders left empty.
-void removeFragmentFolders(const fs::path& dir, const std::regex& re) {
+template <class Pred>
+void removeFragmentFolders(const fs::path& dir, const std::regex& re, Pred also) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return;
     std::vector<fs::path> sub;
     for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_directory() && !e.is_symlink() && std::regex_match(e.path().filename().string(), re)) sub.push_back(e.path());
+        if (e.is_directory() && !e.is_symlink() && std::regex_match(e.path().filename().string(), re) && also(e.path()))
+            sub.push_back(e.path());
     for (const auto& d : sub) {
         removeFiles(d, kFragmentFile);
         if (fs::is_empty(d, ec)) fs::remove(d, ec);
     }
+}
+void removeFragmentFolders(const fs::path& dir, const std::regex& re) {
+    removeFragmentFolders(dir, re, [](const fs::path&) { return true; });
 }
 
 /// What `blastsph fragments CASE RUN` wrote into `base` (the run's folder, or its snapshots/ when
@@ -297,34 +302,22 @@ bool clearEarlierResults(const fs::path& dir) {
 }
 
 void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
-    // snap_NNNN from firstRewritten on (a number too long for an integer is past it), and the
-    // states of the stop or blow-up that ended the run being continued (removed by the restart)
-    static const std::regex kNumbered(R"(snap_0*(\d+)(\.(vtu|csv)(\.tmp\.\d+)?|_fragments))");
-    static const std::regex kLastState(R"((stopped_state|blowup_last_state|max_steps_last_state)(_fragments)?)");
+    // Of what kRunFile and kSnapshotFragmentsDir match: snap_NNNN from firstRewritten on (a
+    // number too long for an integer is past it), and every state of a stop or blow-up (the one
+    // that ended the run being continued).
+    static const std::regex kNumbered(R"(snap_0*(\d+).*)");
     const std::string first = std::to_string(firstRewritten);
     const auto rewritten = [&](const fs::path& p) {
         std::smatch m;
         const std::string name = p.filename().string();
-        if (std::regex_match(name, kLastState)) return true;
-        if (!std::regex_match(name, m, kNumbered)) return false;
+        if (!std::regex_match(name, m, kNumbered)) return true;  // a stop's or blow-up's state
         const std::string n = m[1].str();  // no leading zeros: compare by length, then digits
         return n.size() != first.size() ? n.size() > first.size() : n >= first;
     };
     try {
         removeFiles(dir / "snapshots", kRunFile, rewritten);
         removeFiles(dir / "profiles", kRunFile, rewritten);
-        std::error_code ec;
-        if (fs::is_directory(dir / "snapshots", ec)) {
-            std::vector<fs::path> analyses;
-            for (const auto& e : fs::directory_iterator(dir / "snapshots"))
-                if (e.is_directory() && !e.is_symlink() && rewritten(e.path()) &&
-                    std::regex_match(e.path().filename().string(), kSnapshotFragmentsDir))
-                    analyses.push_back(e.path());
-            for (const auto& d : analyses) {
-                removeFiles(d, kFragmentFile);
-                if (fs::is_empty(d, ec)) fs::remove(d, ec);
-            }
-        }
+        removeFragmentFolders(dir / "snapshots", kSnapshotFragmentsDir, rewritten);
         removeFiles(dir / "fragments", kFragmentFile);
         removeFragmentHistory(dir);
         removeFragmentHistory(dir / "snapshots");

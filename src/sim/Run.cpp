@@ -71,13 +71,6 @@ static double checkpointAfter(double t, double every) {
 /// profiles/NAME.csv).
 static const char* const kLastStates[] = {"stopped_state", "blowup_last_state", "max_steps_last_state"};
 
-static void removeLastStates(const fs::path& dir) {
-    for (const char* name : kLastStates) {
-        fs::remove(dir / "snapshots" / (std::string(name) + ".vtu"));
-        fs::remove(dir / "profiles" / (std::string(name) + ".csv"));
-    }
-}
-
 static JsonObject conservedJson(const Conserved& c) {
     JsonObject j;
     j.add("mass", c.mass);
@@ -171,11 +164,10 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     gaugePlacement<D>(spec, sim.particles(), placementWarnings);
     chargeWarnings<D>(spec, sim.particles(), placementWarnings);
     for (const std::string& w : placementWarnings) fmt::print(stderr, "blastsph: warning: {}\n", w);
-    // A restart into a run's folder removes what that run wrote after the checkpoint (below); a
-    // folder that no run wrote is left alone, as without --restart.
+    // A restart into a run's folder removes what that run wrote after the checkpoint, the state
+    // it stopped in among it (below); a folder that no run wrote is left alone, as without --restart.
     const bool intoARunsFolder = restart && writtenByARun(opt.outDir);
     if (restart) {
-        if (intoARunsFolder) removeLastStates(opt.outDir);  // of the run being continued: superseded
         for (const std::string& change : numericsChanges(spec, restart->state))
             fmt::print(stderr, "blastsph: warning: [numerics] differs from the checkpoint's: {}; the continued run is not "
                                "the uninterrupted one\n", change);

@@ -142,13 +142,9 @@ void Simulation<D>::checkState() const {
     // up (whose density, pressure or energy may be the cause instead).
     const auto materialError = [&](std::size_t a, const std::string& what) {
         const auto k = static_cast<std::size_t>(P_.material[a]);
-        const Vec3 x = embed<D>(P_.x[a]);
         std::string region;
-        for (std::size_t r = spec_.regions.size(); r-- > 0;)  // later regions paint over earlier ones
-            if (static_cast<std::size_t>(spec_.regions[r].material) == k && spec_.regions[r].shape.contains(x)) {
-                region = fmt::format(" (the particle was set up by region[{}], line {})", r, spec_.regions[r].line);
-                break;
-            }
+        if (const int r = regionAt(spec_, embed<D>(P_.x[a])); r >= 0)
+            region = fmt::format(" (the particle was set up by region[{}], line {})", r, spec_.regions[r].line);
         return InputError(spec_.file.string(), k < spec_.materialLines.size() ? spec_.materialLines[k] : 0,
                           fmt::format("material[{}]", k), what + region);
     };

@@ -436,6 +436,8 @@ TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
     std::ofstream(out / "fragments" / "fragments.json") << "{}\n";
     fs::create_directories(out / "snapshots" / "stopped_state_fragments");  // of a stop's state, which the restart removes
     std::ofstream(out / "snapshots" / "stopped_state_fragments" / "fragments.json") << "{}\n";
+    std::ofstream(out / "snapshots" / "stopped_state.vtu") << "a stop's state\n";
+    std::ofstream(out / "profiles" / "blowup_last_state.csv") << "x\n";
     std::ofstream(out / "snapshots" / "notes.txt") << "mine\n";
     // The same restart into a folder that no run wrote: nothing of it is removed.
     const fs::path mine = d / "mine";
@@ -456,6 +458,8 @@ TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
     EXPECT_TRUE(fs::exists(out / "snapshots" / "snap_0003_fragments" / "fragments.json")) << "before the checkpoint";
     EXPECT_FALSE(fs::exists(out / "snapshots" / "snap_0030_fragments"));
     EXPECT_FALSE(fs::exists(out / "snapshots" / "stopped_state_fragments"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "stopped_state.vtu"));
+    EXPECT_FALSE(fs::exists(out / "profiles" / "blowup_last_state.csv"));
     EXPECT_FALSE(fs::exists(out / "fragments_history"));
     EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
     EXPECT_FALSE(fs::exists(out / "fragments" / "fragments.json"));
@@ -509,6 +513,8 @@ TEST(Restart, AFreshRunReplacesAnEarlierRunsResults) {
     EXPECT_FALSE(fs::exists(out / "fragments_history"));
     EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
     EXPECT_FALSE(fs::exists(out / "snapshots" / "stopped_state_fragments"));
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "stopped_state.vtu"));
+    EXPECT_FALSE(fs::exists(out / "profiles" / "blowup_last_state.csv"));
     EXPECT_FALSE(fs::exists(out / "snapshots" / "fragments_history"));
     EXPECT_FALSE(fs::exists(out / "snapshots" / "fragments_history.csv"));
     EXPECT_FALSE(fs::exists(out / ".fragments_history.tmp.4242"));
