@@ -15,6 +15,15 @@ What it does:
   * reads each run's summary.json (particles, steps, wall_time_s, particle_steps_per_s,
     pair_interactions_per_s, energy drift);
   * compares the gauge CSV files of the runs byte for byte (1- vs 2-thread bitwise identity);
+  * measures what the machine itself allows (--capacity, on by default when the first two
+    thread counts are 1 and 2): after each round of runs it starts two one-thread runs at once,
+    as two independent processes that share nothing, and takes their summed speed relative to
+    the fastest lone one-thread run, 1-thread wall x (1/wall_a + 1/wall_b). Two real cores give
+    about 2; two virtual CPUs that share a core, or a busy neighbour on the host, give less, and
+    a two-thread run can hardly get more from its second thread than that (it is not a strict
+    bound: two processes hold two copies of the data in the shared cache, the threads one;
+    docs/benchmarks.md, 2026-12-20).
+    The highest of the rounds is reported beside the speed-up;
   * prints a summary and a markdown table row, and writes the JSON;
   * with --record FILE (``make bench`` records the slab in docs/benchmarks.md) appends that row
     to the table of FILE's section "## `make bench` log", which it starts at the end of FILE the
@@ -151,6 +160,32 @@ def run_once(exe, case_copy, out_dir, threads, use_time, env=None):
     return rec
 
 
+def run_concurrently(exe, case_copy, out_dirs, env):
+    """Start one one-thread run per directory at once; their solver wall times (summary.json)."""
+    procs = []
+    for d in out_dirs:
+        if d.exists():
+            shutil.rmtree(d)
+        cmd = [str(exe), "run", str(case_copy), "-o", str(d), "-q", "--threads", "1"]
+        procs.append((cmd, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)))
+    walls = []
+    for cmd, p in procs:
+        out, err = p.communicate()
+        if p.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{out[-3000:]}{err[-3000:]}")
+    for d in out_dirs:
+        walls.append(read_summary(d)["wall_time_s"])
+    return walls
+
+
+def machine_capacity(lone, concurrent):
+    """The summed speed of one-thread runs started together, relative to the fastest lone one:
+    lone x sum(1 / wall) per round (2 for two independent cores), and the highest round's."""
+    per_round = [lone * sum(1.0 / w for w in walls) for walls in concurrent]
+    return {"lone_one_thread_wall_s": lone, "concurrent_walls_s": concurrent, "per_round": per_round,
+            "best": max(per_round)}
+
+
 def gauge_files(run_dir):
     return {p.name: p for p in sorted((Path(run_dir) / "gauges").glob("*.csv"))}
 
@@ -182,11 +217,14 @@ def first_difference(a, b, name):
 
 LOG_HEADING = "## `make bench` log"
 MARKDOWN_HEADER = ("| date | commit | case | particles | steps (end time) | wall 1 / 2 threads (s) | speed-up | "
+                   "machine's capacity | "
                    "particle-steps/s, 1 / 2 threads | pair interactions/s, 1 / 2 threads | peak RSS (MB) | "
                    "bytes/particle | 1 vs 2 threads bitwise | machine |")
 LOG_INTRO = ("Rows appended by `make bench` (`tools/bench.py --record docs/benchmarks.md`): the paper-resolution "
              "slab to 2 us without VTU, the fastest of three runs per thread count. Wall time is the solver's "
-             "(summary.json), peak RSS the larger of the two runs' (`/usr/bin/time -v`).")
+             "(summary.json), peak RSS the larger of the two runs' (`/usr/bin/time -v`). The machine's capacity "
+             "is what two one-thread runs at once achieve together, relative to one alone (the most the "
+             "second thread could give; tools/bench.py --help).")
 
 
 def record_row(path, row):
@@ -229,6 +267,9 @@ def main(argv=None):
                     help="append the result row to the '## `make bench` log' table of this markdown file")
     ap.add_argument("--workdir", help="where the case copy and runs go (default a fresh temporary directory)")
     ap.add_argument("--keep", action="store_true", help="keep the work directory")
+    ap.add_argument("--capacity", action=argparse.BooleanOptionalAction, default=None,
+                    help="measure the machine's capacity for two one-thread runs at once after each round "
+                         "(default: on when the first two thread counts are 1 and 2)")
     ap.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
                     help="extra environment for the runs, e.g. OMP_WAIT_POLICY=passive (repeatable)")
     args = ap.parse_args(argv)
@@ -252,10 +293,12 @@ def main(argv=None):
     if load_before[0] > ncpu - 0.5:
         print(f"warning: load average {load_before[0]:.2f} on {ncpu} cores: other work competes for the CPUs, "
               "timings (and the thread speed-up above all) are unreliable")
+    capacity_on = args.capacity if args.capacity is not None else threads[:2] == [1, 2]
     runs = []
     best = {}
-    for n in threads:
-        for r in range(args.repeat):
+    concurrent = []  # per round: the solver wall times of two one-thread runs at once
+    for r in range(args.repeat):  # rounds: each thread count once, then the capacity probe
+        for n in threads:
             d = work / f"run_t{n}_{r}"
             if d.exists():
                 shutil.rmtree(d)
@@ -269,7 +312,15 @@ def main(argv=None):
                   f"{s.get('steps')} steps, peak RSS {rec.get('peak_rss_bytes', 0) / 2 ** 20:.1f} MiB")
             if n not in best or s["wall_time_s"] < best[n]["summary"]["wall_time_s"]:
                 best[n] = rec
+        if capacity_on:
+            print(f"running two one-thread runs at once, repeat {r + 1}/{args.repeat} ...", flush=True)
+            walls = run_concurrently(exe, case_copy, [work / f"pair_{r}_a", work / f"pair_{r}_b"], env)
+            concurrent.append(walls)
+            print(f"  walls {walls[0]:.2f} s and {walls[1]:.2f} s")
     load_after = os.getloadavg()
+    capacity = None
+    if concurrent and 1 in best:
+        capacity = machine_capacity(best[1]["summary"]["wall_time_s"], concurrent)
 
     results = {}
     for n, rec in best.items():
@@ -313,7 +364,8 @@ def main(argv=None):
         "extra_env": extra_env,
         "omp_env": {k: v for k, v in env.items() if k.startswith(("OMP_", "GOMP_"))},
         "load_average_before": list(load_before), "load_average_after": list(load_after),
-        "check_estimate": est, "results": results, "speedup": speedup, "reproducibility": repro,
+        "check_estimate": est, "results": results, "speedup": speedup, "capacity": capacity,
+        "reproducibility": repro,
         "runs": [{k: v for k, v in r.items()} for r in runs],
     }
 
@@ -332,6 +384,9 @@ def main(argv=None):
     if speedup:
         print(f"speed-up {threads[0]} -> {threads[1]} threads: {speedup['solver_wall']:.2f} (solver wall time), "
               f"{speedup['process_wall']:.2f} (process)")
+    if capacity:
+        print(f"machine's capacity (two one-thread runs at once against one alone): {capacity['best']:.2f} "
+              f"(rounds: {', '.join(f'{c:.2f}' for c in capacity['per_round'])})")
     if repro:
         print(f"gauge CSVs {threads[0]} vs {threads[1]} threads: "
               f"{'bitwise identical' if repro['bitwise_identical'] else 'DIFFERENT'} ({repro['files']})")
@@ -348,11 +403,12 @@ def main(argv=None):
     bpp = max((r["peak_rss_bytes_per_particle"] for r in pair if r.get("peak_rss_bytes_per_particle")), default=None)
     g = doc["git"]
     commit = (g.get("commit", "-") + (" (modified)" if g.get("dirty_worktree") else "")) if g else "-"
-    row = ("| {date} | {commit} | {case} | {p} | {st} ({et:g} µs) | {w} | {su} | {pss} | {pis} | {mb} | {bpp} | "
+    row = ("| {date} | {commit} | {case} | {p} | {st} ({et:g} µs) | {w} | {su} | {cap} | {pss} | {pis} | {mb} | {bpp} | "
            "{bit} | {cpu}, {np} cores, load {la:.1f}{env} |").format(
         date=now.strftime("%Y-%m-%d %H:%M"), commit=commit, case=case_path.stem, p=r1.get("particles"),
         st=r1.get("steps"), et=args.end_time * 1e6, w=both("wall_time_s", ".2f"),
         su=f"{speedup['solver_wall']:.2f}" if speedup else "-",
+        cap=f"{capacity['best']:.2f}" if capacity else "-",
         pss=both("particle_steps_per_s", ".3g"), pis=both("pair_interactions_per_s", ".3g"),
         mb=f"{peak:.1f}" if peak else "-", bpp=f"{bpp:.0f}" if bpp else "-",
         bit=("yes" if repro["bitwise_identical"] else "no") if repro else "-",
