@@ -41,6 +41,8 @@ set(BLASTSPH_CORE_SOURCES
   src/analysis/ExactDetonation.cpp
   src/analysis/ExactCase.cpp
   src/analysis/Fragments.cpp
+  src/analysis/RadialCracks.cpp
+  src/analysis/FragmentsOutput.cpp
   src/analysis/SizeDistribution.cpp
   src/analysis/FragmentRun.cpp
   src/io/AtomicFile.cpp

@@ -1,5 +1,6 @@
 // Disjoint sets (union-find) with path halving, used to group particles into connected sets:
-// explosive charges (sim/Charges.cpp) and rock fragments and crack arcs (analysis/Fragments.cpp).
+// explosive charges (sim/Charges.cpp), rock fragments (analysis/Fragments.cpp) and crack arcs
+// (analysis/RadialCracks.cpp).
 // The root of a set is its smallest index, so the grouping and its numbering in index order do not
 // depend on the order in which links are made.
 #pragma once
