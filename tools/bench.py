@@ -223,7 +223,7 @@ MARKDOWN_HEADER = ("| date | commit | case | particles | steps (end time) | wall
 LOG_INTRO = ("Rows appended by `make bench` (`tools/bench.py --record docs/benchmarks.md`): the paper-resolution "
              "slab to 2 us without VTU, the fastest of three runs per thread count. Wall time is the solver's "
              "(summary.json), peak RSS the larger of the two runs' (`/usr/bin/time -v`). The machine's capacity "
-             "is what two one-thread runs at once achieve together, relative to one alone (the most the "
+             "is what two one-thread runs at once achieve together, relative to one alone (about the most the "
              "second thread could give; tools/bench.py --help).")
 
 
