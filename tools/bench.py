@@ -10,8 +10,9 @@ What it does:
     output off ([output] vtu = false); material data-file paths are made absolute so the copy
     works from /tmp;
   * runs ``blastsph run COPY -o DIR -q --threads N`` for each thread count under
-    ``/usr/bin/time -v`` (peak RSS = "Maximum resident set size"); with --repeat R each
-    thread count is run R times and the fastest run is reported (all are kept in the JSON);
+    ``/usr/bin/time -v`` (peak RSS = "Maximum resident set size"); with --repeat R it runs
+    R rounds of one run per thread count, interleaved so that every count sees the machine's
+    changing speed alike, and reports each count's fastest run (all are kept in the JSON);
   * reads each run's summary.json (particles, steps, wall_time_s, particle_steps_per_s,
     pair_interactions_per_s, energy drift);
   * compares the gauge CSV files of the runs byte for byte (1- vs 2-thread bitwise identity);
