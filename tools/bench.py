@@ -140,15 +140,23 @@ def check_estimate(exe, case_copy):
     return out
 
 
+def run_command(exe, case_copy, out_dir, threads):
+    return [str(exe), "run", str(case_copy), "-o", str(out_dir), "-q", "--threads", str(threads)]
+
+
+def check_returncode(cmd, returncode, stdout, stderr):
+    if returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({returncode}):\n{stdout[-3000:]}{stderr[-3000:]}")
+
+
 def run_once(exe, case_copy, out_dir, threads, use_time, env=None):
-    cmd = [str(exe), "run", str(case_copy), "-o", str(out_dir), "-q", "--threads", str(threads)]
+    cmd = run_command(exe, case_copy, out_dir, threads)
     if use_time:
         cmd = ["/usr/bin/time", "-v"] + cmd
     t0 = time.perf_counter()
     res = subprocess.run(cmd, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t0
-    if res.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stdout[-3000:]}{res.stderr[-3000:]}")
+    check_returncode(cmd, res.returncode, res.stdout, res.stderr)
     rec = {"threads": threads, "command": " ".join(cmd), "process_wall_s": wall}
     m = _RSS_RE.search(res.stderr)
     if m:
@@ -167,16 +175,12 @@ def run_concurrently(exe, case_copy, out_dirs, env):
     for d in out_dirs:
         if d.exists():
             shutil.rmtree(d)
-        cmd = [str(exe), "run", str(case_copy), "-o", str(d), "-q", "--threads", "1"]
+        cmd = run_command(exe, case_copy, d, 1)
         procs.append((cmd, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)))
-    walls = []
     for cmd, p in procs:
         out, err = p.communicate()
-        if p.returncode != 0:
-            raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{out[-3000:]}{err[-3000:]}")
-    for d in out_dirs:
-        walls.append(read_summary(d)["wall_time_s"])
-    return walls
+        check_returncode(cmd, p.returncode, out, err)
+    return [read_summary(d)["wall_time_s"] for d in out_dirs]
 
 
 def machine_capacity(lone, concurrent):
