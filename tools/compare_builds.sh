@@ -2,7 +2,8 @@
 # Runs the shipped small cases with two blastsph executables (built by different compilers, say)
 # and compares their output folders file by file, summary.json (wall times) aside. Exits 1 if
 # any file differs: the arithmetic of the two builds is then not the same (docs/design.md,
-# "Compilers").
+# "Compilers"). Both executables must come from one source tree: used_parameters.toml records the
+# path of each material's data file, which each executable looks up in the tree it was built from.
 # usage: tools/compare_builds.sh EXE_A EXE_B
 set -euo pipefail
 a=$1 b=$2
