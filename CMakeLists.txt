@@ -27,6 +27,7 @@ find_package(CLI11 QUIET)
 
 set(BLASTSPH_CORE_SOURCES
   src/core/Error.cpp
+  src/core/Ranks.cpp
   src/io/DirectoryLock.cpp
   src/sph/NeighborGrid.cpp
   src/material/Jwl.cpp
@@ -81,6 +82,24 @@ endif()
 
 add_executable(blastsph app/main.cpp)
 target_link_libraries(blastsph PRIVATE blastsph_core)
+# Several processes, on one machine or several (docs/design.md "Several machines"): with MPI found
+# (Debian: libopenmpi-dev), `mpirun -np N blastsph run ...` distributes the pair loops; without a
+# launcher the executable runs as one process, as without MPI. The core library never links MPI.
+option(BLASTSPH_MPI "Build with MPI when it is found" ON)
+if(BLASTSPH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(BLASTSPH_MPI AND MPI_CXX_FOUND)
+  add_library(blastsph_mpi STATIC src/parallel/MpiRanks.cpp)
+  target_link_libraries(blastsph_mpi PUBLIC blastsph_core MPI::MPI_CXX)
+  target_compile_options(blastsph_mpi PRIVATE -Wall -Wextra)
+  target_link_libraries(blastsph PRIVATE blastsph_mpi)
+  target_compile_definitions(blastsph PRIVATE BLASTSPH_HAVE_MPI=1)
+  find_program(BLASTSPH_MPIEXEC NAMES mpiexec mpirun)
+  message(STATUS "blastsph: MPI ${MPI_CXX_VERSION} found; mpiexec: ${BLASTSPH_MPIEXEC}")
+else()
+  message(STATUS "blastsph: built without MPI (one process)")
+endif()
 
 option(BLASTSPH_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 if(BLASTSPH_TESTS)

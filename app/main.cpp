@@ -4,6 +4,7 @@
 //   blastsph exact CASE.toml --time T [-n POINTS]
 //   blastsph fragments CASE.toml SNAPSHOT.vtu [-o DIR] [--threshold 0.9]
 //   blastsph run ... [--checkpoint-every 5e-6|10min] [--restart CHECKPOINT]
+//   mpirun -np N blastsph run ...   (several processes, built with MPI: docs/design.md "Several machines")
 // Exit codes: 0 success, 1 input or I/O error, 2 usage error, 3 simulation blew up,
 // 4 stopped on request (SIGINT/SIGTERM or a STOP file; resumable from the checkpoint it names).
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <system_error>
 #include <fmt/format.h>
@@ -18,9 +20,13 @@
 #include "analysis/ExactCase.hpp"
 #include "analysis/FragmentRun.hpp"
 #include "core/Error.hpp"
+#include "core/Ranks.hpp"
 #include "io/CaseSpec.hpp"
 #include "io/CaseWarnings.hpp"
 #include "sim/Run.hpp"
+#ifdef BLASTSPH_HAVE_MPI
+#include "parallel/MpiRanks.hpp"
+#endif
 
 using namespace blastsph;
 
@@ -62,7 +68,29 @@ static bool isSubcommand(CLI::App& app, const std::string& name) {
     return false;
 }
 
+static int runCommandLine(int argc, char** argv);
+
 int main(int argc, char** argv) {
+#ifdef BLASTSPH_HAVE_MPI
+    // Under an MPI launcher only; MPI_Finalize when `mpi` goes, after the command.
+    const std::unique_ptr<Ranks> mpi = startMpiIfLaunched(argc, argv);
+    Ranks::setWorld(mpi.get());
+#endif
+    const int status = runCommandLine(argc, argv);
+    // An error (status 1) may be one process's alone, which would leave the others waiting for it:
+    // stop them all. A blow-up, a stop or a usage error ends every process alike (each prints its
+    // own error message, so none is lost when the abort ends the others first).
+    if (status == 1 && Ranks::world().distributed()) Ranks::world().abort(status);
+    return status;
+}
+
+/// Messages of the processes of a distributed run other than the first name their rank.
+static std::string errorPrefix() {
+    const Ranks& ranks = Ranks::world();
+    return ranks.root() ? "blastsph: error: " : fmt::format("blastsph (rank {}): error: ", ranks.rank());
+}
+
+static int runCommandLine(int argc, char** argv) {
     const CLI::Validator nonEmpty([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
                                   "NONEMPTY");
     // A number in [lo, hi] (lo excluded when openLow); NaN is never in it.
@@ -146,7 +174,9 @@ int main(int argc, char** argv) {
             const RunResult r = runCase(spec, opt);
             if (r.stopped) return 4;
             if (!r.completed) return 3;
-            if (!quiet) fmt::print(stderr, "blastsph: finished {} steps in {:.1f} s; results in {}\n", r.steps, r.wallSeconds, opt.outDir.string());
+            if (!quiet && Ranks::world().root()) fmt::print(stderr, "blastsph: finished {} steps in {:.1f} s; results in {}\n", r.steps, r.wallSeconds, opt.outDir.string());
+        } else if (!Ranks::world().root()) {
+            return 0;  // the other commands are one process's: under an MPI launcher the first runs them
         } else if (*check) {
             fmt::print("{}", checkCase(spec));
             printCaseWarnings(spec);  // after the set-up: a case it refuses gets its error alone
@@ -173,10 +203,10 @@ int main(int argc, char** argv) {
             }
         }
     } catch (const InputError& e) {
-        fmt::print(stderr, "blastsph: error: {}\n", e.what());
+        fmt::print(stderr, "{}{}\n", errorPrefix(), e.what());
         return 1;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "blastsph: error: {}\n", e.what());
+        fmt::print(stderr, "{}{}\n", errorPrefix(), e.what());
         return 1;
     }
     return 0;

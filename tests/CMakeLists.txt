@@ -75,3 +75,12 @@ if(BLASTSPH_DEBIAN_PYTHON)
   add_test(NAME bench_record COMMAND ${BLASTSPH_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_bench_record.py)
   set_tests_properties(bench_record PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# Distributed runs (docs/design.md "Several machines"): `mpiexec -np 2|3 blastsph run` writes the
+# same files, byte for byte, as one process (tests/mpi/verify_mpi.sh). Only with MPI found.
+if(TARGET blastsph_mpi AND BLASTSPH_MPIEXEC)
+  add_test(NAME verify_mpi COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/verify_mpi.sh $<TARGET_FILE:blastsph>
+           ${BLASTSPH_MPIEXEC} ${PROJECT_SOURCE_DIR})
+  # RUN_SERIAL: its processes want the cores to themselves
+  set_tests_properties(verify_mpi PROPERTIES LABELS verification TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

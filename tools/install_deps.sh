@@ -3,7 +3,7 @@
 set -e
 PKGS="build-essential cmake g++ libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev \
 libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy python3-meshio \
-clang-14 libclang-rt-14-dev libomp-14-dev"
+clang-14 libclang-rt-14-dev libomp-14-dev libopenmpi-dev openmpi-bin"
 MISSING=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -57,6 +57,7 @@ void Simulation<D>::gradientCorrection() {
         correctionBalance_.record(omp_get_wtime() - start);
     }
     correctionBalance_.update();
+    exchangeShares(correction_);  // every rank's L_a, for the pairs of the next passes
 }
 
 template void Simulation<1>::gradientCorrection();

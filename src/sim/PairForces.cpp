@@ -33,6 +33,8 @@
 //          its internal energy far below zero. The sum is Eq. 21's, so energy is still conserved
 //          exactly. "even" keeps Eq. 21's half-and-half split, which hands an expanded product
 //          particle half the work of the rock's stress (docs/design.md).
+// In a distributed run (core/Ranks.hpp) each rank loops over its own share of the particles a, and
+// each pass ends by exchanging the shares' results.
 // With numerics.gradient_correction every grad_a W_ab above is (L_a + L_b)/2 grad_a W_ab, L from
 // GradientCorrection.cpp (antisymmetric in a, b: the sums still conserve momentum and energy).
 #include <algorithm>
@@ -240,6 +242,7 @@ void Simulation<D>::pairPassGas() {
     const double betaOverAlpha = spec_.numerics.betaOverAlpha;
     if (correction_.empty()) gasPairLoop<D, false>(P_, grid_, gasBalance_, volumeForm, betaOverAlpha, nullptr);
     else gasPairLoop<D, true>(P_, grid_, gasBalance_, volumeForm, betaOverAlpha, correction_.data());
+    exchangeShares(P_.drhodt, P_.divv, P_.xsph, P_.dvdt, P_.dedt);
 }
 
 template <int D>
@@ -292,6 +295,7 @@ void Simulation<D>::pairPass1() {
         pass1Balance_.record(omp_get_wtime() - start);
     }
     pass1Balance_.update();
+    exchangeShares(P_.drhodt, P_.gradv, P_.divv, P_.xsph, P_.touchesRock, P_.interfaceSigmaOverRho2);
 }
 
 template <int D>
@@ -373,6 +377,7 @@ void Simulation<D>::pairPass2() {
         pass2Balance_.record(omp_get_wtime() - start);
     }
     pass2Balance_.update();
+    exchangeShares(P_.dvdt, P_.dedt, interfaceWorkRate_);
     // Serial, fixed order: the same sum for any thread count.
     double total = 0;
     for (std::size_t a = 0; a < n; ++a) total += P_.mass[a] * interfaceWorkRate_[a];

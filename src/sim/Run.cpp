@@ -125,11 +125,79 @@ public:
     using BlowUpError::BlowUpError;
 };
 
+/// A stop requested by a signal or by a STOP file in the output folder. One process looks for the
+/// file every 20 steps and stops on a signal at once. The processes of a distributed run must stop
+/// at the same step: they agree every 20 steps, on whether any of them got a signal or the root
+/// found the file.
+struct StopRequest {
+    bool requested = false, byFile = false;
+};
+static StopRequest stopRequest(const Ranks& ranks, long steps, const fs::path& stopFile) {
+    StopRequest r;
+    const bool due = steps % 20 == 0;
+    if (!ranks.distributed()) {
+        r.byFile = due && fs::exists(stopFile);
+        r.requested = stopSignal || r.byFile;
+        return r;
+    }
+    if (!due) return r;
+    r.byFile = ranks.root() && fs::exists(stopFile);
+    r.requested = ranks.any(stopSignal || r.byFile);
+    return r;
+}
+
+/// A process of a distributed run other than the root (core/Ranks.hpp): it makes the root's
+/// calls of the simulation, in the same order and with the same arguments, and writes nothing; the
+/// root writes every result. Its result says how the run ended, for the exit status.
+template <int D>
+static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks) {
+    Simulation<D> sim(spec, setupParticles<D>(spec), ranks);
+    std::optional<RestartState<D>> restart;
+    if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
+    else sim.checkInitialState();
+    const std::vector<double> times = snapshotTimes(spec);
+    std::size_t next = 0;
+    RunResult res;
+    stopSignal = 0;
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+    try {
+        if (restart) {
+            const CheckpointState& s = restart->state;
+            sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
+            sim.importState(s);
+            next = firstTimeAfter(times, sim.time());
+        } else {
+            sim.initialise();
+            while (next < times.size() && times[next] <= sim.time() + 1e-15) ++next;
+        }
+        while (next < times.size()) {
+            if (sim.steps() >= spec.numerics.maxSteps) {
+                res.stepLimit = true;
+                break;
+            }
+            sim.step(times[next] - sim.time());
+            if (std::abs(sim.time() - times[next]) <= 1e-12 * std::max(times[next], 1e-30)) ++next;
+            if (stopRequest(ranks, sim.steps(), opt.outDir / "STOP").requested && next < times.size()) {
+                res.stopped = true;
+                break;
+            }
+        }
+        res.completed = !res.stopped && !res.stepLimit;
+    } catch (const BlowUpError& e) {
+        res.message = e.what();
+    }
+    res.steps = sim.steps();
+    return res;
+}
+
 template <int D>
 static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     using clock = std::chrono::steady_clock;
+    const Ranks& ranks = Ranks::world();
+    if (!ranks.root()) return followRoot<D>(spec, opt, ranks);
     // Input errors, a bad checkpoint among them, surface here, before any output.
-    Simulation<D> sim(spec, setupParticles<D>(spec));
+    Simulation<D> sim(spec, setupParticles<D>(spec), ranks);
     std::optional<RestartState<D>> restart;
     if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
     else sim.checkInitialState();  // an initial state without a finite time step is the case's error
@@ -247,16 +315,18 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                                "of the initial\n", sim.time(), sim.steps(), sim.dt(), kFallingDtRatio, sim.dtInitial(),
                            sim.timeStepLimiter());
             }
-            const bool stopFile = sim.steps() % 20 == 0 && fs::exists(opt.outDir / "STOP");
-            if ((stopSignal || stopFile) && next < times.size()) {
+            const StopRequest stop = stopRequest(ranks, sim.steps(), opt.outDir / "STOP");
+            const bool stopFile = stop.byFile;
+            if (stop.requested && next < times.size()) {
                 const fs::path file = writeCheckpointNow();
                 out.snapshot(sim, kLastStates[0]);
                 if (stopFile) fs::remove(opt.outDir / "STOP");
                 res.stopped = true;
                 res.message = fmt::format("stopped by {} at t = {:.6e} s (step {}); checkpoint {}",
                                           stopFile ? "a STOP file" : "a signal", sim.time(), sim.steps(), file.string());
-                fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: blastsph run {} -o {} --restart {}\n",
-                           res.message, spec.file.string(), opt.outDir.string(), file.string());
+                const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
+                fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: {}blastsph run {} -o {} --restart {}\n",
+                           res.message, launcher, spec.file.string(), opt.outDir.string(), file.string());
                 break;
             }
             const bool simDue = sim.time() >= nextCheckpoint * (1 - 1e-12);
@@ -295,6 +365,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     j.add("steps", res.steps);
     j.add("end_time", sim.time());
     j.add("threads", static_cast<long>(omp_get_max_threads()));
+    j.add("processes", static_cast<long>(ranks.size()));  // MPI ranks (docs/design.md "Several machines")
     j.add("wall_time_s", res.wallSeconds);
     j.add("particle_steps_per_s", res.wallSeconds > 0 ? particleSteps / res.wallSeconds : 0.0);
     j.add("pair_interactions_per_s", res.wallSeconds > 0 ? pairSteps / res.wallSeconds : 0.0);

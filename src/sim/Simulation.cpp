@@ -7,11 +7,13 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numeric>
+#include <stdexcept>
 
 namespace blastsph {
 
 template <int D>
-Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles) : spec_(spec), P_(std::move(particles)) {
+Simulation<D>::Simulation(const CaseSpec& spec, Particles<D> particles, const Ranks& ranks)
+    : spec_(spec), ranks_(ranks), P_(std::move(particles)) {
     flaws_.resize(spec_.materials.size());
     for (std::size_t a = 0; a < P_.size(); ++a) {
         P_.flawSlot[a] = -1;
@@ -75,7 +77,10 @@ void Simulation<D>::computeRates() {
     auto buildGrid = [&] {
         markEscaped();
         const typename NeighborGrid<D>::Bodies bodies{P_.body, P_.spacing};
-        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr, escaped_ > 0 ? &active_ : nullptr);
+        shares_ = ranks_.shares(P_.size());
+        const auto r = static_cast<std::size_t>(ranks_.rank());
+        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr, escaped_ > 0 ? &active_ : nullptr, shares_[r],
+                    shares_[r + 1]);
     };
     buildGrid();
     const long every = spec_.numerics.reorderEvery;
@@ -83,6 +88,7 @@ void Simulation<D>::computeRates() {
         reorderByCell();
         buildGrid();
     }
+    pairs_ = ranks_.sum(grid_.totalPairs());
     pairForces();
     localRates();
 }
@@ -279,6 +285,12 @@ void Simulation<D>::step(double maxDt) {
     kick(dt);
     updateState();
     dt_ = stableTimeStep();
+    // The processes of a distributed run hold the same state to the bit; if they ever did not, they
+    // would take different steps and wait for each other for ever. Their time steps tell.
+    if (ranks_.distributed() && !ranks_.same(dt_))
+        throw std::runtime_error(fmt::format("the processes' states differ at t = {:.6e} s (step {}): their time steps "
+                                             "are not the same (this rank's: {:.17g} s); a defect of blastsph, please "
+                                             "report it", time_, steps_, dt_));
     if (auto bad = findBlowUp(); !bad.empty()) throw BlowUpError(bad);
     if (dt_ < 1e-6 * dtInitial_) {
         throw BlowUpError(fmt::format("blow-up at t = {:.6e} s (step {}): the time step collapsed to {:.3e} s "
@@ -306,10 +318,12 @@ std::string Simulation<D>::describe(std::size_t a, const std::string& what) cons
     const Vec3 x = embed<D>(P_.x[a]);
     return fmt::format("particle {} (material '{}') at x = ({:.6g}, {:.6g}, {:.6g}) m{}"
                        " [rho {:.4g}, p {:.4g}, c {:.4g}, h {:.4g}, alpha {:.4g}, div v {:.4g}, |dv/dt| {:.4g}, de/dt {:.4g}, "
-                       "{} neighbours, dt {:.4g}]",
+                       "{}, dt {:.4g}]",
                        P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what.empty() ? "" : " has " + what,
                        P_.rho[a], P_.p[a], P_.c[a],
-                       P_.h[a], P_.alpha[a], P_.divv[a], P_.dvdt[a].norm(), P_.dedt[a], grid_.count(a), dt_);
+                       P_.h[a], P_.alpha[a], P_.divv[a], P_.dvdt[a].norm(), P_.dedt[a],
+                       grid_.listed(a) ? fmt::format("{} neighbours", grid_.count(a)) : std::string("neighbours listed by another rank"),
+                       dt_);
 }
 
 template <int D>

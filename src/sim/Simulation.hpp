@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/Ranks.hpp"
 #include "io/CaseSpec.hpp"
 #include "material/GradyKipp.hpp"
 #include "physics/SolidStress.hpp"
@@ -40,7 +41,10 @@ public:
     using Vec = typename Dim<D>::Vec;
     using Tensor = typename Dim<D>::Tensor;
 
-    Simulation(const CaseSpec& spec, Particles<D> particles);
+    /// With several `ranks` (a distributed run, core/Ranks.hpp) every process constructs the
+    /// same simulation and makes the same calls; each lists the neighbours of its share of the
+    /// particles and computes their pair sums, and the shares' results are exchanged.
+    Simulation(const CaseSpec& spec, Particles<D> particles, const Ranks& ranks = Ranks::serial());
 
     /// Evaluate all rates at the current state and time (called once before the first step).
     /// Throws InputError naming the [[material]] when the initial state is not finite or has no
@@ -55,7 +59,7 @@ public:
     double time() const { return time_; }
     double dt() const { return dt_; }
     long steps() const { return steps_; }
-    std::size_t pairCount() const { return grid_.totalPairs(); }
+    std::size_t pairCount() const { return pairs_; }  ///< neighbour pairs of the last rate evaluation, all ranks
     const Particles<D>& particles() const { return P_; }
     Particles<D>& particles() { return P_; }
     const CaseSpec& spec() const { return spec_; }
@@ -117,7 +121,17 @@ private:
     /// Drucker-Prager return mapping (and, at the end of the step, plastic strain and damage) of the solids.
     void applySolidCorrections(SolidStage stage);
 
+    /// Every rank's share of these fields, computed by its own pair loops, to every rank.
+    template <class... Arrays>
+    void exchangeShares(Arrays&... arrays) {
+        if (!ranks_.distributed()) return;
+        (ranks_.allgather(arrays, shares_), ...);
+    }
+
     const CaseSpec& spec_;
+    const Ranks& ranks_;
+    std::vector<std::size_t> shares_;  ///< the ranks' shares of the particles (Ranks::shares)
+    std::size_t pairs_ = 0;
     Particles<D> P_;
     NeighborGrid<D> grid_;
     /// The threads' shares of each pair loop (LoadBalance.hpp): the gas loop, the two passes with

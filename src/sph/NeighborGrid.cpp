@@ -137,8 +137,10 @@ void NeighborGrid<D>::fillCells(Cells& g, const std::vector<Vec>& x, const std::
 
 template <int D>
 void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies,
-                            const std::vector<std::uint8_t>* active) {
+                            const std::vector<std::uint8_t>* active, std::size_t first, std::size_t last) {
     const std::size_t n = x.size();
+    first_ = std::min(first, n);
+    last_ = std::clamp(last, first_, n);
     // Inactive particles take no part in the grid: not in its bounding box, its h statistics or
     // its cells (an escaped particle far away must not widen everyone's cells).
     auto isActive = [&](std::size_t a) { return !active || (*active)[a] != 0; };
@@ -217,7 +219,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         std::size_t used = 0;
         for (std::size_t a = a0; a < a1; ++a) {
             const std::size_t before = used;
-            if (level_[a] == kNone) {
+            if (level_[a] == kNone || a < first_ || a >= last_) {
                 offset_[a + 1] = 0;
                 continue;
             }
@@ -267,22 +269,24 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
 template <int D>
 std::size_t NeighborGrid<D>::workSplit(std::size_t part, std::size_t parts) const {
     const std::size_t n = offset_.empty() ? 0 : offset_.size() - 1;
-    if (part == 0 || n == 0) return 0;
-    if (part >= parts) return n;
+    if (part == 0 || n == 0) return first_;
+    if (part >= parts) return last_;
     return workSplitAt(static_cast<double>(part) / static_cast<double>(parts));
 }
 
 template <int D>
 std::size_t NeighborGrid<D>::workSplitAt(double fraction) const {
     const std::size_t n = offset_.empty() ? 0 : offset_.size() - 1;
-    if (!(fraction > 0) || n == 0) return 0;
-    if (fraction >= 1) return n;
-    // work before particle a: offset_[a] + a, increasing in a; the first a at or past the share
-    const double share = static_cast<double>(offset_[n] + n) * fraction;
-    std::size_t lo = 0, hi = n;
+    if (!(fraction > 0) || n == 0) return first_;
+    if (fraction >= 1) return last_;
+    // work before particle a: offset_[a] + a, increasing in a; the first a of the listed range at
+    // or past the share of its work
+    const auto work = [&](std::size_t a) { return static_cast<double>(offset_[a] + a); };
+    const double share = work(first_) + (work(last_) - work(first_)) * fraction;
+    std::size_t lo = first_, hi = last_;
     while (lo < hi) {
         const std::size_t mid = lo + (hi - lo) / 2;
-        if (static_cast<double>(offset_[mid] + mid) < share) lo = mid + 1;
+        if (work(mid) < share) lo = mid + 1;
         else hi = mid;
     }
     return lo;

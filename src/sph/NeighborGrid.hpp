@@ -14,7 +14,9 @@
 // open joints: two particles of different non-zero bodies are neighbours only while they touch
 // (r_ab < (s_a + s_b)/2 with s the particle spacing), so the faces of an open gap do not
 // interact through the kernel before the gap has closed (docs/design.md, "Joints"). And it can
-// leave out inactive particles (escaped products, docs/design.md "Density cut-off").
+// leave out inactive particles (escaped products, docs/design.md "Density cut-off"). And it can
+// list the neighbours of one contiguous range of particles only, the share of one process of a
+// distributed run (core/Ranks.hpp): every particle is still in the cells, as a candidate.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -39,8 +41,13 @@ public:
     /// With `active`, a particle with active[a] == 0 has no neighbours and is nobody's neighbour
     /// (products escaped to the density cut-off, docs/design.md); it is in no cell and does not
     /// count in the grid's bounding box or smoothing-length statistics.
+    /// Neighbour lists only for the particles [first, last) (the rest have none listed, and
+    /// workSplit and workSplitAt divide that range).
     void build(const std::vector<Vec>& x, const std::vector<double>& h, const Bodies* bodies = nullptr,
-               const std::vector<std::uint8_t>* active = nullptr);
+               const std::vector<std::uint8_t>* active = nullptr, std::size_t first = 0,
+               std::size_t last = static_cast<std::size_t>(-1));
+    /// Particle a's neighbours were listed (it lies in the build's range).
+    bool listed(std::size_t a) const { return a >= first_ && a < last_; }
 
     /// Neighbours of particle a: [begin(a), end(a)) into indices().
     const std::uint32_t* begin(std::size_t a) const {
@@ -51,9 +58,9 @@ public:
     std::size_t count(std::size_t a) const { return offset_[a + 1] - offset_[a]; }
     std::size_t totalPairs() const { return offset_.empty() ? 0 : offset_.back(); }
 
-    /// First particle of the part-th of `parts` contiguous ranges of particles with about equal
-    /// pair-loop work (neighbours plus one per particle) after the last build; workSplit(0, p) = 0,
-    /// workSplit(p, p) = n.
+    /// First particle of the part-th of `parts` contiguous ranges of the listed particles with
+    /// about equal pair-loop work (neighbours plus one per particle) after the last build;
+    /// workSplit(0, p) = first, workSplit(p, p) = last.
     std::size_t workSplit(std::size_t part, std::size_t parts) const;
     /// The first particle at or past the given fraction (0..1) of the pair-loop work: the pair
     /// loops give each thread one contiguous range between two such points (LoadBalance), which
@@ -110,6 +117,7 @@ private:
     std::vector<Vec> rangeLo_, rangeHi_;
     static constexpr std::size_t kChunk = 512;  ///< particles per neighbour-list chunk
     std::vector<std::size_t> offset_;           ///< global prefix of neighbour counts
+    std::size_t first_ = 0, last_ = 0;          ///< the listed particles
 };
 
 }  // namespace blastsph

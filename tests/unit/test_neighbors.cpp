@@ -400,3 +400,44 @@ TEST(NeighborGrid, WorkSplitCoversAllParticlesInBalancedRanges) {
     EXPECT_EQ(empty.workSplit(1, 2), 0u);
     EXPECT_EQ(empty.workSplit(2, 2), 0u);
 }
+
+// A distributed run's share (core/Ranks.hpp): built for [first, last) only, the grid lists
+// exactly the full build's neighbours of those particles (every particle is still a candidate),
+// none for the others, and workSplit divides that range.
+TEST(NeighborGrid, ListedRangeHasTheFullBuildsNeighbours) {
+    const Cloud<2> c = randomCloud<2>(5, 4000, 1.0, 0.01, 20);
+    const std::size_t n = c.x.size();
+    NeighborGrid<2> full;
+    full.build(c.x, c.h);
+    for (const auto& [first, last] : {std::pair<std::size_t, std::size_t>{0, n / 3}, {n / 3, 2 * n / 3}, {2 * n / 3, n},
+                                      {1000, 1001}, {n, n}}) {
+        NeighborGrid<2> part;
+        part.build(c.x, c.h, nullptr, nullptr, first, last);
+        std::size_t pairs = 0;
+        for (std::size_t a = 0; a < n; ++a) {
+            const bool inside = a >= first && a < last;
+            EXPECT_EQ(part.listed(a), inside) << a;
+            if (!inside) {
+                ASSERT_EQ(part.count(a), 0u) << "particle " << a << " outside [" << first << ", " << last << ")";
+                continue;
+            }
+            ASSERT_EQ(std::vector<std::uint32_t>(part.begin(a), part.end(a)),
+                      std::vector<std::uint32_t>(full.begin(a), full.end(a)))
+                << "particle " << a;
+            pairs += full.count(a);
+        }
+        EXPECT_EQ(part.totalPairs(), pairs);
+        EXPECT_EQ(part.cellOf(), full.cellOf());  // the storage order does not depend on the share
+        for (std::size_t parts : {1u, 2u, 5u}) {
+            EXPECT_EQ(part.workSplit(0, parts), first);
+            EXPECT_EQ(part.workSplit(parts, parts), last);
+            EXPECT_EQ(part.workSplitAt(0.0), first);
+            EXPECT_EQ(part.workSplitAt(1.0), last);
+            for (std::size_t t = 0; t < parts; ++t) {
+                EXPECT_LE(part.workSplit(t, parts), part.workSplit(t + 1, parts));
+                EXPECT_GE(part.workSplit(t, parts), first);
+                EXPECT_LE(part.workSplit(t + 1, parts), last);
+            }
+        }
+    }
+}
