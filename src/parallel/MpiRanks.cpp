@@ -42,6 +42,11 @@ public:
         MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, counts.data(), starts.data(), item, MPI_COMM_WORLD);
         MPI_Type_free(&item);
     }
+    std::vector<double> gather(double local) const override {
+        std::vector<double> all(size_);
+        MPI_Allgather(&local, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
+        return all;
+    }
     std::size_t sum(std::size_t local) const override {
         std::uint64_t in = local, out = 0;
         MPI_Allreduce(&in, &out, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);

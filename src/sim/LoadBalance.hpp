@@ -26,6 +26,29 @@
 
 namespace blastsph {
 
+/// Move `share` (fractions summing to 1, one per worker) a fraction kDamping of the way towards the
+/// shares that would have made the workers finish together, given the seconds each took for its
+/// share (share_t proportional to share_t / seconds_t). Each share stays within [1/4, 7/4] of the
+/// even one: a worker preempted for a while keeps part of its range, and measures its speed again
+/// when it runs. Unchanged when some worker has no measurement.
+inline void rebalance(std::vector<double>& share, const std::vector<double>& seconds, double damping = 0.2) {
+    const std::size_t workers = share.size();
+    if (workers < 2 || seconds.size() != workers) return;
+    double total = 0;  // the workers' summed speeds, work per second
+    for (std::size_t t = 0; t < workers; ++t) {
+        if (!(seconds[t] > 0) || !(share[t] > 0)) return;
+        total += share[t] / seconds[t];
+    }
+    const double even = 1.0 / static_cast<double>(workers);
+    double sum = 0;
+    for (std::size_t t = 0; t < workers; ++t) {
+        const double balanced = share[t] / seconds[t] / total;  // the share that finishes with the others
+        share[t] = std::clamp((1 - damping) * share[t] + damping * balanced, 0.25 * even, 1.75 * even);
+        sum += share[t];
+    }
+    for (double& s : share) s /= sum;
+}
+
 class LoadBalance {
 public:
     /// The fraction of the way to the measured balance that one call moves the shares.
@@ -58,25 +81,7 @@ public:
     }
 
     /// After the region: move the shares towards the threads' measured speeds (kDamping).
-    void update() {
-        const std::size_t threads = share_.size();
-        if (threads < 2) return;
-        double total = 0;  // the threads' summed speeds, work per second
-        for (std::size_t t = 0; t < threads; ++t) {
-            if (!(seconds_[t] > 0) || !(share_[t] > 0)) return;  // a thread without a measurement: keep the shares
-            total += share_[t] / seconds_[t];
-        }
-        // Each share stays within [1/4, 7/4] of the even one: a thread preempted for a while
-        // keeps part of its range, and measures its speed again when it runs.
-        const double even = 1.0 / static_cast<double>(threads);
-        double sum = 0;
-        for (std::size_t t = 0; t < threads; ++t) {
-            const double balanced = share_[t] / seconds_[t] / total;  // the share that finishes with the others
-            share_[t] = std::clamp((1 - kDamping) * share_[t] + kDamping * balanced, 0.25 * even, 1.75 * even);
-            sum += share_[t];
-        }
-        for (double& s : share_) s /= sum;
-    }
+    void update() { rebalance(share_, seconds_, kDamping); }
 
     /// The threads' current shares of the work (sum 1; empty before the first prepare()).
     const std::vector<double>& shares() const { return share_; }

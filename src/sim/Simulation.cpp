@@ -74,10 +74,12 @@ void Simulation<D>::reorderByCell() {
 template <int D>
 void Simulation<D>::computeRates() {
     updateState();
+    const double start = omp_get_wtime();
+    exchangeSeconds_ = 0;
     auto buildGrid = [&] {
         markEscaped();
         const typename NeighborGrid<D>::Bodies bodies{P_.body, P_.spacing};
-        shares_ = ranks_.shares(P_.size());
+        shares_ = ranks_.shares(P_.size(), rankFractions_);
         const auto r = static_cast<std::size_t>(ranks_.rank());
         grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr, escaped_ > 0 ? &active_ : nullptr, shares_[r],
                     shares_[r + 1]);
@@ -88,8 +90,14 @@ void Simulation<D>::computeRates() {
         reorderByCell();
         buildGrid();
     }
-    pairs_ = ranks_.sum(grid_.totalPairs());
     pairForces();
+    if (ranks_.distributed()) {  // the next shares, from this rank's time for its own (waits excluded)
+        const double seconds = omp_get_wtime() - start - exchangeSeconds_;
+        if (rankFractions_.size() != static_cast<std::size_t>(ranks_.size()))
+            rankFractions_.assign(ranks_.size(), 1.0 / ranks_.size());
+        rebalance(rankFractions_, ranks_.gather(seconds));
+    }
+    pairs_ = ranks_.sum(grid_.totalPairs());
     localRates();
 }
 

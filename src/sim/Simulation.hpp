@@ -125,12 +125,19 @@ private:
     template <class... Arrays>
     void exchangeShares(Arrays&... arrays) {
         if (!ranks_.distributed()) return;
+        const double start = omp_get_wtime();
         (ranks_.allgather(arrays, shares_), ...);
+        exchangeSeconds_ += omp_get_wtime() - start;
     }
 
     const CaseSpec& spec_;
     const Ranks& ranks_;
     std::vector<std::size_t> shares_;  ///< the ranks' shares of the particles (Ranks::shares)
+    /// The ranks' fractions of the particles, moved after each rate evaluation towards the ones
+    /// that would have made the ranks' neighbour search and pair loops take the same time
+    /// (rebalance, LoadBalance.hpp); the results do not depend on them.
+    std::vector<double> rankFractions_;
+    double exchangeSeconds_ = 0;  ///< of the current rate evaluation, in exchangeShares
     std::size_t pairs_ = 0;
     Particles<D> P_;
     NeighborGrid<D> grid_;
