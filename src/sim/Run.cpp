@@ -366,6 +366,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     j.add("end_time", sim.time());
     j.add("threads", static_cast<long>(omp_get_max_threads()));
     j.add("processes", static_cast<long>(ranks.size()));  // MPI ranks (docs/design.md "Several machines")
+    if (ranks.distributed()) j.add("exchange_wall_time_s", sim.exchangeSeconds());  // the root's
     j.add("wall_time_s", res.wallSeconds);
     j.add("particle_steps_per_s", res.wallSeconds > 0 ? particleSteps / res.wallSeconds : 0.0);
     j.add("pair_interactions_per_s", res.wallSeconds > 0 ? pairSteps / res.wallSeconds : 0.0);

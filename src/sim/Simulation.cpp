@@ -330,7 +330,8 @@ std::string Simulation<D>::describe(std::size_t a, const std::string& what) cons
                        P_.id[a], spec_.materials[P_.material[a]].name, x[0], x[1], x[2], what.empty() ? "" : " has " + what,
                        P_.rho[a], P_.p[a], P_.c[a],
                        P_.h[a], P_.alpha[a], P_.divv[a], P_.dvdt[a].norm(), P_.dedt[a],
-                       grid_.listed(a) ? fmt::format("{} neighbours", grid_.count(a)) : std::string("neighbours listed by another rank"),
+                       !ranks_.distributed() || grid_.listed(a) ? fmt::format("{} neighbours", grid_.count(a))
+                                                                : std::string("neighbours listed by another rank"),
                        dt_);
 }
 

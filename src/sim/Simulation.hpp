@@ -59,7 +59,10 @@ public:
     double time() const { return time_; }
     double dt() const { return dt_; }
     long steps() const { return steps_; }
-    std::size_t pairCount() const { return pairs_; }  ///< neighbour pairs of the last rate evaluation, all ranks
+    std::size_t pairCount() const { return pairs_; }
+    /// Wall seconds this process has spent exchanging the ranks' shares (waiting for the others
+    /// included); 0 for one process.
+    double exchangeSeconds() const { return totalExchangeSeconds_; }  ///< neighbour pairs of the last rate evaluation, all ranks
     const Particles<D>& particles() const { return P_; }
     Particles<D>& particles() { return P_; }
     const CaseSpec& spec() const { return spec_; }
@@ -128,6 +131,7 @@ private:
         const double start = omp_get_wtime();
         (ranks_.allgather(arrays, shares_), ...);
         exchangeSeconds_ += omp_get_wtime() - start;
+        totalExchangeSeconds_ += omp_get_wtime() - start;
     }
 
     const CaseSpec& spec_;
@@ -138,6 +142,7 @@ private:
     /// (rebalance, LoadBalance.hpp); the results do not depend on them.
     std::vector<double> rankFractions_;
     double exchangeSeconds_ = 0;  ///< of the current rate evaluation, in exchangeShares
+    double totalExchangeSeconds_ = 0;
     std::size_t pairs_ = 0;
     Particles<D> P_;
     NeighborGrid<D> grid_;

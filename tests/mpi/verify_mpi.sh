@@ -25,8 +25,8 @@ same() {
   if ! diff -rq -x summary.json -x .blastsph.lock "$a" "$b"; then
     echo "FAIL $label: the outputs differ"; fail=1; return
   fi
-  if ! diff <(grep -vE '"(threads|processes|wall_time_s|particle_steps_per_s|pair_interactions_per_s)"' "$a/summary.json") \
-            <(grep -vE '"(threads|processes|wall_time_s|particle_steps_per_s|pair_interactions_per_s)"' "$b/summary.json"); then
+  if ! diff <(grep -vE '"(threads|processes|wall_time_s|exchange_wall_time_s|particle_steps_per_s|pair_interactions_per_s)"' "$a/summary.json") \
+            <(grep -vE '"(threads|processes|wall_time_s|exchange_wall_time_s|particle_steps_per_s|pair_interactions_per_s)"' "$b/summary.json"); then
     echo "FAIL $label: summary.json differs"; fail=1; return
   fi
   local n; n=$(find "$a" -type f | wc -l)

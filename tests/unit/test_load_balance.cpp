@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include "core/Ranks.hpp"
 #include "sph/NeighborGrid.hpp"
 
 using namespace blastsph;
@@ -147,4 +148,43 @@ TEST_F(LoadBalanceTest, AChangedThreadCountStartsFromEqualShares) {
     r = balance.range(grid);
     EXPECT_EQ(r.first, 0u);
     EXPECT_EQ(r.second, 30u * 30u);
+}
+
+// The ranks of a distributed run (core/Ranks.hpp) divide the particles into contiguous shares by
+// their fractions, and rebalance moves the fractions as it moves the threads' shares.
+TEST(RankShares, ContiguousSharesFollowTheFractions) {
+    struct FourRanks : Ranks {
+        int size() const override { return 4; }
+    } ranks;
+    const std::vector<std::size_t> equal = ranks.shares(1001);
+    EXPECT_EQ(equal, (std::vector<std::size_t>{0, 250, 500, 750, 1001}));
+    const std::vector<std::size_t> uneven = ranks.shares(1000, {0.1, 0.2, 0.3, 0.4});
+    ASSERT_EQ(uneven.size(), 5u);
+    EXPECT_EQ(uneven.front(), 0u);
+    EXPECT_EQ(uneven.back(), 1000u);
+    const std::size_t expected[] = {0, 100, 300, 600, 1000};
+    for (std::size_t r = 0; r < 5; ++r) EXPECT_NEAR(static_cast<double>(uneven[r]), static_cast<double>(expected[r]), 1.0);
+    // fewer particles than ranks: empty shares, still in order and covering all
+    const std::vector<std::size_t> few = ranks.shares(2, {0.1, 0.2, 0.3, 0.4});
+    for (std::size_t r = 0; r < 4; ++r) EXPECT_LE(few[r], few[r + 1]);
+    EXPECT_EQ(few.back(), 2u);
+    EXPECT_EQ(Ranks::serial().shares(7), (std::vector<std::size_t>{0, 7}));
+}
+
+TEST(RankShares, RebalanceMovesTowardsTheMeasuredSpeeds) {
+    std::vector<double> share{0.5, 0.5};
+    // rank 0 took three times as long for the same share: the balanced shares are 1/4, 3/4
+    for (int k = 0; k < 200; ++k) {
+        const std::vector<double> seconds{3.0 * share[0], 1.0 * share[1]};
+        rebalance(share, seconds);
+    }
+    EXPECT_NEAR(share[0], 0.25, 1e-6);
+    EXPECT_NEAR(share[1], 0.75, 1e-6);
+    // a missing measurement leaves the shares as they are
+    rebalance(share, {0.0, 1.0});
+    EXPECT_NEAR(share[0], 0.25, 1e-6);
+    // a rank far slower keeps a quarter of the even share
+    for (int k = 0; k < 200; ++k) rebalance(share, {100.0 * share[0], share[1]});
+    EXPECT_NEAR(share[0], 0.125, 1e-9);
+    EXPECT_NEAR(share[1], 0.875, 1e-9);
 }
