@@ -59,10 +59,11 @@ public:
     double time() const { return time_; }
     double dt() const { return dt_; }
     long steps() const { return steps_; }
+    /// Neighbour pairs of the last rate evaluation, all ranks' together.
     std::size_t pairCount() const { return pairs_; }
     /// Wall seconds this process has spent exchanging the ranks' shares (waiting for the others
     /// included); 0 for one process.
-    double exchangeSeconds() const { return totalExchangeSeconds_; }  ///< neighbour pairs of the last rate evaluation, all ranks
+    double exchangeSeconds() const { return totalExchangeSeconds_; }
     const Particles<D>& particles() const { return P_; }
     Particles<D>& particles() { return P_; }
     const CaseSpec& spec() const { return spec_; }
