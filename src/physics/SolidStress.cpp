@@ -77,8 +77,7 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
         const Mat3 sigma0 = -p * Mat3::Identity() + P.S[a];
         const Mat3 sigma = damage ? damagedStress(sigma0, P.damage[a]) : sigma0;  // Eqs. 9-13
         P.stress[a] = sigma;
-        const double rho2 = P.rho[a] * P.rho[a];
-        P.sigmaOverRho2[a] = sigma.template topLeftCorner<D, D>() / rho2;
+        P.sigmaOverRho2[a] = solidStressOverRho2<D>(sigma, P.rho[a]);
         if (nu.artificialStress)
             P.artificialStress[a] = artificialStress(sigma, P.rho[a], nu.artificialStressEpsilon).template topLeftCorner<D, D>();
         else

@@ -29,6 +29,13 @@ struct SolidContext {
 template <int D>
 void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end);
 
+/// sigma/rho^2 of Eq. 20 (the D x D block) from a solid's acting stress, as solidStateUpdate sets
+/// it (a distributed run recomputes it from the exchanged stress, to the bit).
+template <int D>
+typename Dim<D>::Tensor solidStressOverRho2(const Mat3& sigma, double rho) {
+    return sigma.template topLeftCorner<D, D>() / (rho * rho);
+}
+
 template <int D>
 void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end);
 

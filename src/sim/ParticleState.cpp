@@ -4,6 +4,8 @@
 //    the unreacted explosive when it has a bulk modulus (opt-in, docs/design.md), ideal gas;
 //  - solids: p = K(rho/rho0 - 1), sigma = -p I + S, damaged stress (Eqs. 9-13), artificial stress;
 //  - local rates: viscosity switch (Eq. 24), Jaumann rate of S, damage growth.
+// In a distributed run (core/Ranks.hpp) the state update runs on each rank's share and the
+// shares are exchanged; the local rates run on every rank for every particle.
 #include <algorithm>
 #include <cmath>
 
@@ -13,6 +15,12 @@
 namespace blastsph {
 
 namespace {
+
+/// sigma/rho^2 of Eq. 20 for gas: -(p/rho^2) I.
+template <int D>
+typename Dim<D>::Tensor gasStressOverRho2(double p, double rho) {
+    return Dim<D>::Tensor::Identity() * (-p / (rho * rho));
+}
 
 template <int D>
 struct GasStateUpdate {
@@ -27,7 +35,7 @@ struct GasStateUpdate {
     }
     void finish(std::size_t a, double p) const {
         P.p[a] = p;
-        P.sigmaOverRho2[a] = Dim<D>::Tensor::Identity() * (-p / (P.rho[a] * P.rho[a]));
+        P.sigmaOverRho2[a] = gasStressOverRho2<D>(p, P.rho[a]);
         // (artificialStress stays zero for gas: the arrays start zeroed and only solids write them)
     }
     void operator()(const Jwl& j, std::size_t b, std::size_t e) const {
@@ -71,7 +79,16 @@ SolidContext Simulation<D>::solidContext(int material) const {
 template <int D>
 void Simulation<D>::updateState() {
     const double hMax = spec_.numerics.hMaxFactor;
-    for (const auto& r : ranges_) {
+    // In a distributed run each rank updates its own share of the particles, then the shares'
+    // states are exchanged (the equation of state costs more than sending its results).
+    shares_ = ranks_.shares(P_.size(), rankFractions_);
+    const auto rank = static_cast<std::size_t>(ranks_.rank());
+    const std::size_t own0 = shares_[rank], own1 = shares_[rank + 1];
+    for (const auto& range : ranges_) {
+        MaterialRange r = range;
+        r.begin = std::clamp(r.begin, own0, own1);
+        r.end = std::clamp(r.end, own0, own1);
+        if (r.begin == r.end) continue;
         const Material& m = spec_.materials[r.material];
         if (m.isSolid()) {
             solidStateUpdate<D>(P_, solidContext(r.material), r.begin, r.end);
@@ -86,6 +103,17 @@ void Simulation<D>::updateState() {
             const std::size_t b = r.begin + len * k / chunks, e = r.begin + len * (k + 1) / chunks;
             std::visit([&](const auto& eos) { up(eos, b, e); }, m.eos);
         }
+    }
+    if (!ranks_.distributed()) return;
+    exchangeShares(P_.h, P_.p, P_.c, P_.burnFraction);
+    if (hasSolid_) exchangeShares(P_.stress, P_.artificialStress);
+    // sigma/rho^2 follows from what was exchanged, by the owner's expression: recomputed, not sent
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+        if (a >= own0 && a < own1) continue;
+        P_.sigmaOverRho2[a] = isSolidMaterial_[P_.material[a]] ? solidStressOverRho2<D>(P_.stress[a], P_.rho[a])
+                                                               : gasStressOverRho2<D>(P_.p[a], P_.rho[a]);
     }
 }
 
