@@ -5,8 +5,9 @@
 # checkpoints mean bitwise-identical states.
 #   verify_mpi.sh BLASTSPH MPIEXEC SOURCE_DIR
 # Cases: the small 2D slab (one gas pair loop) with 2 and 3 processes, the small rock blast (two
-# passes, the gas-rock interface, damage) with the gradient correction, a restart of a distributed
-# run from its checkpoint, and an error of the root's alone (its output folder cannot be made).
+# passes, the gas-rock interface, damage) with the gradient correction with 2 processes of 1 and
+# of 2 threads, a restart of a distributed run from its checkpoint, and an error of the root's
+# alone (its output folder cannot be made).
 set -u
 exe=$1 mpiexec=$2 src=$3
 work=$(mktemp -d /tmp/blastsph_mpi.XXXXXX)
@@ -33,7 +34,7 @@ same() {
   echo "ok   $label: $n files identical"
 }
 run1() { OMP_NUM_THREADS=1 "$exe" run "$@" -q --threads 1; }
-runN() { local np=$1; shift; "${launch[@]}" -np "$np" "$exe" run "$@" -q --threads 1; }
+runN() { local np=$1; shift; "${launch[@]}" -np "$np" "$exe" run "$@" -q --threads "${THREADS:-1}"; }
 
 slab=$src/cases/tnt_slab_2d_small.toml
 run1 "$slab" -o "$work/slab1" --checkpoint-every 2e-6 || { echo "FAIL: one-process slab run"; exit 1; }
@@ -51,6 +52,10 @@ else printf '\n[numerics]\ngradient_correction = true\n' >> "$rock"; fi
 run1 "$rock" -o "$work/rock1" --checkpoint-every 1e-5 || { echo "FAIL: one-process rock run"; exit 1; }
 runN 2 "$rock" -o "$work/rock2" --checkpoint-every 1e-5 || { echo "FAIL: rock with 2 processes, exit $?"; fail=1; }
 same "$work/rock1" "$work/rock2" "rock blast with the gradient correction, 2 processes"
+
+# processes with threads of their own (the threads' and the ranks' shares together)
+THREADS=2 runN 2 "$rock" -o "$work/rock2x2" --checkpoint-every 1e-5 || { echo "FAIL: rock with 2 processes x 2 threads, exit $?"; fail=1; }
+same "$work/rock1" "$work/rock2x2" "rock blast with the gradient correction, 2 processes x 2 threads"
 
 # a distributed restart from the first checkpoint continues as the uninterrupted run
 first=$(ls "$work/rock2/checkpoints/"*.bsph | head -1)
