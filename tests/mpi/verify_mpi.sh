@@ -6,8 +6,8 @@
 #   verify_mpi.sh BLASTSPH MPIEXEC SOURCE_DIR
 # Cases: the small 2D slab (one gas pair loop) with 2 and 3 processes, the small rock blast (two
 # passes, the gas-rock interface, damage) with the gradient correction with 2 processes of 1 and
-# of 2 threads, a restart of a distributed run from its checkpoint, and an error of the root's
-# alone (its output folder cannot be made).
+# of 2 threads, a restart of a distributed run from its checkpoint, a blow-up, and an error of
+# the root's alone (its output folder cannot be made).
 set -u
 exe=$1 mpiexec=$2 src=$3
 work=$(mktemp -d /tmp/blastsph_mpi.XXXXXX)
@@ -68,6 +68,16 @@ for f in $(cd "$work/rock_restart/snapshots" && ls snap_*.vtu); do  # those writ
 done
 if [ $compared -eq 0 ]; then echo "FAIL restart: no snapshot written after the checkpoint"; fail=1
 else echo "ok   restart of a distributed run from $(basename "$first"): $compared snapshots identical"; fi
+
+# a blow-up (a velocity limit the detonation passes at step 9) stops every process with status 3,
+# and rank 0 writes the same last state as one process
+blow=$work/blowup.toml
+sed "s#\"data/#\"$src/data/#" "$slab" > "$blow"
+printf '\n[numerics]\nmax_velocity = 500.0\n' >> "$blow"
+run1 "$blow" -o "$work/blow1" 2>/dev/null; s1=$?
+runN 2 "$blow" -o "$work/blow2" >/dev/null 2>&1; s2=$?
+if [ $s1 -ne 3 ] || [ $s2 -ne 3 ]; then echo "FAIL blow-up: exit $s1 (one process), $s2 (two), expected 3"; fail=1
+else same "$work/blow1" "$work/blow2" "a blow-up with 2 processes (exit 3, its last state)"; fi
 
 # an error of the root's alone stops every process, with its message and exit status 1
 touch "$work/not_a_folder"
