@@ -34,7 +34,9 @@ same() {
   echo "ok   $label: $n files identical"
 }
 run1() { OMP_NUM_THREADS=1 "$exe" run "$@" -q --threads 1; }
-runN() { local np=$1; shift; "${launch[@]}" -np "$np" "$exe" run "$@" -q --threads "${THREADS:-1}"; }
+# A broken build could leave processes waiting for each other for ever (the time-step check is
+# meant to stop that): the launcher, and with it its processes, goes after 5 minutes.
+runN() { local np=$1; shift; timeout -k 10 300 "${launch[@]}" -np "$np" "$exe" run "$@" -q --threads "${THREADS:-1}"; }
 
 slab=$src/cases/tnt_slab_2d_small.toml
 run1 "$slab" -o "$work/slab1" --checkpoint-every 2e-6 || { echo "FAIL: one-process slab run"; exit 1; }
