@@ -82,8 +82,7 @@ void Simulation<D>::updateState() {
     // In a distributed run each rank updates its own share of the particles, then the shares'
     // states are exchanged (the equation of state costs more than sending its results).
     shares_ = ranks_.shares(P_.size(), rankFractions_);
-    const auto rank = static_cast<std::size_t>(ranks_.rank());
-    const std::size_t own0 = shares_[rank], own1 = shares_[rank + 1];
+    const auto [own0, own1] = ownShare();
     for (const auto& range : ranges_) {
         MaterialRange r = range;
         r.begin = std::clamp(r.begin, own0, own1);

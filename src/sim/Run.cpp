@@ -51,6 +51,18 @@ static std::vector<double> snapshotTimes(const CaseSpec& spec) {
 
 /// Index of the first of `times` after t (one written at t, within the tolerance of the step
 /// loop's match, counts as passed).
+/// The step loop's match of an output time: t is `target` to within its rounding.
+static bool atTime(double t, double target) { return std::abs(t - target) <= 1e-12 * std::max(target, 1e-30); }
+
+/// Continue the simulation from a checkpoint read by readRestart (its particles and flaws are
+/// moved out of it); a process of a distributed run other than the root does only this.
+template <int D>
+static void resume(Simulation<D>& sim, RestartState<D>& restart) {
+    const CheckpointState& s = restart.state;
+    sim.restore(std::move(restart.particles), std::move(restart.flaws), s.time, s.dt, s.steps);
+    sim.importState(s);
+}
+
 static std::size_t firstTimeAfter(const std::vector<double>& times, double t) {
     std::size_t i = 0;
     while (i < times.size() && times[i] <= t + 1e-12 * std::max(times[i], 1e-30)) ++i;
@@ -163,9 +175,7 @@ static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const R
     std::signal(SIGTERM, onStopSignal);
     try {
         if (restart) {
-            const CheckpointState& s = restart->state;
-            sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
-            sim.importState(s);
+            resume(sim, *restart);
             next = firstTimeAfter(times, sim.time());
         } else {
             sim.initialise();
@@ -177,7 +187,7 @@ static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const R
                 break;
             }
             sim.step(times[next] - sim.time());
-            if (std::abs(sim.time() - times[next]) <= 1e-12 * std::max(times[next], 1e-30)) ++next;
+            if (atTime(sim.time(), times[next])) ++next;
             if (stopRequest(ranks, sim.steps(), opt.outDir / "STOP").requested && next < times.size()) {
                 res.stopped = true;
                 break;
@@ -277,8 +287,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     try {
         if (restart) {
             const CheckpointState& s = restart->state;
-            sim.restore(std::move(restart->particles), std::move(restart->flaws), s.time, s.dt, s.steps);
-            sim.importState(s);
+            resume(sim, *restart);
             k = restart->counters;
             // The next output time from the checkpoint's time: a restart may change [output]. A
             // time the checkpoint has passed is not written.
@@ -300,7 +309,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             sim.step(times[next] - sim.time());
             particleSteps += static_cast<double>(sim.particles().size());
             pairSteps += static_cast<double>(sim.pairCount());
-            const bool atOutputTime = std::abs(sim.time() - times[next]) <= 1e-12 * std::max(times[next], 1e-30);
+            const bool atOutputTime = atTime(sim.time(), times[next]);
             out.sampleGauges(sim, atOutputTime && next + 1 == times.size());  // end_time always gets a row
             if (atOutputTime) {
                 out.snapshot(sim);

@@ -79,10 +79,8 @@ void Simulation<D>::computeRates() {
     auto buildGrid = [&] {
         markEscaped();
         const typename NeighborGrid<D>::Bodies bodies{P_.body, P_.spacing};
-        shares_ = ranks_.shares(P_.size(), rankFractions_);
-        const auto r = static_cast<std::size_t>(ranks_.rank());
-        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr, escaped_ > 0 ? &active_ : nullptr, shares_[r],
-                    shares_[r + 1]);
+        const auto [first, last] = ownShare();  // the reordering keeps the count, so the shares hold
+        grid_.build(P_.x, P_.h, hasOpenJoints_ ? &bodies : nullptr, escaped_ > 0 ? &active_ : nullptr, first, last);
     };
     buildGrid();
     const long every = spec_.numerics.reorderEvery;

@@ -131,13 +131,21 @@ private:
         if (!ranks_.distributed()) return;
         const double start = omp_get_wtime();
         (ranks_.allgather(arrays, shares_), ...);
-        exchangeSeconds_ += omp_get_wtime() - start;
-        totalExchangeSeconds_ += omp_get_wtime() - start;
+        const double seconds = omp_get_wtime() - start;
+        exchangeSeconds_ += seconds;
+        totalExchangeSeconds_ += seconds;
+    }
+    /// This rank's share of the particles [first, last) in shares_.
+    std::pair<std::size_t, std::size_t> ownShare() const {
+        const auto r = static_cast<std::size_t>(ranks_.rank());
+        return {shares_[r], shares_[r + 1]};
     }
 
     const CaseSpec& spec_;
     const Ranks& ranks_;
-    std::vector<std::size_t> shares_;  ///< the ranks' shares of the particles (Ranks::shares)
+    /// The ranks' shares of the particles (Ranks::shares), set by updateState, which every rate
+    /// evaluation begins with; the grid lists this rank's share.
+    std::vector<std::size_t> shares_;
     /// The ranks' fractions of the particles, moved after each rate evaluation towards the ones
     /// that would have made the ranks' neighbour search and pair loops take the same time
     /// (rebalance, LoadBalance.hpp); the results do not depend on them.
