@@ -82,7 +82,9 @@ void Simulation<D>::updateState() {
     // In a distributed run each rank updates its own share of the particles, then the shares'
     // states are exchanged (the equation of state costs more than sending its results).
     shares_ = ranks_.shares(P_.size(), rankFractions_);
-    const auto [own0, own1] = ownShare();
+    // plain variables, not a structured binding: clang 14 cannot capture a binding in the
+    // OpenMP region below (the fuzz build uses clang)
+    const std::size_t own0 = ownShare().first, own1 = ownShare().second;
     for (const auto& range : ranges_) {
         MaterialRange r = range;
         r.begin = std::clamp(r.begin, own0, own1);
