@@ -23,6 +23,7 @@ set(BLASTSPH_UNIT_TESTS
   test_viscosity_switch
   test_plastic_flow
   test_solid_eos
+  test_directory_lock
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -322,9 +322,15 @@ TEST(Outputs, AFolderBeingWrittenByAnotherRunIsRefused) {
     const int fd = ::open((out / ".blastsph.lock").c_str(), O_RDWR | O_CREAT, 0644);
     ASSERT_GE(fd, 0);
     ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    // the finished run released the lock and took its line with it
+    EXPECT_EQ(slurp(out / ".blastsph.lock"), "");
+    // a holder names itself in the file, and the refused run quotes it
+    const std::string holder = "pid 4242 on host testhost since 2026-12-21T07:00:00Z\n";
+    ASSERT_EQ(::write(fd, holder.data(), holder.size()), static_cast<ssize_t>(holder.size()));
     const auto [rc, log] = runLogged(f.string() + " -o " + out.string() + " -q --threads 1", d / "err.txt");
     EXPECT_EQ(rc, 1) << log;
-    EXPECT_NE(log.find("another blastsph run is writing to"), std::string::npos) << log;
+    EXPECT_NE(log.find("another blastsph run (pid 4242 on host testhost since 2026-12-21T07:00:00Z) is writing to"),
+              std::string::npos) << log;
     EXPECT_EQ(slurp(out / "summary.json"), summary);
     ::close(fd);
     EXPECT_EQ(sh(exe + " run " + f.string() + " -o " + out.string() + " -q --threads 1"), 0);
