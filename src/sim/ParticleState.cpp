@@ -84,7 +84,8 @@ void Simulation<D>::updateState() {
     shares_ = ranks_.shares(P_.size(), rankFractions_);
     // plain variables, not a structured binding: clang 14 cannot capture a binding in the
     // OpenMP region below (the fuzz build uses clang)
-    const std::size_t own0 = ownShare().first, own1 = ownShare().second;
+    const auto own = ownShare();
+    const std::size_t own0 = own.first, own1 = own.second;
     for (const auto& range : ranges_) {
         MaterialRange r = range;
         r.begin = std::clamp(r.begin, own0, own1);

@@ -49,8 +49,6 @@ static std::vector<double> snapshotTimes(const CaseSpec& spec) {
     return t;
 }
 
-/// Index of the first of `times` after t (one written at t, within the tolerance of the step
-/// loop's match, counts as passed).
 /// The step loop's match of an output time: t is `target` to within its rounding.
 static bool atTime(double t, double target) { return std::abs(t - target) <= 1e-12 * std::max(target, 1e-30); }
 
@@ -63,6 +61,8 @@ static void resume(Simulation<D>& sim, RestartState<D>& restart) {
     sim.importState(s);
 }
 
+/// Index of the first of `times` after t (one written at t, within the tolerance of the step
+/// loop's match, counts as passed).
 static std::size_t firstTimeAfter(const std::vector<double>& times, double t) {
     std::size_t i = 0;
     while (i < times.size() && times[i] <= t + 1e-12 * std::max(times[i], 1e-30)) ++i;
