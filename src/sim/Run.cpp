@@ -52,15 +52,6 @@ static std::vector<double> snapshotTimes(const CaseSpec& spec) {
 /// The step loop's match of an output time: t is `target` to within its rounding.
 static bool atTime(double t, double target) { return std::abs(t - target) <= 1e-12 * std::max(target, 1e-30); }
 
-/// Continue the simulation from a checkpoint read by readRestart (its particles and flaws are
-/// moved out of it); a process of a distributed run other than the root does only this.
-template <int D>
-static void resume(Simulation<D>& sim, RestartState<D>& restart) {
-    const CheckpointState& s = restart.state;
-    sim.restore(std::move(restart.particles), std::move(restart.flaws), s.time, s.dt, s.steps);
-    sim.importState(s);
-}
-
 /// Index of the first of `times` after t (one written at t, within the tolerance of the step
 /// loop's match, counts as passed).
 static std::size_t firstTimeAfter(const std::vector<double>& times, double t) {
@@ -158,46 +149,77 @@ static StopRequest stopRequest(const Ranks& ranks, long steps, const fs::path& s
     return r;
 }
 
-/// A process of a distributed run other than the root (core/Ranks.hpp): it makes the root's
-/// calls of the simulation, in the same order and with the same arguments, and writes nothing; the
-/// root writes every result. Its result says how the run ended, for the exit status.
+/// The case's simulation, set up, and the checkpoint it continues from with `--restart` (input
+/// errors, a bad checkpoint among them, surface here, before any output).
+template <int D>
+struct Prepared {
+    Simulation<D> sim;
+    std::optional<RestartState<D>> restart;
+    Prepared(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks) : sim(spec, setupParticles<D>(spec), ranks) {
+        if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
+        else sim.checkInitialState();  // an initial state without a finite time step is the case's error
+    }
+};
+
+/// Start the simulation: from the checkpoint (its particles and flaws are moved out of it) or from
+/// its initial state. Returns the index of the first output time after the start (a time the
+/// checkpoint has passed is not written, and with a restart [output] may have changed).
+template <int D>
+static std::size_t startSimulation(Prepared<D>& run, const std::vector<double>& times) {
+    if (run.restart) {
+        const CheckpointState& s = run.restart->state;
+        run.sim.restore(std::move(run.restart->particles), std::move(run.restart->flaws), s.time, s.dt, s.steps);
+        run.sim.importState(s);
+    } else {
+        run.sim.initialise();
+    }
+    return firstTimeAfter(times, run.sim.time());
+}
+
+/// The step loop, from output time `next` to the last (end_time), the same for every process of a
+/// distributed run: they make the same calls of the simulation in the same order. After each step
+/// `afterStep(atOutputTime)` runs (next still that time's index), then `++next` at an output time,
+/// then the stop check: a requested stop ends the loop and is returned, unless the last output time
+/// was just reached. Otherwise `betweenSteps()` runs. Throws StepLimitError at numerics.max_steps.
+template <int D, class AfterStep, class BetweenSteps>
+static StopRequest stepThroughOutputTimes(Simulation<D>& sim, const CaseSpec& spec, const Ranks& ranks,
+                                          const fs::path& stopFile, const std::vector<double>& times, std::size_t& next,
+                                          AfterStep&& afterStep, BetweenSteps&& betweenSteps) {
+    while (next < times.size()) {
+        if (sim.steps() >= spec.numerics.maxSteps)
+            throw StepLimitError(fmt::format("numerics.max_steps = {} reached at t = {:.6e} s (time step {:.3e} s)",
+                                             spec.numerics.maxSteps, sim.time(), sim.dt()));
+        sim.step(times[next] - sim.time());
+        const bool atOutputTime = atTime(sim.time(), times[next]);
+        afterStep(atOutputTime);
+        if (atOutputTime) ++next;
+        const StopRequest stop = stopRequest(ranks, sim.steps(), stopFile);
+        if (stop.requested && next < times.size()) return stop;
+        betweenSteps();
+    }
+    return {};
+}
+
+/// A process of a distributed run other than the root (core/Ranks.hpp): it runs the root's step
+/// loop and writes nothing; the root writes every result. Its result says how the run ended, for
+/// the exit status.
 template <int D>
 static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks) {
-    Simulation<D> sim(spec, setupParticles<D>(spec), ranks);
-    std::optional<RestartState<D>> restart;
-    if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
-    else sim.checkInitialState();
+    Prepared<D> run(spec, opt, ranks);
     const std::vector<double> times = snapshotTimes(spec);
-    std::size_t next = 0;
     RunResult res;
     stopSignal = 0;
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
     try {
-        if (restart) {
-            resume(sim, *restart);
-            next = firstTimeAfter(times, sim.time());
-        } else {
-            sim.initialise();
-            while (next < times.size() && times[next] <= sim.time() + 1e-15) ++next;
-        }
-        while (next < times.size()) {
-            if (sim.steps() >= spec.numerics.maxSteps) {
-                res.stepLimit = true;
-                break;
-            }
-            sim.step(times[next] - sim.time());
-            if (atTime(sim.time(), times[next])) ++next;
-            if (stopRequest(ranks, sim.steps(), opt.outDir / "STOP").requested && next < times.size()) {
-                res.stopped = true;
-                break;
-            }
-        }
-        res.completed = !res.stopped && !res.stepLimit;
+        std::size_t next = startSimulation(run, times);
+        res.stopped = stepThroughOutputTimes(run.sim, spec, ranks, opt.outDir / "STOP", times, next, [](bool) {}, [] {}).requested;
+        res.completed = !res.stopped;
     } catch (const BlowUpError& e) {
         res.message = e.what();
+        res.stepLimit = dynamic_cast<const StepLimitError*>(&e) != nullptr;
     }
-    res.steps = sim.steps();
+    res.steps = run.sim.steps();
     return res;
 }
 
@@ -206,11 +228,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     using clock = std::chrono::steady_clock;
     const Ranks& ranks = Ranks::world();
     if (!ranks.root()) return followRoot<D>(spec, opt, ranks);
-    // Input errors, a bad checkpoint among them, surface here, before any output.
-    Simulation<D> sim(spec, setupParticles<D>(spec), ranks);
-    std::optional<RestartState<D>> restart;
-    if (!opt.restart.empty()) restart = readRestart<D>(opt.restart, sim.particles(), spec);
-    else sim.checkInitialState();  // an initial state without a finite time step is the case's error
+    Prepared<D> run(spec, opt, ranks);  // input errors surface here, before any output
+    Simulation<D>& sim = run.sim;
+    const std::optional<RestartState<D>>& restart = run.restart;
     ensureWritableDirectory(opt.outDir);
     const DirectoryLock lock(opt.outDir);  // one run at a time in a folder
     if (!lock.warning().empty()) fmt::print(stderr, "blastsph: warning: {}\n", lock.warning());
@@ -285,36 +305,24 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     constexpr double kFallingDtRatio = 1e-3;  // of the initial time step: warn once
     bool warnedFallingDt = false;
     try {
+        next = startSimulation(run, times);
         if (restart) {
-            const CheckpointState& s = restart->state;
-            resume(sim, *restart);
+            const CheckpointState& s = restart->state;  // its particles and flaws are the simulation's now
             k = restart->counters;
-            // The next output time from the checkpoint's time: a restart may change [output]. A
-            // time the checkpoint has passed is not written.
-            next = firstTimeAfter(times, sim.time());
             out.importState(s, s.time);
             if (intoARunsFolder) clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex());
             if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
         } else {
-            sim.initialise();
             start = sim.conserved();
             out.sampleGauges(sim);
-            while (next < times.size() && times[next] <= sim.time() + 1e-15) { out.snapshot(sim); ++next; }
+            for (std::size_t i = 0; i < next; ++i) out.snapshot(sim);  // the time 0 snapshot
         }
-        while (next < times.size()) {
-            if (sim.steps() >= spec.numerics.maxSteps)
-                throw StepLimitError(fmt::format("numerics.max_steps = {} reached at t = {:.6e} s (time step {:.3e} s)",
-                                              spec.numerics.maxSteps, sim.time(), sim.dt()));
-            sim.step(times[next] - sim.time());
+        auto afterStep = [&](bool atOutputTime) {
             particleSteps += static_cast<double>(sim.particles().size());
             pairSteps += static_cast<double>(sim.pairCount());
-            const bool atOutputTime = atTime(sim.time(), times[next]);
             out.sampleGauges(sim, atOutputTime && next + 1 == times.size());  // end_time always gets a row
-            if (atOutputTime) {
-                out.snapshot(sim);
-                ++next;
-            }
+            if (atOutputTime) out.snapshot(sim);
             progress.update(sim.time(), sim.steps(), particleSteps, wall());
             if (!warnedFallingDt && sim.dt() < kFallingDtRatio * sim.dtInitial()) {
                 // Between here and the collapse (1e-6 of the initial step) a run can crawl for a long time.
@@ -324,20 +332,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                                "of the initial\n", sim.time(), sim.steps(), sim.dt(), kFallingDtRatio, sim.dtInitial(),
                            sim.timeStepLimiter());
             }
-            const StopRequest stop = stopRequest(ranks, sim.steps(), opt.outDir / "STOP");
-            const bool stopFile = stop.byFile;
-            if (stop.requested && next < times.size()) {
-                const fs::path file = writeCheckpointNow();
-                out.snapshot(sim, kLastStates[0]);
-                if (stopFile) fs::remove(opt.outDir / "STOP");
-                res.stopped = true;
-                res.message = fmt::format("stopped by {} at t = {:.6e} s (step {}); checkpoint {}",
-                                          stopFile ? "a STOP file" : "a signal", sim.time(), sim.steps(), file.string());
-                const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
-                fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: {}blastsph run {} -o {} --restart {}\n",
-                           res.message, launcher, spec.file.string(), opt.outDir.string(), file.string());
-                break;
-            }
+        };
+        auto betweenSteps = [&] {
             const bool simDue = sim.time() >= nextCheckpoint * (1 - 1e-12);
             const bool wallDue = opt.checkpointWallMinutes > 0 && wall() - lastCheckpointWall >= 60 * opt.checkpointWallMinutes;
             if ((simDue || wallDue) && next < times.size()) {
@@ -345,6 +341,18 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 lastCheckpointWall = wall();
                 if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             }
+        };
+        const StopRequest stop = stepThroughOutputTimes(sim, spec, ranks, opt.outDir / "STOP", times, next, afterStep, betweenSteps);
+        if (stop.requested) {
+            const fs::path file = writeCheckpointNow();
+            out.snapshot(sim, kLastStates[0]);
+            if (stop.byFile) fs::remove(opt.outDir / "STOP");
+            res.stopped = true;
+            res.message = fmt::format("stopped by {} at t = {:.6e} s (step {}); checkpoint {}",
+                                      stop.byFile ? "a STOP file" : "a signal", sim.time(), sim.steps(), file.string());
+            const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
+            fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: {}blastsph run {} -o {} --restart {}\n",
+                       res.message, launcher, spec.file.string(), opt.outDir.string(), file.string());
         }
         progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
         res.completed = !res.stopped;
