@@ -1,6 +1,7 @@
 #include "sim/Outputs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <fmt/format.h>
 #include <numeric>
@@ -103,11 +104,17 @@ void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
     flushGauges();
 }
 
+/// The sampling interval [k every, (k + 1) every) that t lies in: k (a time within rounding below a
+/// multiple of `every` counts as that multiple).
+static double gaugeInterval(double t, double every) { return std::floor(t / every + 1e-9); }
+
 template <int D>
 void Outputs<D>::sampleGauges(const Simulation<D>& sim, bool endTime) {
     if (gauges_.empty()) return;
     const double every = sim.spec().output.gaugeEvery;
-    if (every > 0 && !endTime && sim.time() < lastGaugeTime_ + every * (1 - 1e-9)) return;
+    // With gauge_every, a row at the first step of each interval: about end_time / gauge_every rows
+    // whatever the time step.
+    if (every > 0 && !endTime && gaugeInterval(sim.time(), every) <= gaugeInterval(lastGaugeTime_, every)) return;
     if (sim.time() == lastGaugeTime_) return;  // a row per time
     lastGaugeTime_ = sim.time();
     const auto& P = sim.particles();

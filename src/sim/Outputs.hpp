@@ -21,8 +21,8 @@ public:
 
     /// Write a snapshot of the current state (VTU + PVD entry, and a CSV profile in 1D).
     void snapshot(const Simulation<D>& sim, const std::string& tag = "");
-    /// Record one gauge row (called every step; rows are output.gauge_every apart, and the step
-    /// that reaches end_time always records one).
+    /// Record one gauge row (called every step; with output.gauge_every only the first step past
+    /// each multiple of it records one, and the step that reaches end_time always does).
     void sampleGauges(const Simulation<D>& sim, bool endTime = false);
     /// Rewrite the gauge CSV files with everything recorded so far.
     void flushGauges() const;

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -627,8 +628,51 @@ TEST(Gauges, SparseSamplesStillRecordTheEndTime) {
     }
     ASSERT_EQ(t.size(), 4u);
     EXPECT_EQ(t[0], 0.0);
-    EXPECT_GE(t[1], 1.5e-6);
-    EXPECT_GE(t[2], t[1] + 1.5e-6 * (1 - 1e-9));
+    // the first step of [1.5, 3) us and of [3, 4.5) us (this case's steps are below 2 ns)
+    EXPECT_GE(t[1], 1.5e-6 * (1 - 1e-9));
+    EXPECT_LT(t[1], 1.5e-6 + 2e-9);
+    EXPECT_GE(t[2], 3e-6 * (1 - 1e-9));
+    EXPECT_LT(t[2], 3e-6 + 2e-9);
     EXPECT_DOUBLE_EQ(t[3], 4e-6);
+    fs::remove_all(dir);
+}
+
+// With gauge_every just above the time step, the rows are the first step of each interval
+// [k gauge_every, (k + 1) gauge_every): the rows of a run sampled every step, thinned by that rule,
+// and about end_time / gauge_every of them (the rule before 2026-12-21, a row gauge_every after the
+// previous one, gave a row every other step here, about half as many).
+TEST(Gauges, SamplesAreTheFirstStepOfEachInterval) {
+    const fs::path dir = fresh("gauge_grid");
+    const double every = 1.8e-9;  // this case's steps: 0.47-1.80 ns, most of them 1.65 ns
+    const fs::path all = variantCase(dir, {}, "all.toml");
+    const fs::path sampled = variantCase(dir, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\ngauge_every = 1.8e-9"}}, "sampled.toml");
+    ASSERT_EQ(sh(exe + " run " + all.string() + " -o " + (dir / "all").string() + " -q --threads 1"), 0);
+    ASSERT_EQ(sh(exe + " run " + sampled.string() + " -o " + (dir / "sampled").string() + " -q --threads 1"), 0);
+    auto rows = [](const fs::path& csv) {
+        std::istringstream in(slurp(csv));
+        std::vector<std::string> r;
+        std::string line;
+        std::getline(in, line);  // the header
+        while (std::getline(in, line)) r.push_back(line);
+        return r;
+    };
+    const std::vector<std::string> every_step = rows(dir / "all" / "gauges" / "x50mm.csv");
+    const std::vector<std::string> got = rows(dir / "sampled" / "gauges" / "x50mm.csv");
+    std::vector<std::string> expected;
+    double last = -1;
+    for (std::size_t i = 0; i < every_step.size(); ++i) {
+        const double t = std::stod(every_step[i].substr(0, every_step[i].find(',')));
+        const double k = std::floor(t / every + 1e-9);
+        if (k > last || i + 1 == every_step.size()) expected.push_back(every_step[i]);
+        last = k;
+    }
+    EXPECT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < std::min(got.size(), expected.size()); ++i)
+        if (got[i] != expected[i]) {
+            ADD_FAILURE() << "row " << i << ": " << got[i] << "\nexpected: " << expected[i];
+            break;
+        }
+    EXPECT_GT(static_cast<double>(got.size()), 0.95 * 4e-6 / every);
+    EXPECT_LT(got.size(), every_step.size());
     fs::remove_all(dir);
 }
