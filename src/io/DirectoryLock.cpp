@@ -12,7 +12,8 @@
 
 namespace blastsph {
 
-std::string DirectoryLock::holderLine() {
+// The line a holder writes: "pid N on host H since YYYY-MM-DDTHH:MM:SSZ".
+static std::string holderLine() {
     char host[256] = "unknown";
     if (::gethostname(host, sizeof host) != 0) std::strcpy(host, "unknown");
     host[sizeof host - 1] = '\0';

@@ -25,8 +25,6 @@ public:
 
     /// The lock file's name in the folder.
     static constexpr const char* kFileName = ".blastsph.lock";
-    /// The line a holder writes: "pid N on host H since YYYY-MM-DDTHH:MM:SSZ".
-    static std::string holderLine();
 
 private:
     int fd_ = -1;
