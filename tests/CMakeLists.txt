@@ -46,6 +46,7 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_rock_blast
   verify_restart
   verify_gradient_correction
+  verify_continuity
 )
 foreach(t ${BLASTSPH_VERIFICATION_TESTS})
   add_executable(${t} verification/${t}.cpp)

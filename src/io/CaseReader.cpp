@@ -273,10 +273,12 @@ static void requireFileName(const TomlTable& t, std::string_view key, const std:
 static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.cfl = t.positive("cfl", n.cfl);
     const std::string cont = t.string("continuity", "paper");
-    if (cont != "paper" && cont != "volume" && cont != "volume_gas")
-        t.fail("continuity", "must be \"paper\" (Eq. 19), \"volume\" or \"volume_gas\" (volume for gas, Eq. 19 for rock)");
-    n.volumeContinuity = cont == "volume" || cont == "volume_gas";
+    if (cont != "paper" && cont != "volume" && cont != "volume_gas" && cont != "volume_bounded")
+        t.fail("continuity", "must be \"paper\" (Eq. 19), \"volume\", \"volume_gas\" (volume for gas, Eq. 19 for rock) "
+                             "or \"volume_bounded\" (volume, a gas particle's neighbour volumes at most m_b/rho_a)");
+    n.volumeContinuity = cont == "volume" || cont == "volume_gas" || cont == "volume_bounded";
     n.volumeContinuityGasOnly = cont == "volume_gas";
+    n.volumeContinuityBounded = cont == "volume_bounded";
     if (n.cfl > 1.0) t.fail("cfl", "Courant number must not exceed 1");
     n.accelerationFactor = t.positive("acceleration_factor", n.accelerationFactor);
     n.xsphEpsilon = t.nonNegative("xsph_epsilon", n.xsphEpsilon);
@@ -317,6 +319,7 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     n.artificialStressN = t.integer("artificial_stress_n", n.artificialStressN);
     if (n.artificialStressN < 1 || n.artificialStressN > 16) t.fail("artificial_stress_n", "must be an integer from 1 to 16");
     n.gradientCorrection = t.boolean("gradient_correction", n.gradientCorrection);
+    n.gradientCorrectionLine = t.line("gradient_correction");
     n.gradientCorrectionLimit = t.positive("gradient_correction_limit", n.gradientCorrectionLimit);
     if (n.gradientCorrectionLimit < 1) t.fail("gradient_correction_limit", "must be at least 1");
     n.reorderEvery = t.integer("reorder_every", n.reorderEvery);

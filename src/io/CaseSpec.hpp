@@ -82,9 +82,11 @@ struct BurnSpec {
 struct NumericsSpec {
     double cfl = 0.3;                 ///< xi of Eq. 30
     /// "volume": drho_a/dt = rho_a sum (m_b/rho_b) v_ab.gradW, else Eq. 19; "volume_gas": the volume
-    /// form for gas particles, Eq. 19 for solids (docs/design.md, "Continuity equation")
+    /// form for gas particles, Eq. 19 for solids; "volume_bounded": the volume form with a gas
+    /// particle's neighbour volumes m_b/max(rho_a, rho_b) (docs/design.md, "Continuity equation")
     bool volumeContinuity = false;
     bool volumeContinuityGasOnly = false;  ///< with volumeContinuity: solids use Eq. 19
+    bool volumeContinuityBounded = false;  ///< with volumeContinuity: gas neighbour volumes m_b/max(rho_a, rho_b)
     double accelerationFactor = 0.25; ///< dt <= f sqrt(h/|a|)
     double xsphEpsilon = 0.5;
     double alphaInitial = 1.0, alphaMin = 0.1, alphaMax = 2.0;
@@ -102,6 +104,7 @@ struct NumericsSpec {
     bool solidRatesFromSolids = true; ///< a solid's drho/dt and grad v from its solid neighbours only (else from all)
     bool interfaceOwnPressureWork = true; ///< gas-rock pairs: the gas gets the work of its own pressure, the rock the viscous work, the rest the interface-work account (else the even split of Eq. 21)
     bool gradientCorrection = false;  ///< kernel-gradient correction L_a (GradientCorrection.cpp)
+    long gradientCorrectionLine = 0;  ///< of the gradient_correction key, for warnings (0: not given)
     double gradientCorrectionLimit = 1.25; ///< M_a with an eigenvalue outside [1/limit, limit]: no correction
     long reorderEvery = 50;           ///< steps between storage reorderings (0 = never)
     long maxSteps = 50'000'000;

@@ -81,6 +81,18 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
             break;
         }
     }
+    // The volume form with the gradient correction: a dense product particle among much thinner
+    // ones gets its density rate from their large volumes (docs/design.md, "Continuity equation").
+    const auto explosive = [&](const RegionSpec& r) { return spec.materials[r.material].kind() == MaterialKind::Explosive; };
+    const NumericsSpec& nu = spec.numerics;
+    if (nu.gradientCorrection && nu.volumeContinuity && !nu.volumeContinuityBounded &&
+        std::any_of(spec.regions.begin(), spec.regions.end(), explosive))
+        out.push_back(fmt::format("{}:{}: key 'numerics.gradient_correction': with continuity = \"{}\" a dense "
+                                  "product particle among much thinner ones can be compressed without bound (the "
+                                  "paper's rock blast with the correction stopped at 131.6 us); use continuity = "
+                                  "\"volume_bounded\" (docs/design.md, \"Continuity equation\")",
+                                  spec.file.string(), nu.gradientCorrectionLine,
+                                  nu.volumeContinuityGasOnly ? "volume_gas" : "volume"));
     if (!spec.gauges.empty() && spec.output.gaugeEvery >= spec.endTime)
         out.push_back(fmt::format("{}:{}: key 'output.gauge_every': {:g} s is not below end_time ({:g} s): the gauges "
                                   "record t = 0 and end_time only", spec.file.string(), spec.output.gaugeEveryLine,

@@ -4,7 +4,9 @@
 // solids pass 2 needs nothing from pass 1 and both run in one neighbour loop (pairPassGas).
 //  pass 1: drho_a/dt = sum_b m_b (v_a - v_b) . grad_a W_ab                          (Eq. 19)
 //          or, numerics.continuity = "volume": rho_a sum_b (m_b/rho_b) (v_a - v_b) . grad_a W_ab
-//          ("volume_gas": that for gas particles, Eq. 19 for rock)
+//          ("volume_gas": that for gas particles, Eq. 19 for rock; "volume_bounded": for a gas
+//          particle a each volume m_b/rho_b is m_b/max(rho_a, rho_b), so that a dense particle
+//          among much thinner ones gets Eq. 19's weights from them, docs/design.md)
 //          grad v_a  = sum_b (m_b/rho_b) (v_b - v_a) (x) grad_a W_ab
 //          XSPH      = sum_b (m_b/rho_ab) (v_b - v_a) W_ab                           (section 3.3)
 //          For a rock particle the first two sums run over its rock neighbours only (default,
@@ -126,7 +128,7 @@ struct GasPairTerms {
         }
     }
     void compute(const NeighbourBlock<D>& k, std::size_t m, double rhoa, double ca, double alphaa, double sa,
-                 double betaOverAlpha, const Tensor& La) {
+                 double betaOverAlpha, bool boundedVolumes, const Tensor& La) {
         for (std::size_t j = 0; j < m; ++j) {
             // v_ba . grad W and v_ba . x_ab, summed in component order (as Eigen's dot does)
             if constexpr (Corrected) {  // (L_a + L_b)/2 grad_a W_ab, L stored column-major
@@ -146,7 +148,7 @@ struct GasPairTerms {
             const PairDensity rb(rhoa, rhob[j]);
             xsphCoef[j] = mb[j] * rb.invRhoBar * k.W[j];
             drho[j] = mb[j] * g;
-            divv[j] = mb[j] * rb.invRhoB * g;
+            divv[j] = boundedVolumes ? mb[j] * g / std::max(rhoa, rhob[j]) : mb[j] * rb.invRhoB * g;
             const double Pi = monaghanPi(-vx, k.r[j], k.hab[j], 0.5 * (alphaa + alphab[j]), 0.5 * (ca + cb[j]),
                                          rb.invRhoBar, betaOverAlpha);
             const double sb = -pb[j] / (rhob[j] * rhob[j]);  // gas: sigma_b/rho_b^2 = -p_b/rho_b^2
@@ -192,7 +194,8 @@ void Simulation<D>::pairForces() {
 /// so both give the same results to the bit (docs/benchmarks.md).
 template <int D, bool Corrected, class Parts, class Grid>
 static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, LoadBalance& balance, bool volumeForm,
-                                            double betaOverAlpha, const typename Dim<D>::Tensor* L) {
+                                            bool boundedVolumes, double betaOverAlpha,
+                                            const typename Dim<D>::Tensor* L) {
     using Vec = typename Dim<D>::Vec;
     using Tensor = typename Dim<D>::Tensor;
     balance.prepare();
@@ -210,7 +213,7 @@ static BLASTSPH_X86_CLONES void gasPairLoop(Parts& P, const Grid& grid, LoadBala
             GasPairTerms<D, Corrected> t;
             forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
                 t.gather(P, va, list, m, L);
-                t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha, La);
+                t.compute(k, m, rhoa, ca, alphaa, sa, betaOverAlpha, boundedVolumes, La);
                 // the sums, in neighbour order; coincident pairs add exact zeros (W = grad W = 0)
                 for (std::size_t j = 0; j < m; ++j) {
                     for (int d = 0; d < D; ++d) xsph[d] += t.xsphCoef[j] * t.vba[d][j];
@@ -239,9 +242,10 @@ void Simulation<D>::pairPassGas() {
     // de_a/dt = 1/2 sum_b m_b s_ab g_ab (Eq. 21), drho_a/dt = -sum_b m_b g_ab (Eq. 19) and
     // div v_a = sum_b (m_b/rho_b) g_ab. Gas needs no velocity-gradient tensor (only solids use it).
     const bool volumeForm = spec_.numerics.volumeContinuity;
+    const bool bounded = volumeForm && spec_.numerics.volumeContinuityBounded;
     const double betaOverAlpha = spec_.numerics.betaOverAlpha;
-    if (correction_.empty()) gasPairLoop<D, false>(P_, grid_, gasBalance_, volumeForm, betaOverAlpha, nullptr);
-    else gasPairLoop<D, true>(P_, grid_, gasBalance_, volumeForm, betaOverAlpha, correction_.data());
+    if (correction_.empty()) gasPairLoop<D, false>(P_, grid_, gasBalance_, volumeForm, bounded, betaOverAlpha, nullptr);
+    else gasPairLoop<D, true>(P_, grid_, gasBalance_, volumeForm, bounded, betaOverAlpha, correction_.data());
     exchangeShares(P_.drhodt, P_.divv, P_.xsph, P_.dvdt, P_.dedt);
 }
 
@@ -250,6 +254,7 @@ void Simulation<D>::pairPass1() {
     const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
     const bool volumeForm = spec_.numerics.volumeContinuity;
     const bool solidEq19 = spec_.numerics.volumeContinuityGasOnly;  // "volume_gas": solids use Eq. 19
+    const bool bounded = volumeForm && spec_.numerics.volumeContinuityBounded;  // "volume_bounded"
     const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
     pass1Balance_.prepare();
@@ -273,7 +278,8 @@ void Simulation<D>::pairPass1() {
                 // a solid's density rate and velocity gradient come from its solid neighbours only
                 // (numerics.solid_rates, see the header comment)
                 if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
-                sums.addRates(mb, mb * rb.invRhoB, pairGradient<D>(k, j, L, a, b), vba);
+                const double volumeB = bounded && gasA ? mb / std::max(rhoa, P_.rho[b]) : mb * rb.invRhoB;
+                sums.addRates(mb, volumeB, pairGradient<D>(k, j, L, a, b), vba);
                 if (gasA && isSolid[P_.material[b]]) {
                     const double w = (mb * rb.invRhoB) * k.W[j];
                     rockSum += w * P_.stress[b];

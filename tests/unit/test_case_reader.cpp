@@ -228,6 +228,11 @@ TEST_F(CaseReaderTest, ContinuityForms) {
     EXPECT_FALSE(read("volume").volumeContinuityGasOnly);
     EXPECT_TRUE(read("volume_gas").volumeContinuity);
     EXPECT_TRUE(read("volume_gas").volumeContinuityGasOnly);
+    EXPECT_FALSE(read("volume_gas").volumeContinuityBounded);
+    EXPECT_TRUE(read("volume_bounded").volumeContinuity);
+    EXPECT_FALSE(read("volume_bounded").volumeContinuityGasOnly);
+    EXPECT_TRUE(read("volume_bounded").volumeContinuityBounded);
+    EXPECT_FALSE(read("volume").volumeContinuityBounded);
     EXPECT_THROW(read("summation"), InputError);
 }
 
@@ -780,6 +785,25 @@ TEST_F(CaseReaderTest, PlaneDetonatorAlongALatticeAxisWarnsBelowHFactor2) {
     std::string point = kPlaneDetonator;
     point.replace(point.find("normal = [0.0, 2.0]\n"), 20, "");
     EXPECT_TRUE(caseWarnings(readCase(write("point.toml", point))).empty());
+}
+
+TEST_F(CaseReaderTest, GradientCorrectionWithTheVolumeFormWarns) {
+    // docs/design.md, "Continuity equation": the volume form let the corrected rock blast blow up;
+    // "volume_bounded" does not. kTnt's 1D detonator warns too unless h_factor is 2: widen it.
+    const std::string base = replaced(kTnt, "spacing = 1e-3", "spacing = 1e-3\nh_factor = 2.0");
+    auto warnings = [&](const std::string& numerics) {
+        const std::string text = base + "\n[numerics]\n" + numerics;
+        const fs::path f = write("gc_volume.toml", text);
+        return std::make_pair(caseWarnings(readCase(f)), fmt::format("{}:{}", f.string(), lineOf(text, "gradient_correction")));
+    };
+    const auto [w, at] = warnings("continuity = \"volume\"\ngradient_correction = true\n");
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find(at + ": key 'numerics.gradient_correction'"), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("volume_bounded"), std::string::npos) << w[0];
+    EXPECT_EQ(warnings("continuity = \"volume_gas\"\ngradient_correction = true\n").first.size(), 1u);
+    EXPECT_TRUE(warnings("continuity = \"volume_bounded\"\ngradient_correction = true\n").first.empty());
+    EXPECT_TRUE(warnings("gradient_correction = true\n").first.empty());  // Eq. 19
+    EXPECT_TRUE(warnings("continuity = \"volume\"\n").first.empty());
 }
 
 TEST_F(CaseReaderTest, AnyDetonatorIn1DWarnsBelowHFactor2) {
