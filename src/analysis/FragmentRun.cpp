@@ -51,7 +51,10 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
                                   : "",
                          h.holeRadius * 1e3, h.crushedRadius * 1e3,
                          h.crushedToEdge ? " (crushed out to the farthest rock: the block bounds it)" : "");
-        if (h.measuredParticles == 0) s += "no rock measured (none nearer to it than to another hole)\n";
+        if (h.measuredParticles == 0 && cylinder && h.halfLength <= h.spacing)
+            s += fmt::format("no rock measured (the rock beside a cylinder is measured a spacing, {:.2f} mm, in from "
+                             "its ends, and the charge is only {:.2f} mm long)\n", h.spacing * 1e3, 2e3 * h.halfLength);
+        else if (h.measuredParticles == 0) s += "no rock measured (none nearer to it than to another hole)\n";
         else if (report.dim == 1) s += "no cracks (1D)\n";
         else if (report.dim == 3 && !cylinder) s += "no crack count (compact 3D hole)\n";
         else if (!h.cracksTraced) s += "no cracks traced (no rock in its mid-plane)\n";

@@ -4,6 +4,7 @@
 #include "analysis/Fragments.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -69,7 +70,8 @@ void checkInput(const Particles<D>& P, const FragmentOptions& opt) {
 struct RadialSample {
     double d, volume;
     bool crushed;
-    double peak = 0;  ///< peak particle speed (0 where not known)
+    double peak = 0;           ///< peak particle speed (0 where not known)
+    bool negativeSide = false; ///< 1D: the particle lies on the -x side of the hole
 };
 
 /// R_c of the header; toEdge: f never dropped below 0.5 (R_c is the farthest rock's distance).
@@ -189,9 +191,11 @@ void traceLayer(HoleReport& hole, const PlaneLayer& L, double dmax, double hbar,
 }
 
 /// Peak particle velocity against distance (header "Peak particle velocity"); samples sorted by d,
-/// annulus(r0, r1) the volume of the space between distances r0 and r1 from the hole.
+/// annulus(r0, r1) the volume of the space between distances r0 and r1 from the hole. bySide (1D):
+/// a ring is complete when each side of the hole holds rock over the ring's width less one
+/// particle, all that a lattice must put there (a ring of 2.4 spacings holds two or three).
 void peakVelocityProfile(const std::vector<RadialSample>& samples, double hbar,
-                         const std::function<double(double, double)>& annulus, HoleReport& hole) {
+                         const std::function<double(double, double)>& annulus, bool bySide, HoleReport& hole) {
     const double width = 2.0 * hbar;
     std::vector<double> ring;
     std::vector<char> complete;
@@ -199,15 +203,20 @@ void peakVelocityProfile(const std::vector<RadialSample>& samples, double hbar,
     for (std::size_t i = 0; i < samples.size();) {
         const long k = ringOf(samples[i]);
         double sumD = 0.0, largest = 0.0, volume = 0.0;
+        std::array<double, 2> sideVolume{0.0, 0.0}, sideParticle{0.0, 0.0};  // 1D: +x and -x sides
         ring.clear();
         for (; i < samples.size() && ringOf(samples[i]) == k; ++i) {
             sumD += samples[i].d;
             volume += samples[i].volume;
+            const int side = samples[i].negativeSide ? 1 : 0;
+            sideVolume[side] += samples[i].volume;
+            sideParticle[side] = std::max(sideParticle[side], samples[i].volume);
             largest = std::max(largest, samples[i].peak);
             ring.push_back(samples[i].peak);
         }
         const double r0 = hole.holeRadius + static_cast<double>(k) * width;
-        complete.push_back(volume >= 0.9 * annulus(r0, r0 + width));
+        const auto sideFull = [&](int s) { return sideVolume[s] > 0.0 && sideVolume[s] >= width - sideParticle[s]; };
+        complete.push_back(bySide ? sideFull(0) && sideFull(1) : volume >= 0.9 * annulus(r0, r0 + width));
         hole.ppvDistance.push_back(sumD / static_cast<double>(ring.size()));
         hole.ppvMedian.push_back(median(ring));
         hole.ppvMax.push_back(largest);
@@ -320,7 +329,7 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
             }
             mine.push_back(a);
             samples.push_back({d, volumeOf(P, a), P.damage[a] > opt.crushedThreshold,
-                               P.peakSpeed.size() == n ? P.peakSpeed[a] : 0.0});
+                               P.peakSpeed.size() == n ? P.peakSpeed[a] : 0.0, D == 1 && r.x() < 0.0});
             ++hole.measuredParticles;
             if (d < dmin) {
                 dmin = d;
@@ -342,7 +351,7 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
                 if (D == 2) return kPi * (r1 * r1 - r0 * r0);
                 return 4.0 / 3.0 * kPi * (r1 * r1 * r1 - r0 * r0 * r0);
             };
-            peakVelocityProfile(samples, hbar, annulus, hole);
+            peakVelocityProfile(samples, hbar, annulus, D == 1, hole);
         }
         if (!samples.empty() && (D == 2 || cylinder)) {
             const PlaneLayer mid = planeLayer(P, mine, isMine, frame, 0.0, opt);

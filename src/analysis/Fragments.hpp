@@ -107,7 +107,9 @@
 //   PPV = K d^-beta, the attenuation law of blast vibration (K the PPV at 1 m; the charge-weight
 //   scaling of Holmberg-Persson or Devine is left to the user: one charge has one weight), up to
 //   the first ring that is not complete (its rock less than 0.9 of the annulus's volume: a face
-//   cuts it; for a cylinder the annulus over the measured length) or whose median is below half the
+//   cuts it; for a cylinder the annulus over the measured length; in 1D, where a ring holds two or
+//   three particles a side, a side with less rock than the ring's width less one particle) or
+//   whose median is below half the
 //   ring before's (no geometric spreading falls so fast over 2 hbar: the wave has not got there
 //   yet); fitted when at least three rings are. Reflections from the block's faces are in the data.
 //

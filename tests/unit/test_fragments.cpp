@@ -483,6 +483,48 @@ TEST(Fragments, PeakParticleVelocityAttenuationIsFitted) {
     EXPECT_EQ(fragmentsJson(none).str().find("peak_particle_velocity"), std::string::npos);
 }
 
+// The same in 1D, where a ring of width 2 hbar = 2.4 dx holds two or three particles on each side
+// of the hole: a ring is complete when each side holds at least the particles a lattice must put
+// in it (its width less one particle). A 400-particle bar, the hole at its centre, crushed to
+// 10 dx, PPV = K d^-beta: the fit runs out to the bar's ends (200 dx) and recovers K and beta.
+// With the bar cut at 120 dx on one side the fit stops there.
+TEST(Fragments, PeakParticleVelocityAttenuationIsFitted1D) {
+    const double dx = 0.001, K = 2.0, beta = 1.3;
+    Particles<1> P = lattice<1>({400}, dx);
+    const Vec3 centre(200 * dx, 0, 0);
+    P.peakSpeed.resize(P.size());
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const double d = std::abs(P.x[a][0] - centre[0]);
+        if (d < 10 * dx) P.damage[a] = 1.0;
+        P.peakSpeed[a] = K * std::pow(d, -beta);
+    }
+    FragmentOptions opt;
+    opt.holes = {{centre}};
+    const HoleReport h = findFragments(P, {kRock}, opt).holes[0];
+    ASSERT_TRUE(h.ppvFitted) << h.ppvRings << " rings of " << h.ppvDistance.size();
+    EXPECT_NEAR(h.ppvExponent, beta, 0.01 * beta);
+    EXPECT_NEAR(h.ppvCoefficient, K, 0.05 * K);
+    EXPECT_GT(h.ppvFitTo, 190 * dx);
+    EXPECT_GE(h.ppvRings, 60);
+
+    Particles<1> cut;
+    std::vector<std::size_t> keep;
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (P.x[a][0] < centre[0] + 120 * dx) keep.push_back(a);
+    cut.resize(keep.size());
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+        const std::size_t a = keep[i];
+        cut.x[i] = P.x[a], cut.v[i] = P.v[a], cut.id[i] = P.id[a], cut.material[i] = P.material[a];
+        cut.rho[i] = P.rho[a], cut.mass[i] = P.mass[a], cut.h[i] = P.h[a], cut.damage[i] = P.damage[a];
+        cut.peakSpeed[i] = P.peakSpeed[a];
+    }
+    const HoleReport c = findFragments(cut, {kRock}, opt).holes[0];
+    ASSERT_TRUE(c.ppvFitted);
+    EXPECT_LT(c.ppvFitTo, 120 * dx);
+    EXPECT_GT(c.ppvFitTo, 110 * dx);
+    EXPECT_NEAR(c.ppvExponent, beta, 0.01 * beta);
+}
+
 TEST(Fragments, NoCrushedZoneAndNoCracks) {
     CrackField f = crackField();
     for (std::size_t a = 0; a < f.P.size(); ++a) f.P.damage[a] = std::min(f.P.damage[a], 0.5);
@@ -1235,6 +1277,18 @@ TEST(FragmentRun, SummarySaysWhyAHoleHasNoCracks) {
                           "[[detonator]]\nposition = [0.01, 0.01]\n\n[[detonator]]\nposition = [0.06, 0.01]\n");
     EXPECT_NE(s2.find("hole 1: wall 0.00 mm, crushed radius 0.00 mm, no rock measured"), std::string::npos) << s2;
     EXPECT_EQ(s2.find("hole 0: wall 0.00 mm"), std::string::npos) << s2;
+    // a cylinder no longer than two rock spacings: the rock beside it is measured a spacing in from
+    // its ends, so none is; the summary says so rather than blaming another hole
+    const std::string s3 = analyseSetUp<3>(
+        dir, "short",
+        holeCaseHead(3) +
+            "[[region]]\nmaterial = \"granite\"\nspacing = 5e-3\nshape = { type = \"box\", min = [0.0, 0.0, 0.0], "
+            "max = [0.04, 0.04, 0.04] }\n\n" +
+            region("emulsion", "{ type = \"cylinder\", start = [0.02, 0.02, 0.016], end = [0.02, 0.02, 0.024], radius = 0.0015 }") +
+            "[[detonator]]\nposition = [0.02, 0.02, 0.02]\n");
+    EXPECT_NE(s3.find("(cylindrical, axis (0, 0, 1)"), std::string::npos) << s3;
+    EXPECT_NE(s3.find("no rock measured (the rock beside a cylinder is measured a spacing, 5.00 mm, in from its ends"),
+              std::string::npos) << s3;
     std::filesystem::remove_all(dir);
 }
 
