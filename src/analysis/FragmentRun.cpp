@@ -21,7 +21,8 @@ constexpr std::size_t kFewFragments = 10;
 
 template <int D>
 std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<BlastHole>& holes,
-                                  const std::filesystem::path& dir, double damageThreshold, FragmentReport* out) {
+                                  const std::filesystem::path& dir, double damageThreshold, double time,
+                                  FragmentReport* out) {
     std::vector<int> solids;
     for (std::size_t k = 0; k < spec.materials.size(); ++k)
         if (spec.materials[k].isSolid()) solids.push_back(static_cast<int>(k));
@@ -38,7 +39,7 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
             pts[a] = {x[0], x[1], x[2]};
         }
         VtuField damage{"damage", 1, P.damage}, material{"material", 1, std::vector<double>(P.material.begin(), P.material.end())};
-        writeVtu(dir / "fragments.vtu", pts, {fragmentVtuField(report), damage, material}, 0.0);
+        writeVtu(dir / "fragments.vtu", pts, {fragmentVtuField(report), damage, material}, time);
     }
     std::string s = fmt::format("fragments: {} (damage < {}), intact mass {:.4g} of {:.4g}\n", report.fragments.size(),
                                 damageThreshold, report.intactMass, report.solidMass);
@@ -196,7 +197,7 @@ static std::string analyseSnapshot(const CaseSpec& spec, const CaseLattice<D>& l
     }
     if (time) *time = v.time;
     return fmt::format("snapshot at t = {:.6g} s\n", v.time) +
-           writeFragmentAnalysis<D>(P, spec, lattice.holes, dir, thr, report);
+           writeFragmentAnalysis<D>(P, spec, lattice.holes, dir, thr, v.time, report);
 }
 
 /// The checks every analysis of a case makes before reading anything: rock, and an output folder
@@ -316,10 +317,10 @@ std::string fragmentHistory(const CaseSpec& spec, const std::filesystem::path& r
 }
 
 template std::string writeFragmentAnalysis<1>(const Particles<1>&, const CaseSpec&, const std::vector<BlastHole>&,
-                                                 const std::filesystem::path&, double, FragmentReport*);
+                                                 const std::filesystem::path&, double, double, FragmentReport*);
 template std::string writeFragmentAnalysis<2>(const Particles<2>&, const CaseSpec&, const std::vector<BlastHole>&,
-                                                 const std::filesystem::path&, double, FragmentReport*);
+                                                 const std::filesystem::path&, double, double, FragmentReport*);
 template std::string writeFragmentAnalysis<3>(const Particles<3>&, const CaseSpec&, const std::vector<BlastHole>&,
-                                                 const std::filesystem::path&, double, FragmentReport*);
+                                                 const std::filesystem::path&, double, double, FragmentReport*);
 
 }  // namespace blastsph

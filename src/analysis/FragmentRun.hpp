@@ -20,10 +20,11 @@ namespace blastsph {
 /// charge, centred on the charge's initial centre of mass or, for a long 3D charge, on the middle
 /// of its length along its axis (chargeHoles of the particles as set up, sim/SetupReport.hpp),
 /// not on its detonators: a charge primed at one end, or by two detonators, is one hole.
-/// `out`, when given, receives the report.
+/// `time`: the particles' time, the label of fragments.vtu. `out`, when given, receives the report.
 template <int D>
 std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, const std::vector<BlastHole>& holes,
-                                  const std::filesystem::path& dir, double damageThreshold, FragmentReport* out = nullptr);
+                                  const std::filesystem::path& dir, double damageThreshold, double time,
+                                  FragmentReport* out = nullptr);
 
 /// Read a snapshot written by a run of `spec` and analyse it. An error in the snapshot (a field
 /// missing or without the components a particle needs, other particles) names the snapshot; an

@@ -308,16 +308,18 @@ bool clearEarlierResults(const fs::path& dir) {
     return true;
 }
 
-void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
+int clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten, long checkpointStep) {
     // Of what kRunFile and kSnapshotFragmentsDir match: snap_NNNN from firstRewritten on (a
     // number too long for an integer is past it), and every state of a stop or blow-up (the one
     // that ended the run being continued).
     static const std::regex kNumbered(R"(snap_0*(\d+).*)");
     const std::string first = std::to_string(firstRewritten);
+    static const std::regex kTemporary(R"(.*\.tmp\.\d+)");
     const auto rewritten = [&](const fs::path& p) {
         std::smatch m;
         const std::string name = p.filename().string();
         if (!std::regex_match(name, m, kNumbered)) return true;  // a stop's or blow-up's state
+        if (std::regex_match(name, kTemporary)) return true;     // a killed write's, whatever its number
         const std::string n = m[1].str();  // no leading zeros: compare by length, then digits
         return n.size() != first.size() ? n.size() > first.size() : n >= first;
     };
@@ -328,6 +330,23 @@ void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
         removeFiles(dir / "fragments", kFragmentFile);
         removeFragmentHistory(dir);
         removeFragmentHistory(dir / "snapshots");
+        // checkpoints of later steps: the run's discarded future (checkpoint_<step>.bsph, 10 digits)
+        static const std::regex kStep(R"(checkpoint_(\d+)\.bsph(\.tmp\.\d+)?)");
+        int later = 0;
+        removeFiles(dir / "checkpoints", kCheckpointFile, [&](const fs::path& p) {
+            std::smatch m;
+            const std::string name = p.filename().string();
+            if (!std::regex_match(name, m, kStep)) return false;
+            const bool temporary = m[2].matched;
+            const std::string digits = m[1].str();
+            const bool after = digits.size() > 18 || std::stoll(digits) > checkpointStep;
+            later += after && !temporary;
+            return after || temporary;
+        });
+        // what killed writes left (a temporary is never a result; the snapshots' are removed above)
+        removeFiles(dir / "gauges", kGaugeTemporary);
+        removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json)\.tmp\.\d+)"));
+        return later;
     } catch (const fs::filesystem_error& e) {
         throw std::runtime_error(fmt::format("cannot remove '{}', a result of the run being continued: {}",
                                              e.path1().string(), e.code().message()));

@@ -86,10 +86,16 @@ static JsonObject conservedJson(const Conserved& c) {
     return j;
 }
 
-/// Progress: a self-overwriting line on a terminal, a plain log line every 10% otherwise.
+/// Progress: a self-overwriting line on a terminal, a plain log line every 10% otherwise. The rate
+/// and the ETA are this process's: particleSteps and wall count from its start (a restart's too).
 class Progress {
 public:
     Progress(double endTime, bool quiet) : end_(endTime), quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+    /// A restart: the run goes on from time t, and the ETA counts the rest from there.
+    void resumeAt(double t) {
+        startFrac_ = t / end_;
+        while (nextFrac_ <= startFrac_) nextFrac_ += 0.1;
+    }
     void update(double t, long steps, double particleSteps, double wall, bool force = false) {
         if (quiet_) return;
         const double frac = t / end_;
@@ -101,7 +107,7 @@ public:
         lastSteps_ = steps;
         while (nextFrac_ <= frac) nextFrac_ += 0.1;
         const double rate = wall > 0 ? particleSteps / wall : 0;
-        const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
+        const double eta = frac > startFrac_ ? wall * (1 - frac) / (frac - startFrac_) : 0;
         const std::string line = fmt::format("t = {:.4e} s ({:5.1f}%)  steps {}  {:.3g} particle-steps/s  ETA {:.0f} s",
                                              t, 100 * frac, steps, rate, eta);
         if (tty_) fmt::print(stderr, "\r{}\033[K{}", line, force ? "\n" : "");
@@ -111,7 +117,7 @@ public:
 private:
     double end_;
     bool quiet_, tty_;
-    double lastWall_ = -1, nextFrac_ = 0;
+    double lastWall_ = -1, nextFrac_ = 0, startFrac_ = 0;
     long lastSteps_ = -1;
 };
 
@@ -281,8 +287,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     const std::vector<double> times = snapshotTimes(spec);
     RunCounters k;
     std::size_t next = 0;  // index of the next output time
-    double& particleSteps = k.particleSteps;
+    double& particleSteps = k.particleSteps;  // of the whole run, a restart's predecessors included
     double& pairSteps = k.pairSteps;
+    double particleSteps0 = 0, pairSteps0 = 0;  // those of the run before a restart: not this process's
     Conserved& start = k.start;
     const fs::path ckptDir = opt.outDir / "checkpoints";
     auto writeCheckpointNow = [&]() {
@@ -309,10 +316,17 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         if (restart) {
             const CheckpointState& s = restart->state;  // its particles and flaws are the simulation's now
             k = restart->counters;
+            particleSteps0 = particleSteps;
+            pairSteps0 = pairSteps;
+            progress.resumeAt(sim.time());
             out.importState(s, s.time);
-            if (intoARunsFolder) clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex());
+            const int later = intoARunsFolder ? clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex(), sim.steps()) : 0;
             if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
+            if (!opt.quiet && later > 0)
+                fmt::print(stderr, "blastsph: removed {} checkpoint{} of later steps from {}: the results after this "
+                                   "checkpoint are written again\n",
+                           later, later == 1 ? "" : "s", (opt.outDir / "checkpoints").string());
         } else {
             start = sim.conserved();
             out.sampleGauges(sim);
@@ -323,7 +337,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             pairSteps += static_cast<double>(sim.pairCount());
             out.sampleGauges(sim, atOutputTime && next + 1 == times.size());  // end_time always gets a row
             if (atOutputTime) out.snapshot(sim);
-            progress.update(sim.time(), sim.steps(), particleSteps, wall());
+            progress.update(sim.time(), sim.steps(), particleSteps - particleSteps0, wall());
             if (!warnedFallingDt && sim.dt() < kFallingDtRatio * sim.dtInitial()) {
                 // Between here and the collapse (1e-6 of the initial step) a run can crawl for a long time.
                 warnedFallingDt = true;
@@ -354,10 +368,15 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: {}blastsph run {} -o {} --restart {}\n",
                        res.message, launcher, spec.file.string(), opt.outDir.string(), file.string());
         }
-        progress.update(sim.time(), sim.steps(), particleSteps, wall(), true);
+        progress.update(sim.time(), sim.steps(), particleSteps - particleSteps0, wall(), true);
         res.completed = !res.stopped;
+        // A STOP file that came after the last look (every 20 steps) would stop the folder's next run
+        if (res.completed && fs::exists(opt.outDir / "STOP")) {
+            fs::remove(opt.outDir / "STOP");
+            if (!opt.quiet) fmt::print(stderr, "blastsph: the run completed before it saw the STOP file; removed it\n");
+        }
         if (damagingRock && res.completed) {
-            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holes, opt.outDir / "fragments", 0.9);
+            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holes, opt.outDir / "fragments", 0.9, sim.time());
             if (!opt.quiet) fmt::print(stderr, "{}", s);
         }
     } catch (const BlowUpError& e) {
@@ -385,8 +404,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     j.add("processes", static_cast<long>(ranks.size()));  // MPI ranks (docs/design.md "Several machines")
     if (ranks.distributed()) j.add("exchange_wall_time_s", sim.exchangeSeconds());  // the root's
     j.add("wall_time_s", res.wallSeconds);
-    j.add("particle_steps_per_s", res.wallSeconds > 0 ? particleSteps / res.wallSeconds : 0.0);
-    j.add("pair_interactions_per_s", res.wallSeconds > 0 ? pairSteps / res.wallSeconds : 0.0);
+    // rates of this process's own steps (a restart's wall time counts from its checkpoint)
+    j.add("particle_steps_per_s", res.wallSeconds > 0 ? (particleSteps - particleSteps0) / res.wallSeconds : 0.0);
+    j.add("pair_interactions_per_s", res.wallSeconds > 0 ? (pairSteps - pairSteps0) / res.wallSeconds : 0.0);
     j.add("start", conservedJson(start));
     j.add("end", conservedJson(end));
     const double de = start.total() != 0 ? (end.total() - start.total()) / std::abs(start.total()) : 0.0;

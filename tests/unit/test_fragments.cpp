@@ -6,6 +6,7 @@
 #include "analysis/Fragments.hpp"
 #include "analysis/FragmentRun.hpp"
 #include "io/Vtu.hpp"
+#include "io/VtuReader.hpp"
 #include "sim/Charges.hpp"
 #include "sim/Setup.hpp"
 #include "sim/SetupReport.hpp"
@@ -1017,7 +1018,8 @@ struct SnapshotOfABar {
     std::filesystem::path dir, vtu;
     CaseSpec spec;
     /// `edit` changes the particles before they are written (damage, a NaN position).
-    explicit SnapshotOfABar(int velocityComponents, const std::function<void(Particles<1>&)>& edit = {}) {
+    explicit SnapshotOfABar(int velocityComponents, const std::function<void(Particles<1>&)>& edit = {},
+                            double time = 0.0) {
         dir = std::filesystem::temp_directory_path() / ("blastsph_fragment_run_" + std::to_string(::getpid()));
         std::filesystem::remove_all(dir);
         std::filesystem::create_directories(dir);
@@ -1039,7 +1041,7 @@ struct SnapshotOfABar {
             mat.data.push_back(P.material[a]);
         }
         vtu = dir / "snap.vtu";
-        writeVtu(vtu, pts, {id, mat, mass, rho, h, damage, vel}, 0.0);
+        writeVtu(vtu, pts, {id, mat, mass, rho, h, damage, vel}, time);
     }
     ~SnapshotOfABar() { std::filesystem::remove_all(dir); }
 };
@@ -1058,10 +1060,11 @@ std::string errorOf(const std::function<void()>& f) {
 }  // namespace
 
 TEST(FragmentRun, AnalysesASnapshotOfTheCase) {
-    const SnapshotOfABar s(3);
+    const SnapshotOfABar s(3, {}, 2.5e-7);  // a snapshot at 0.25 us
     const std::string summary = fragmentsFromSnapshot(s.spec, s.vtu, s.dir / "out", 0.9);
     EXPECT_NE(summary.find("fragments: 1 "), std::string::npos) << summary;
     EXPECT_TRUE(std::filesystem::exists(s.dir / "out" / "fragments.csv"));
+    EXPECT_EQ(readVtu(s.dir / "out" / "fragments.vtu").time, 2.5e-7) << "labelled with the snapshot's time";
 }
 
 // A velocity of one component (n values where 3n are needed) is an error naming the snapshot and
@@ -1222,7 +1225,7 @@ std::string analyseSetUp(const std::filesystem::path& dir, const std::string& na
     std::ofstream(dir / (name + ".toml")) << text;
     const CaseSpec spec = readCase(dir / (name + ".toml"));
     const Particles<D> P = setupParticles<D>(spec);
-    return writeFragmentAnalysis<D>(P, spec, chargeHoles<D>(spec, P), dir / name, 0.9);
+    return writeFragmentAnalysis<D>(P, spec, chargeHoles<D>(spec, P), dir / name, 0.9, 0.0);
 }
 
 }  // namespace
@@ -1244,7 +1247,7 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
     // 30 mm long: its particles' cells reach within about half a spacing of each end disc
     EXPECT_NEAR(holes[0].halfLength, 0.015, 0.5e-3 + 1e-12);
     EXPECT_NEAR((holes[0].centre - Vec3(0.015, 0.01, 0.016)).norm(), 0.0, 0.5e-3);
-    const std::string summary = writeFragmentAnalysis<3>(P, spec, holes, dir / "out", 0.9);
+    const std::string summary = writeFragmentAnalysis<3>(P, spec, holes, dir / "out", 0.9, 0.0);
     EXPECT_NE(summary.find("hole 0 (cylindrical, axis (0.6"), std::string::npos) << summary;
     EXPECT_NE(summary.find("along its axis, bottom to top (5 planes"), std::string::npos) << summary;
     // a horizontal hole's profile runs from its end at -axis, not "bottom to top"
@@ -1254,7 +1257,7 @@ TEST(FragmentRun, InclinedChargeIsAHoleAlongItsAxis) {
            "[[detonator]]\nposition = [0.015, 0.01, 0.015]\n";
     const CaseSpec flat = readCase(dir / "horizontal.toml");
     const Particles<3> Q = setupParticles<3>(flat);
-    const std::string across = writeFragmentAnalysis<3>(Q, flat, chargeHoles<3>(flat, Q), dir / "out2", 0.9);
+    const std::string across = writeFragmentAnalysis<3>(Q, flat, chargeHoles<3>(flat, Q), dir / "out2", 0.9, 0.0);
     EXPECT_NE(across.find("along its axis, from its end at -axis (5 planes"), std::string::npos) << across;
     std::filesystem::remove_all(dir);
 }

@@ -474,6 +474,78 @@ TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
     fs::remove_all(d);
 }
 
+// A restart from an earlier checkpoint discards the run's future: with the snapshots after the
+// checkpoint it removes the checkpoints of later steps, which described them (a review found a
+// restart from 2 us, stopped, then a restart from the old 3 us checkpoint, completing with the
+// 3 us snapshot missing), and the temporaries that killed writes left. Continued from the newest
+// checkpoint left, the run ends with the uninterrupted run's outputs, byte for byte.
+TEST(Restart, ARestartFromAnEarlierCheckpointRemovesTheLaterOnes) {
+    const fs::path d = fresh("earlier"), a = d / "a", b = d / "b";
+    const std::string run = exe + " run " + cases + "tnt_1d_short.toml -q --threads 1 -o ";
+    ASSERT_EQ(sh(run + a.string()), 0);
+    ASSERT_EQ(sh(run + b.string() + " --checkpoint-every 1e-6"), 0);
+    std::vector<fs::path> ckpts;
+    for (const auto& e : fs::directory_iterator(b / "checkpoints")) ckpts.push_back(e.path());
+    std::sort(ckpts.begin(), ckpts.end());
+    ASSERT_EQ(ckpts.size(), 2u) << "at 2 and 3 us";
+    std::ofstream(b / "snapshots" / "snap_0000.vtu.tmp.77") << "killed\n";
+    std::ofstream(b / "gauges" / "x50mm.csv.tmp.5") << "";
+    std::ofstream(b / "checkpoints" / "checkpoint_0000000001.bsph.tmp.9") << "killed\n";
+    std::ofstream(b / "summary.json.tmp.3") << "{\n";
+    std::ofstream(b / "snapshots" / "mine.tmp.1") << "the user's\n";
+    std::ofstream(b / "STOP") << "stop\n";  // the restart from 2 us stops at its first check
+    const auto [rc, log] = runLogged(cases + "tnt_1d_short.toml -o " + b.string() + " --threads 1 --restart " +
+                                         ckpts[0].string(), d / "err.txt");
+    ASSERT_EQ(rc, 4) << log;
+    EXPECT_NE(log.find("removed 1 checkpoint of later steps"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(ckpts[1])) << "the 3 us checkpoint describes a snapshot the restart removed";
+    for (const char* gone : {"snapshots/snap_0000.vtu.tmp.77", "gauges/x50mm.csv.tmp.5",
+                             "checkpoints/checkpoint_0000000001.bsph.tmp.9", "summary.json.tmp.3"})
+        EXPECT_FALSE(fs::exists(b / gone)) << gone;
+    EXPECT_TRUE(fs::exists(b / "snapshots" / "mine.tmp.1"));
+    fs::remove(b / "snapshots" / "mine.tmp.1");
+    fs::path newest;
+    for (const auto& e : fs::directory_iterator(b / "checkpoints"))
+        if (e.path() > newest) newest = e.path();
+    ASSERT_EQ(sh(run + b.string() + " --restart " + newest.string()), 0);
+    // the summary's rates are those of the restart's own steps, over its own wall time (they
+    // used to divide the whole run's particle-steps by the restart's wall time)
+    const std::string summary = slurp(b / "summary.json");
+    auto number = [&](const std::string& key) {
+        const auto at = summary.find("\"" + key + "\": ");
+        EXPECT_NE(at, std::string::npos) << key;
+        return at == std::string::npos ? 0.0 : std::stod(summary.substr(at + key.size() + 4));
+    };
+    const long restartStep = std::stol(newest.filename().string().substr(11, 10));
+    const double ownParticleSteps = number("particles") * (number("steps") - static_cast<double>(restartStep));
+    ASSERT_GT(ownParticleSteps, 0.0);
+    EXPECT_NEAR(number("particle_steps_per_s") * number("wall_time_s") / ownParticleSteps, 1.0, 1e-6) << summary;
+    fs::remove_all(b / "checkpoints");
+    fs::remove(b / "snapshots" / "stopped_state.vtu");
+    if (fs::exists(b / "profiles" / "stopped_state.csv")) fs::remove(b / "profiles" / "stopped_state.csv");
+    expectSameOutputs(a, b);
+    fs::remove_all(d);
+}
+
+// A STOP file that the run never looked for (it looks every 20 steps) is removed when the run
+// completes: it used to stay and stop the folder's next run at its step 20.
+TEST(Restart, AStopFileSeenByNoCheckIsRemovedAtCompletion) {
+    const fs::path d = fresh("late_stop");
+    const fs::path few = variantCase(d, {{"end_time = 4e-6", "end_time = 2e-8"}, {"times = [1e-6, 3e-6]", "times = [1e-8]"}});
+    const fs::path out = d / "out";
+    fs::create_directories(out);
+    std::ofstream(out / "STOP") << "stop\n";
+    const auto [rc, log] = runLogged(few.string() + " -o " + out.string() + " --threads 1", d / "err.txt");
+    ASSERT_EQ(rc, 0) << log;
+    const std::string summary = slurp(out / "summary.json");
+    const auto at = summary.find("\"steps\": ");
+    ASSERT_NE(at, std::string::npos);
+    ASSERT_LT(std::stol(summary.substr(at + 9)), 20) << "the case must end before the first look at step 20";
+    EXPECT_NE(log.find("completed before it saw the STOP file; removed it"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(out / "STOP"));
+    fs::remove_all(d);
+}
+
 // A run without --restart replaces an earlier run's results in its folder: a run with snapshots
 // every 0.1 us and a gauge, then one with the case's own times and the gauge renamed, into the
 // same folder: none of the first run's snapshots, gauges or checkpoints may be left, nor what
