@@ -41,7 +41,8 @@ static std::string readHolder(const std::filesystem::path& file) {
 
 DirectoryLock::DirectoryLock(const std::filesystem::path& dir) {
     const std::filesystem::path file = dir / kFileName;
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    // O_NOFOLLOW: a symbolic link in its place is refused (ELOOP), not followed to a file it would empty
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd_ < 0) {
         warning_ = "cannot create the lock file '" + file.string() + "' (" + std::strerror(errno) +
                    "): the run goes on without a lock on its folder";

@@ -62,3 +62,18 @@ TEST(DirectoryLock, ASecondHolderIsRefusedWithTheFirstOnesLine) {
     EXPECT_EQ(slurp(d / DirectoryLock::kFileName).rfind("pid ", 0), 0u);
     fs::remove_all(d);
 }
+
+TEST(DirectoryLock, ASymbolicLinkInItsPlaceIsNotFollowed) {
+    // The holder's line would empty the link's target (a review found it); the run goes on
+    // unlocked with a warning instead, and the target is untouched.
+    const fs::path d = freshDir();
+    const fs::path target = d / "precious.txt";
+    std::ofstream(target) << "keep me\n";
+    fs::create_symlink(target, d / DirectoryLock::kFileName);
+    {
+        const DirectoryLock lock(d);
+        EXPECT_NE(lock.warning().find("the run goes on without a lock"), std::string::npos) << lock.warning();
+    }
+    EXPECT_EQ(slurp(target), "keep me\n");
+    fs::remove_all(d);
+}
