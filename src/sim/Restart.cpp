@@ -116,6 +116,7 @@ std::vector<std::string> numericsChanges(const CaseSpec& spec, const CheckpointS
             return o.str();
         };
         for (const auto& [k, v] : *now) {
+            if (k.str() == "max_steps") continue;  // a limit on the run, not part of its solution
             const toml::node* old = then.get(k);
             if (!old || show(old) != show(&v))
                 out.push_back(fmt::format("{} = {} (checkpoint: {})", k.str(), show(&v), show(old)));

@@ -30,7 +30,8 @@ void exportCaseParameters(const CaseSpec& spec, CheckpointState& s);
 /// The [numerics] keys whose values differ from the checkpoint's, as "key = now (checkpoint:
 /// then)"; empty when they are the same or the checkpoint does not record them (before
 /// 2026-12-17). A restart may change them (a smaller time step, say), but the continued run is
-/// then not the uninterrupted one.
+/// then not the uninterrupted one. max_steps, a limit on the run rather than part of its
+/// solution, is not named.
 std::vector<std::string> numericsChanges(const CaseSpec& spec, const CheckpointState& s);
 
 /// checkpoints/checkpoint_<step>.bsph of a run.

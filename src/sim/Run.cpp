@@ -387,6 +387,15 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         out.snapshot(sim, name);
         fmt::print(stderr, "\nblastsph: {}\nblastsph: last state written to {}\n", res.message,
                    (opt.outDir / "snapshots" / (name + ".vtu")).string());
+        if (res.stepLimit) {
+            // A complete step's state (the limit is checked before a step): the run can go on
+            // from it with a larger numerics.max_steps.
+            const fs::path file = writeCheckpointNow();
+            const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
+            fmt::print(stderr, "blastsph: to go on, raise numerics.max_steps in {} and run: {}blastsph run {} -o {} --restart {}\n",
+                       spec.file.string(), launcher, spec.file.string(), opt.outDir.string(), file.string());
+            res.message += "; checkpoint " + file.string();
+        }
     }
     res.steps = sim.steps();
     res.wallSeconds = wall();

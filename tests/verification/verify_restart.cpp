@@ -527,6 +527,29 @@ TEST(Restart, ARestartFromAnEarlierCheckpointRemovesTheLaterOnes) {
     fs::remove_all(d);
 }
 
+// A run that reaches numerics.max_steps writes a checkpoint (it used to write none) and says how to
+// go on; with the limit raised, the restart ends with the outputs of a run that never stopped.
+TEST(Restart, ARunAtMaxStepsGoesOnWithALargerLimit) {
+    const fs::path d = fresh("max_steps"), a = d / "a", b = d / "b";
+    const fs::path limited = variantCase(d, {{"[output]", "[numerics]\nmax_steps = 30\n\n[output]"}}, "limited.toml");
+    const fs::path open = variantCase(d, {{"[output]", "[numerics]\nmax_steps = 100000\n\n[output]"}}, "open.toml");
+    ASSERT_EQ(sh(exe + " run " + open.string() + " -o " + a.string() + " -q --threads 1"), 0);
+    const auto [rc, log] = runLogged(limited.string() + " -o " + b.string() + " --threads 1", d / "err.txt");
+    ASSERT_EQ(rc, 3) << log;
+    const fs::path ckpt = b / "checkpoints" / checkpointName(30);
+    EXPECT_TRUE(fs::exists(ckpt)) << log;
+    EXPECT_NE(log.find("raise numerics.max_steps in " + limited.string()), std::string::npos) << log;
+    EXPECT_NE(log.find("--restart " + ckpt.string()), std::string::npos) << log;
+    EXPECT_NE(slurp(b / "summary.json").find("; checkpoint " + ckpt.string()), std::string::npos);
+    const auto [rc2, log2] = runLogged(open.string() + " -o " + b.string() + " -q --threads 1 --restart " + ckpt.string(), d / "err2.txt");
+    ASSERT_EQ(rc2, 0) << log2;
+    EXPECT_EQ(log2.find("warning"), std::string::npos) << "max_steps is no numerical parameter of the solution: " << log2;
+    EXPECT_FALSE(fs::exists(b / "snapshots" / "max_steps_last_state.vtu")) << "the restart removes the state it continues";
+    fs::remove_all(b / "checkpoints");
+    expectSameOutputs(a, b);
+    fs::remove_all(d);
+}
+
 // A STOP file that the run never looked for (it looks every 20 steps) is removed when the run
 // completes: it used to stay and stop the folder's next run at its step 20.
 TEST(Restart, AStopFileSeenByNoCheckIsRemovedAtCompletion) {
