@@ -308,7 +308,7 @@ bool clearEarlierResults(const fs::path& dir) {
     return true;
 }
 
-int clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten, long checkpointStep) {
+void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
     // Of what kRunFile and kSnapshotFragmentsDir match: snap_NNNN from firstRewritten on (a
     // number too long for an integer is past it), and every state of a stop or blow-up (the one
     // that ended the run being continued).
@@ -330,23 +330,9 @@ int clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten, long ch
         removeFiles(dir / "fragments", kFragmentFile);
         removeFragmentHistory(dir);
         removeFragmentHistory(dir / "snapshots");
-        // checkpoints of later steps: the run's discarded future (checkpoint_<step>.bsph, 10 digits)
-        static const std::regex kStep(R"(checkpoint_(\d+)\.bsph(\.tmp\.\d+)?)");
-        int later = 0;
-        removeFiles(dir / "checkpoints", kCheckpointFile, [&](const fs::path& p) {
-            std::smatch m;
-            const std::string name = p.filename().string();
-            if (!std::regex_match(name, m, kStep)) return false;
-            const bool temporary = m[2].matched;
-            const std::string digits = m[1].str();
-            const bool after = digits.size() > 18 || std::stoll(digits) > checkpointStep;
-            later += after && !temporary;
-            return after || temporary;
-        });
         // what killed writes left (a temporary is never a result; the snapshots' are removed above)
         removeFiles(dir / "gauges", kGaugeTemporary);
         removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json)\.tmp\.\d+)"));
-        return later;
     } catch (const fs::filesystem_error& e) {
         throw std::runtime_error(fmt::format("cannot remove '{}', a result of the run being continued: {}",
                                              e.path1().string(), e.code().message()));

@@ -78,12 +78,11 @@ bool writtenByARun(const std::filesystem::path& dir);
 /// or would leave stale: the snapshots from number `firstRewritten` on (with their profiles and
 /// the analyses of `blastsph fragments`), the analyses of the stop or blow-up state that ended it,
 /// the closing fragment analysis (fragments/), and the fragment history of `blastsph fragments
-/// CASE RUN` (which the continued run leaves incomplete: run it again), the checkpoints of steps
-/// after `checkpointStep` in dir/checkpoints (they describe the snapshots just removed: a restart
-/// from one would leave a gap), and the temporaries NAME.tmp.PID that killed writes left. Only by
-/// name, like clearEarlierResults. A file that cannot be removed is a std::runtime_error naming it.
-/// Returns the number of later checkpoints removed.
-int clearResultsAfterCheckpoint(const std::filesystem::path& dir, int firstRewritten, long checkpointStep);
+/// CASE RUN` (which the continued run leaves incomplete: run it again), and the temporaries
+/// NAME.tmp.PID that killed writes left (the checkpoints' are removeCheckpointsAfter's,
+/// sim/Restart.hpp). Only by name, like clearEarlierResults. A file that cannot be removed is a
+/// std::runtime_error naming it.
+void clearResultsAfterCheckpoint(const std::filesystem::path& dir, int firstRewritten);
 
 /// Throws std::runtime_error naming the path when something in `dir` stands where the run will
 /// write: a directory where it writes a file (summary.json, a gauge's CSV, ...), or a file where it

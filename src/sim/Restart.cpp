@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -46,20 +47,41 @@ void checkMaterials(const CaseSpec& spec, const CheckpointState& s, const std::s
 
 fs::path checkpointPath(const fs::path& dir, long step) { return dir / fmt::format("checkpoint_{:010d}.bsph", step); }
 
+/// The step of a file named as checkpointPath names it (checkpoint_<10 digits>.bsph), else -1.
+static long checkpointStep(const fs::path& file) {
+    const std::string name = file.filename().string();
+    if (name.size() == 26 && name.rfind("checkpoint_", 0) == 0 && file.extension() == ".bsph" &&
+        std::all_of(name.begin() + 11, name.begin() + 21, [](char ch) { return ch >= '0' && ch <= '9'; }))
+        return std::stol(name.substr(11, 10));
+    return -1;
+}
+
 void pruneCheckpoints(const fs::path& dir, long step) {
     // Only names of this pattern, and only steps before the one just written: a checkpoint of a
     // later step is left for the run to reach (and overwrite) or for its user.
     std::vector<long> before;
     for (const auto& e : fs::directory_iterator(dir)) {
-        const std::string name = e.path().filename().string();
-        long k = -1;
-        if (name.size() == 26 && name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".bsph" &&
-            std::all_of(name.begin() + 11, name.begin() + 21, [](char ch) { return ch >= '0' && ch <= '9'; }))
-            k = std::stol(name.substr(11, 10));
+        const long k = checkpointStep(e.path());
         if (k >= 0 && k < step) before.push_back(k);
     }
     std::sort(before.begin(), before.end());
     for (std::size_t i = 0; i + 1 < before.size(); ++i) fs::remove(checkpointPath(dir, before[i]));
+}
+
+int removeCheckpointsAfter(const fs::path& dir, long step) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return 0;
+    static const std::regex kTemporary(R"(checkpoint_\d+\.bsph\.tmp\.\d+)");  // a killed write's
+    std::vector<fs::path> doomed;
+    int later = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (!e.is_regular_file(ec)) continue;
+        const bool after = checkpointStep(e.path()) > step;
+        later += after;
+        if (after || std::regex_match(e.path().filename().string(), kTemporary)) doomed.push_back(e.path());
+    }
+    for (const fs::path& f : doomed) fs::remove(f);
+    return later;
 }
 
 void exportCounters(const RunCounters& c, CheckpointState& s) {

@@ -42,6 +42,12 @@ std::filesystem::path checkpointPath(const std::filesystem::path& dir, long step
 /// of other names are not touched.
 void pruneCheckpoints(const std::filesystem::path& dir, long step);
 
+/// At a restart from the checkpoint of `step` into its run's folder (with clearResultsAfterCheckpoint):
+/// removes the checkpoints of later steps in `dir`, which describe the snapshots that removes (a
+/// restart from one would leave a gap), and the checkpoint temporaries NAME.bsph.tmp.PID that
+/// killed writes left. Returns the number of later checkpoints removed.
+int removeCheckpointsAfter(const std::filesystem::path& dir, long step);
+
 /// A checkpoint to restart from, read and checked against the case before anything is written.
 template <int D>
 struct RestartState {

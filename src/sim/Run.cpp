@@ -229,6 +229,13 @@ static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const R
     return res;
 }
 
+/// The command that continues a run from its checkpoint `file` (under mpirun for a distributed run).
+static std::string resumeCommand(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks, const fs::path& file) {
+    const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
+    return fmt::format("{}blastsph run {} -o {} --restart {}", launcher, spec.file.string(), opt.outDir.string(),
+                       file.string());
+}
+
 template <int D>
 static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     using clock = std::chrono::steady_clock;
@@ -320,13 +327,17 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             pairSteps0 = pairSteps;
             progress.resumeAt(sim.time());
             out.importState(s, s.time);
-            const int later = intoARunsFolder ? clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex(), sim.steps()) : 0;
+            int later = 0;
+            if (intoARunsFolder) {
+                clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex());
+                later = removeCheckpointsAfter(ckptDir, sim.steps());
+            }
             if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
             if (!opt.quiet) fmt::print(stderr, "blastsph: restarted from {} at t = {:.6e} s (step {})\n", opt.restart.string(), sim.time(), sim.steps());
             if (!opt.quiet && later > 0)
                 fmt::print(stderr, "blastsph: removed {} checkpoint{} of later steps from {}: the results after this "
                                    "checkpoint are written again\n",
-                           later, later == 1 ? "" : "s", (opt.outDir / "checkpoints").string());
+                           later, later == 1 ? "" : "s", ckptDir.string());
         } else {
             start = sim.conserved();
             out.sampleGauges(sim);
@@ -364,9 +375,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             res.stopped = true;
             res.message = fmt::format("stopped by {} at t = {:.6e} s (step {}); checkpoint {}",
                                       stop.byFile ? "a STOP file" : "a signal", sim.time(), sim.steps(), file.string());
-            const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
-            fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: {}blastsph run {} -o {} --restart {}\n",
-                       res.message, launcher, spec.file.string(), opt.outDir.string(), file.string());
+            fmt::print(stderr, "\nblastsph: {}\nblastsph: resume with: {}\n", res.message,
+                       resumeCommand(spec, opt, ranks, file));
         }
         progress.update(sim.time(), sim.steps(), particleSteps - particleSteps0, wall(), true);
         res.completed = !res.stopped;
@@ -391,9 +401,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             // A complete step's state (the limit is checked before a step): the run can go on
             // from it with a larger numerics.max_steps.
             const fs::path file = writeCheckpointNow();
-            const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
-            fmt::print(stderr, "blastsph: to go on, raise numerics.max_steps in {} and run: {}blastsph run {} -o {} --restart {}\n",
-                       spec.file.string(), launcher, spec.file.string(), opt.outDir.string(), file.string());
+            fmt::print(stderr, "blastsph: to go on, raise numerics.max_steps in {} and run: {}\n", spec.file.string(),
+                       resumeCommand(spec, opt, ranks, file));
             res.message += "; checkpoint " + file.string();
         }
     }
