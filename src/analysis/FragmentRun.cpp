@@ -4,11 +4,13 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <optional>
 #include <unistd.h>
 
 #include "analysis/Fragments.hpp"
 #include "analysis/SizeDistribution.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/DirectoryLock.hpp"
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
 #include "sim/Setup.hpp"
@@ -210,9 +212,19 @@ static void checkAnalysis(const CaseSpec& spec, const std::filesystem::path& dir
         throw std::runtime_error(dir.string() + ": exists and is not a directory (the output folder, -o)");
 }
 
+/// The analysis writes into `dir`, often a run's folder: while a run writes there (or another
+/// analysis), it is refused, as a second run would be (io/DirectoryLock.hpp). A folder that does
+/// not exist yet is not being written.
+static std::optional<DirectoryLock> lockOutputFolder(const std::filesystem::path& dir) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) return std::nullopt;
+    return std::optional<DirectoryLock>(std::in_place, dir);
+}
+
 std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,
                                   double thr) {
     checkAnalysis(spec, dir);
+    const auto lock = lockOutputFolder(dir);
     switch (spec.dim) {
         case 1: return analyseSnapshot<1>(spec, CaseLattice<1>(spec), vtu, dir, thr);
         case 2: return analyseSnapshot<2>(spec, CaseLattice<2>(spec), vtu, dir, thr);
@@ -308,6 +320,7 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
 std::string fragmentHistory(const CaseSpec& spec, const std::filesystem::path& run, const std::filesystem::path& dir,
                             double thr) {
     checkAnalysis(spec, dir);
+    const auto lock = lockOutputFolder(dir);
     const std::vector<std::filesystem::path> snaps = runSnapshots(run);
     switch (spec.dim) {
         case 1: return history<1>(spec, snaps, dir, thr);

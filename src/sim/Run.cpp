@@ -259,6 +259,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}', and the checkpoint is "
                 "not one of its run's: a restart continues its own run; give another -o", opt.outDir.string(), *other,
                 spec.name));
+        // The restart continues the folder's snapshot collection (Outputs::importState): one it
+        // cannot read is refused now, before used_parameters.toml or a gauge record is rewritten.
+        if (const fs::path pvd = opt.outDir / "snapshots.pvd"; fs::exists(pvd)) PvdSeries(pvd).load();
     }
     printCaseWarnings(spec);  // only now: a case the set-up refuses gets its error alone
     // A time step so small that the run cannot end within max_steps (check's estimate says so too;

@@ -5,6 +5,7 @@
 // snapshot file (analysis/FragmentRun.hpp), whose errors name the file at fault.
 #include "analysis/Fragments.hpp"
 #include "analysis/FragmentRun.hpp"
+#include "io/DirectoryLock.hpp"
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
 #include "sim/Charges.hpp"
@@ -1167,6 +1168,15 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
         std::ofstream(run / "snapshots" / "snap_0002.vtu", std::ios::binary) << bytes.substr(0, 1000);
     }
     EXPECT_NE(errorOf([&] { fragmentHistory(spec, run, run, 0.9); }).find("snap_0002.vtu"), std::string::npos);
+    {  // a run writing into the folder (it holds the folder's lock): refused, nothing touched
+        const DirectoryLock running(run);
+        const std::string what = errorOf([&] { fragmentHistory(spec, run, run, 0.9); });
+        EXPECT_NE(what.find("another blastsph run"), std::string::npos) << what;
+        EXPECT_NE(what.find(run.string()), std::string::npos) << what;
+        const SnapshotOfABar one(3);
+        EXPECT_NE(errorOf([&] { fragmentsFromSnapshot(one.spec, one.vtu, run, 0.9); }).find("another blastsph run"),
+                  std::string::npos);
+    }
     {
         std::ifstream f(run / "fragments_history.csv");
         std::stringstream t;

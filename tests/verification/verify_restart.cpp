@@ -771,3 +771,27 @@ TEST(Gauges, SamplesAreTheFirstStepOfEachInterval) {
     EXPECT_LT(got.size(), every_step.size());
     fs::remove_all(dir);
 }
+
+// A restart into a run's folder whose snapshots.pvd cannot be read is refused before it writes
+// anything: used_parameters.toml, the gauge records and every other file stay as they were (the
+// collection used to be read only after those were rewritten).
+TEST(Restart, AnUnreadableSnapshotCollectionIsRefusedBeforeAnyOutput) {
+    const fs::path d = fresh("pvd");
+    const fs::path out = d / "out";
+    const fs::path ckpt = firstCheckpointOfAShortRun(out);
+    ASSERT_TRUE(fs::exists(out / "snapshots.pvd"));
+    std::ofstream(out / "snapshots.pvd", std::ios::binary) << "<VTKFile type=\"Collection\"><Collection><DataSet timestep=";
+    std::vector<std::pair<fs::path, std::string>> before;
+    for (const auto& e : fs::recursive_directory_iterator(out))
+        if (e.is_regular_file()) before.emplace_back(e.path(), slurp(e.path()));
+    // continued further, which a restart accepts: its used_parameters.toml would differ
+    const fs::path longer = variantCase(d, {{"end_time = 4e-6", "end_time = 5e-6"}});
+    const auto [rc, log] = runLogged(longer.string() + " -o " + out.string() + " --restart " + ckpt.string(), d / "err.txt");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find((out / "snapshots.pvd").string()), std::string::npos) << log;
+    std::size_t files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(out)) files += e.is_regular_file() ? 1 : 0;
+    EXPECT_EQ(files, before.size()) << "a refused restart wrote into " << out;
+    for (const auto& [path, bytes] : before) EXPECT_TRUE(slurp(path) == bytes) << "a refused restart changed " << path;
+    fs::remove_all(d);
+}
