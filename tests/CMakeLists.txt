@@ -47,6 +47,7 @@ set(BLASTSPH_VERIFICATION_TESTS
   verify_restart
   verify_gradient_correction
   verify_continuity
+  verify_rock_pair_sums
 )
 foreach(t ${BLASTSPH_VERIFICATION_TESTS})
   add_executable(${t} verification/${t}.cpp)

@@ -35,6 +35,10 @@
 //          its internal energy far below zero. The sum is Eq. 21's, so energy is still conserved
 //          exactly. "even" keeps Eq. 21's half-and-half split, which hands an expanded product
 //          particle half the work of the rock's stress (docs/design.md).
+// A block of rock neighbours of a rock particle (without the gradient correction) takes the staged
+// terms of RockPairTerms.hpp, which vectorise; every other block goes pair by pair. Both give the
+// same sums to the bit, and both loops are compiled for AVX2 and for the baseline x86-64
+// (BLASTSPH_X86_CLONES, PairTerms.hpp), which give the same results too.
 // In a distributed run (core/Ranks.hpp) each rank loops over its own share of the particles a, and
 // each pass ends by exchanging the shares' results.
 // With numerics.gradient_correction every grad_a W_ab above is (L_a + L_b)/2 grad_a W_ab, L from
@@ -47,6 +51,8 @@
 #include "sim/Simulation.hpp"
 #include "physics/ArtificialStress.hpp"
 #include "sim/NeighbourBlock.hpp"
+#include "sim/PairTerms.hpp"
+#include "sim/RockPairTerms.hpp"
 #include "sph/Kernel.hpp"
 
 namespace blastsph {
@@ -69,6 +75,23 @@ struct KinematicSums {
         drho -= mb * vba.dot(gradW);
         gradv += volume * vba * gradW.transpose();
     }
+    /// The terms of a block of rock neighbours (RockPairTerms.hpp), in neighbour order: the same
+    /// sums as addXsph and addRates pair by pair.
+    void addBlock(const RockKinematicTerms<D>& t, const NeighbourBlock<D>& k, std::size_t m) {
+        Vec x = xsph;  // in registers
+        Tensor g = gradv;
+        double dr = drho;
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!k.apart(j)) continue;  // coincident: no direction, no contribution
+            for (int d = 0; d < D; ++d) x[d] += t.xsphCoef[j] * t.vba[d][j];
+            dr -= t.drho[j];
+            for (int e = 0; e < D; ++e)
+                for (int d = 0; d < D; ++d) g(d, e) += (t.volume[j] * t.vba[d][j]) * t.gradW[e][j];
+        }
+        xsph = x;
+        gradv = g;
+        drho = dr;
+    }
     template <class Parts>
     void store(Parts& P, std::size_t a, double rhoa, bool volumeForm) const {
         P.drhodt[a] = volumeForm ? -rhoa * gradv.trace() : drho;
@@ -77,24 +100,6 @@ struct KinematicSums {
         P.xsph[a] = xsph;
     }
 };
-
-/// 1/rho_b and 1/rho_ab (rho_ab = (rho_a + rho_b)/2) from one division.
-struct PairDensity {
-    double invRhoB, invRhoBar;
-    PairDensity(double rhoa, double rhob) {
-        const double inv = 1.0 / (rhob * (rhoa + rhob));
-        invRhoB = (rhoa + rhob) * inv;
-        invRhoBar = 2.0 * rhob * inv;
-    }
-};
-
-/// Monaghan artificial viscosity Pi_ab, Eqs. 22-23 (beta = betaOverAlpha alpha); vx = v_ab . x_ab.
-inline double monaghanPi(double vx, double r, double hab, double alpha, double cbar, double invRhoBar,
-                         double betaOverAlpha) {
-    // branch-free: mu = 0 (so Pi = 0) for separating pairs, whose sign is unpredictable
-    const double mu = hab * std::min(vx, 0.0) / (r * r + 0.01 * hab * hab);
-    return (-alpha * cbar * mu + betaOverAlpha * alpha * mu * mu) * invRhoBar;
-}
 
 /// The per-pair terms of the gas pair loop for one block of neighbours (pairPassGas), in three
 /// stages: gather the neighbours' fields through the list, compute every term with no loads
@@ -165,7 +170,7 @@ template <int D>
 inline typename Dim<D>::Vec pairGradient(const NeighbourBlock<D>& k, std::size_t j, const typename Dim<D>::Tensor* L,
                                          std::size_t a, std::size_t b) {
     if (!L) return k.gradW(j);
-    return 0.5 * ((L[a] + L[b]) * k.gradW(j));
+    return 0.5 * productInOrder(typename Dim<D>::Tensor(L[a] + L[b]), k.gradW(j));
 }
 
 }  // namespace
@@ -180,13 +185,6 @@ void Simulation<D>::pairForces() {
         pairPassGas();
     }
 }
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-// flatten: everything the loop calls is compiled into each version (clang cannot combine the two)
-#define BLASTSPH_X86_CLONES __attribute__((flatten, target_clones("avx2", "default")))
-#else
-#define BLASTSPH_X86_CLONES
-#endif
 
 /// The gas pair loop of pairPassGas. With GCC on x86-64 it is compiled twice, for AVX2 and for
 /// the baseline x86-64 (SSE2), and the CPU picks one at load time: the AVX2 version runs the
@@ -249,72 +247,191 @@ void Simulation<D>::pairPassGas() {
     exchangeShares(P_.drhodt, P_.divv, P_.xsph, P_.dvdt, P_.dedt);
 }
 
+/// The settings of pass 1 (numerics.continuity and numerics.solid_rates).
+struct KinematicSettings {
+    bool volumeForm, solidEq19, bounded, solidOwnRates;  // "volume"; "volume_gas"; "volume_bounded"
+};
+
+/// Pass 1 of particle a (the header comment): its density rate, velocity gradient, div v and XSPH
+/// sum, and for a gas particle next to rock its interface stress (Eqs. 25-27), written to a's own
+/// entries of P. Compiled as forceSums; blocks of rock neighbours of a rock particle go the staged
+/// way (RockPairTerms.hpp), every other block pair by pair.
+template <int D, class Parts, class Grid>
+static BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const std::vector<std::uint8_t>& isSolid,
+                                              const typename Dim<D>::Tensor* L, const KinematicSettings& s,
+                                              RockKinematicTerms<D>& rock, std::size_t a) {
+    using Vec = typename Dim<D>::Vec;
+    const Vec va = P.v[a];
+    const double rhoa = P.rho[a];
+    const bool gasA = !isSolid[P.material[a]];
+    KinematicSums<D> sums;
+    Mat3 rockSum = Mat3::Zero();
+    double rockWeight = 0;
+    auto pair = [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+        if (!k.apart(j)) return;  // coincident: no direction, no contribution
+        const Vec vba = P.v[b] - va;
+        const double mb = P.mass[b];
+        const PairDensity rb(rhoa, P.rho[b]);
+        sums.addXsph(mb * rb.invRhoBar, k.W[j], vba);
+        // a solid's density rate and velocity gradient come from its solid neighbours only
+        // (numerics.solid_rates, see the header comment)
+        if (s.solidOwnRates && !gasA && !isSolid[P.material[b]]) return;
+        const double volumeB = s.bounded && gasA ? mb / std::max(rhoa, P.rho[b]) : mb * rb.invRhoB;
+        sums.addRates(mb, volumeB, pairGradient<D>(k, j, L, a, b), vba);
+        if (gasA && isSolid[P.material[b]]) {
+            const double w = (mb * rb.invRhoB) * k.W[j];
+            rockSum += w * P.stress[b];
+            rockWeight += w;
+        }
+    };
+    const bool rockA = !gasA && !L;  // its blocks of rock neighbours go the staged way
+    forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
+        if (rockA && allRock(P, isSolid, list, m)) {
+            rock.gather(P, va, list, m);
+            rock.compute(k, m, rhoa);
+            sums.addBlock(rock, k, m);
+            return;
+        }
+        for (std::size_t j = 0; j < m; ++j) pair(k, j, list[j]);
+    });
+    sums.store(P, a, rhoa, s.volumeForm && !(s.solidEq19 && !gasA));
+    if (gasA) {
+        P.touchesRock[a] = rockWeight > 0;
+        if (rockWeight > 0) {
+            // Eqs. 25-27: interface stress of the dummy gas particle
+            const Mat3 sigmaHat = rockSum / rockWeight;
+            Mat3 sigmaTilde = sigmaHat;
+            for (int k = 0; k < 3; ++k) sigmaTilde(k, k) = 2.0 * (-P.p[a]) - sigmaHat(k, k);
+            P.interfaceSigmaOverRho2[a] = sigmaTilde.template topLeftCorner<D, D>() / (rhoa * rhoa);
+        }
+    }
+}
+
 template <int D>
 void Simulation<D>::pairPass1() {
-    const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
-    const bool volumeForm = spec_.numerics.volumeContinuity;
-    const bool solidEq19 = spec_.numerics.volumeContinuityGasOnly;  // "volume_gas": solids use Eq. 19
-    const bool bounded = volumeForm && spec_.numerics.volumeContinuityBounded;  // "volume_bounded"
-    const bool solidOwnRates = spec_.numerics.solidRatesFromSolids;
+    const auto& nu = spec_.numerics;
+    const KinematicSettings settings{nu.volumeContinuity, nu.volumeContinuityGasOnly,
+                                     nu.volumeContinuity && nu.volumeContinuityBounded, nu.solidRatesFromSolids};
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
     pass1Balance_.prepare();
 #pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
         const auto [first, last] = pass1Balance_.range(grid_);
         const double start = omp_get_wtime();
-        for (std::size_t a = first; a < last; ++a) {
-            const Vec va = P_.v[a];
-            const double rhoa = P_.rho[a];
-            const bool gasA = !isSolid[P_.material[a]];
-            KinematicSums<D> sums;
-            Mat3 rockSum = Mat3::Zero();
-            double rockWeight = 0;
-            forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
-                if (!k.apart(j)) return;  // coincident: no direction, no contribution
-                const Vec vba = P_.v[b] - va;
-                const double mb = P_.mass[b];
-                const PairDensity rb(rhoa, P_.rho[b]);
-                sums.addXsph(mb * rb.invRhoBar, k.W[j], vba);
-                // a solid's density rate and velocity gradient come from its solid neighbours only
-                // (numerics.solid_rates, see the header comment)
-                if (solidOwnRates && !gasA && !isSolid[P_.material[b]]) return;
-                const double volumeB = bounded && gasA ? mb / std::max(rhoa, P_.rho[b]) : mb * rb.invRhoB;
-                sums.addRates(mb, volumeB, pairGradient<D>(k, j, L, a, b), vba);
-                if (gasA && isSolid[P_.material[b]]) {
-                    const double w = (mb * rb.invRhoB) * k.W[j];
-                    rockSum += w * P_.stress[b];
-                    rockWeight += w;
-                }
-            });
-            sums.store(P_, a, rhoa, volumeForm && !(solidEq19 && !gasA));
-            if (gasA) {
-                P_.touchesRock[a] = rockWeight > 0;
-                if (rockWeight > 0) {
-                    // Eqs. 25-27: interface stress of the dummy gas particle
-                    const Mat3 sigmaHat = rockSum / rockWeight;
-                    Mat3 sigmaTilde = sigmaHat;
-                    for (int k = 0; k < 3; ++k) sigmaTilde(k, k) = 2.0 * (-P_.p[a]) - sigmaHat(k, k);
-                    P_.interfaceSigmaOverRho2[a] = sigmaTilde.template topLeftCorner<D, D>() / (rhoa * rhoa);
-                }
-            }
-        }
+        RockKinematicTerms<D> rock;
+        for (std::size_t a = first; a < last; ++a) kinematicSums<D>(P_, grid_, isSolidMaterial_, L, settings, rock, a);
         pass1Balance_.record(omp_get_wtime() - start);
     }
     pass1Balance_.update();
     exchangeShares(P_.drhodt, P_.gradv, P_.divv, P_.xsph, P_.touchesRock, P_.interfaceSigmaOverRho2);
 }
 
+/// The settings of pass 2 (numerics).
+struct ForceSettings {
+    bool useR, productForm, ownPressureWork;  // artificial stress; interface_form, interface_energy
+    int nR;                                   // the artificial stress's exponent n
+    double betaOverAlpha;
+};
+
+/// Pass 2 of particle a (Eqs. 20-23, 28-29; the header comment): its acceleration, internal energy
+/// rate and the rate of work it hands to the interface account. Compiled for AVX2 and for the
+/// baseline x86-64, as gasPairLoop (BLASTSPH_X86_CLONES); blocks of rock neighbours of a rock
+/// particle go the staged way (RockPairTerms.hpp), every other block pair by pair.
+template <int D, class Parts, class Grid>
+static BLASTSPH_X86_CLONES void forceSums(const Parts& P, const Grid& grid, const std::vector<std::uint8_t>& isSolid,
+                                          const typename Dim<D>::Tensor* L, const ForceSettings& s,
+                                          RockForceTerms<D>& rock, std::size_t a, typename Dim<D>::Vec& accOut,
+                                          double& dedtOut, double& toInterfaceOut) {
+    using K = CubicSpline<D>;
+    using Vec = typename Dim<D>::Vec;
+    using Tensor = typename Dim<D>::Tensor;
+    const Vec va = P.v[a];
+    const double rhoa = P.rho[a], ca = P.c[a], alphaa = P.alpha[a];
+    const bool solidA = isSolid[P.material[a]];
+    const bool ifaceA = !solidA && P.touchesRock[a];
+    Vec acc = Vec::Zero();
+    double dedt = 0, toInterface = 0;
+    auto pair = [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
+        if (!k.apart(j)) return;  // coincident: no direction, no pair force
+        const bool solidB = isSolid[P.material[b]];
+        const Vec gradW = pairGradient<D>(k, j, L, a, b);
+        const Vec vab = va - P.v[b];
+        const double rhob = P.rho[b];
+        const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P.alpha[b]),
+                                     0.5 * (ca + P.c[b]), 2.0 / (rhoa + rhob), s.betaOverAlpha);
+        // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
+        const Tensor& sa = (ifaceA && solidB) ? P.interfaceSigmaOverRho2[a] : P.sigmaOverRho2[a];
+        const Tensor& sb = (!solidB && solidA && P.touchesRock[b]) ? P.interfaceSigmaOverRho2[b] : P.sigmaOverRho2[b];
+        Tensor T;
+        const bool gasRock = solidA != solidB;
+        if (gasRock && s.productForm) {
+            // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
+            const double q = rhoa / rhob;
+            T = sa * q + sb / q;
+        } else {
+            T = sa + sb;
+        }
+        if (s.useR && (solidA || solidB)) {
+            // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
+            const double dd = 0.5 * (P.spacing[a] + P.spacing[b]);
+            T += (P.artificialStress[a] + P.artificialStress[b]) *
+                 artificialStressFactor(k.W[j], K::value(dd, k.hab[j]), s.nR);
+        }
+        const Vec TgradW = productInOrder(T, gradW) - Pi * gradW;  // the viscous term -Pi I applied directly
+        const double mb = P.mass[b];
+        acc += mb * TgradW;
+        if (gasRock && s.ownPressureWork) {
+            // the gas side's share: the work of its own pressure only
+            const double pGas = solidA ? P.p[b] : P.p[a];
+            const double rhoGas = solidA ? rhob : rhoa;
+            const double pOverRho2 = pGas / (s.productForm ? rhoa * rhob : rhoGas * rhoGas);
+            const double gasShare = -vab.dot(gradW) * pOverRho2;
+            if (solidA) {
+                // the rock's: the pair's viscous work; the rest of the stress work to the account
+                dedt += mb * Pi * vab.dot(gradW);
+                toInterface -= mb * (vab.dot(productInOrder(T, gradW)) - gasShare);
+            } else {
+                dedt -= mb * gasShare;
+            }
+        } else {
+            dedt -= 0.5 * mb * vab.dot(TgradW);
+        }
+    };
+    const bool rockA = solidA && !L;  // its blocks of rock neighbours go the staged way
+    forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
+        if (rockA && allRock(P, isSolid, list, m)) {
+            rock.gather(P, va, list, m, s.useR);
+            if (s.useR)
+                rock.template compute<true>(k, m, rhoa, ca, alphaa, P.sigmaOverRho2[a], P.artificialStress[a],
+                                            P.spacing[a], s.nR, s.betaOverAlpha);
+            else
+                rock.template compute<false>(k, m, rhoa, ca, alphaa, P.sigmaOverRho2[a], P.artificialStress[a],
+                                             P.spacing[a], s.nR, s.betaOverAlpha);
+            // the sums in neighbour order, in registers (the captured ones may alias the terms)
+            Vec sumAcc = acc;
+            double sumDedt = dedt;
+            for (std::size_t j = 0; j < m; ++j) {
+                if (!k.apart(j)) continue;  // coincident: no direction, no pair force
+                for (int d = 0; d < D; ++d) sumAcc[d] += rock.acc[d][j];
+                sumDedt -= rock.dedt[j];
+            }
+            acc = sumAcc;
+            dedt = sumDedt;
+            return;
+        }
+        for (std::size_t j = 0; j < m; ++j) pair(k, j, list[j]);
+    });
+    accOut = acc;
+    dedtOut = dedt;
+    toInterfaceOut = toInterface;
+}
+
 template <int D>
 void Simulation<D>::pairPass2() {
-    using K = CubicSpline<D>;
     const auto& nu = spec_.numerics;
     const std::size_t n = P_.size();
-    const std::vector<std::uint8_t>& isSolid = isSolidMaterial_;
-    const bool useR = nu.artificialStress;
-    const bool productForm = nu.interfaceProductForm;
-    const bool ownPressureWork = nu.interfaceOwnPressureWork;
-    const int nR = static_cast<int>(nu.artificialStressN);
-    const double betaOverAlpha = nu.betaOverAlpha;
+    const ForceSettings settings{nu.artificialStress, nu.interfaceProductForm, nu.interfaceOwnPressureWork,
+                                 static_cast<int>(nu.artificialStressN), nu.betaOverAlpha};
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
     interfaceWorkRate_.resize(n);
     pass2Balance_.prepare();
@@ -322,64 +439,9 @@ void Simulation<D>::pairPass2() {
     {
         const auto [first, last] = pass2Balance_.range(grid_);
         const double start = omp_get_wtime();
-        for (std::size_t a = first; a < last; ++a) {
-            const Vec va = P_.v[a];
-            const double rhoa = P_.rho[a], ca = P_.c[a], alphaa = P_.alpha[a];
-            const bool solidA = isSolid[P_.material[a]];
-            const bool ifaceA = !solidA && P_.touchesRock[a];
-            Vec acc = Vec::Zero();
-            double dedt = 0, toInterface = 0;
-            forNeighbourBlocks<D>(P_, grid_, a, [&](const NeighbourBlock<D>& k, std::size_t j, std::size_t b) {
-                if (!k.apart(j)) return;  // coincident: no direction, no pair force
-                const bool solidB = isSolid[P_.material[b]];
-                const Vec gradW = pairGradient<D>(k, j, L, a, b);
-                const Vec vab = va - P_.v[b];
-                const double rhob = P_.rho[b];
-                const double Pi = monaghanPi(vab.dot(k.xab[j]), k.r[j], k.hab[j], 0.5 * (alphaa + P_.alpha[b]),
-                                             0.5 * (ca + P_.c[b]), 2.0 / (rhoa + rhob), betaOverAlpha);
-                // Stresses: gas-rock pairs use the interface stress for the gas side (Eq. 28).
-                const Tensor& sa = (ifaceA && solidB) ? P_.interfaceSigmaOverRho2[a] : P_.sigmaOverRho2[a];
-                const Tensor& sb = (!solidB && solidA && P_.touchesRock[b]) ? P_.interfaceSigmaOverRho2[b]
-                                                                             : P_.sigmaOverRho2[b];
-                Tensor T;
-                const bool gasRock = solidA != solidB;
-                if (gasRock && productForm) {
-                    // gas-rock pair: (sigma_a + sigma~_b)/(rho_a rho_b), see the header comment
-                    const double q = rhoa / rhob;
-                    T = sa * q + sb / q;
-                } else {
-                    T = sa + sb;
-                }
-                if (useR && (solidA || solidB)) {
-                    // Artificial stress (Gray, Monaghan & Swift 2001), Eq. 29: f = W(r)/W(dd)
-                    const double dd = 0.5 * (P_.spacing[a] + P_.spacing[b]);
-                    T += (P_.artificialStress[a] + P_.artificialStress[b]) *
-                         artificialStressFactor(k.W[j], K::value(dd, k.hab[j]), nR);
-                }
-                const Vec TgradW = T * gradW - Pi * gradW;  // the viscous term -Pi I applied directly
-                const double mb = P_.mass[b];
-                acc += mb * TgradW;
-                if (gasRock && ownPressureWork) {
-                    // the gas side's share: the work of its own pressure only
-                    const double pGas = solidA ? P_.p[b] : P_.p[a];
-                    const double rhoGas = solidA ? rhob : rhoa;
-                    const double pOverRho2 = pGas / (productForm ? rhoa * rhob : rhoGas * rhoGas);
-                    const double gasShare = -vab.dot(gradW) * pOverRho2;
-                    if (solidA) {
-                        // the rock's: the pair's viscous work; the rest of the stress work to the account
-                        dedt += mb * Pi * vab.dot(gradW);
-                        toInterface -= mb * (vab.dot(T * gradW) - gasShare);
-                    } else {
-                        dedt -= mb * gasShare;
-                    }
-                } else {
-                    dedt -= 0.5 * mb * vab.dot(TgradW);
-                }
-            });
-            P_.dvdt[a] = acc;
-            P_.dedt[a] = dedt;
-            interfaceWorkRate_[a] = toInterface;
-        }
+        RockForceTerms<D> rock;
+        for (std::size_t a = first; a < last; ++a)
+            forceSums<D>(P_, grid_, isSolidMaterial_, L, settings, rock, a, P_.dvdt[a], P_.dedt[a], interfaceWorkRate_[a]);
         pass2Balance_.record(omp_get_wtime() - start);
     }
     pass2Balance_.update();
