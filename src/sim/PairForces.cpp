@@ -38,7 +38,9 @@
 // A block of rock neighbours of a rock particle (without the gradient correction) takes the staged
 // terms of RockPairTerms.hpp, which vectorise; every other block goes pair by pair. Both give the
 // same sums to the bit, and both loops are compiled for AVX2 and for the baseline x86-64
-// (BLASTSPH_X86_CLONES, PairTerms.hpp), which give the same results too.
+// (BLASTSPH_X86_CLONES, PairTerms.hpp), which give the same results too. A rock particle whose
+// neighbours are all rock needs nothing from pass 1 for pass 2: pass 1 takes its pass-2 sums in
+// the same sweep (kinematicSums), and pass 2 skips it.
 // In a distributed run (core/Ranks.hpp) each rank loops over its own share of the particles a, and
 // each pass ends by exchanging the shares' results.
 // With numerics.gradient_correction every grad_a W_ab above is (L_a + L_b)/2 grad_a W_ab, L from
@@ -247,19 +249,76 @@ void Simulation<D>::pairPassGas() {
     exchangeShares(P_.drhodt, P_.divv, P_.xsph, P_.dvdt, P_.dedt);
 }
 
+/// The settings of pass 2 (numerics).
+struct ForceSettings {
+    bool useR, productForm, ownPressureWork;  // artificial stress; interface_form, interface_energy
+    int nR;                                   // the artificial stress's exponent n
+    double betaOverAlpha;
+};
+
+inline ForceSettings forceSettings(const NumericsSpec& nu) {
+    return {nu.artificialStress, nu.interfaceProductForm, nu.interfaceOwnPressureWork,
+            static_cast<int>(nu.artificialStressN), nu.betaOverAlpha};
+}
+
+/// Pass 2's sums over a block of rock neighbours of a rock particle a (RockPairTerms.hpp), added
+/// to acc and dedt in neighbour order (kept in registers: the captured sums may alias the terms).
+template <int D, class Parts>
+inline void addRockForces(const Parts& P, std::size_t a, const ForceSettings& s, RockForceTerms<D>& rock,
+                          const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m,
+                          typename Dim<D>::Vec& acc, double& dedt) {
+    rock.gather(P, P.v[a], list, m, s.useR);
+    if (s.useR)
+        rock.template compute<true>(k, m, P.rho[a], P.c[a], P.alpha[a], P.sigmaOverRho2[a], P.artificialStress[a],
+                                    P.spacing[a], s.nR, s.betaOverAlpha);
+    else
+        rock.template compute<false>(k, m, P.rho[a], P.c[a], P.alpha[a], P.sigmaOverRho2[a], P.artificialStress[a],
+                                     P.spacing[a], s.nR, s.betaOverAlpha);
+    typename Dim<D>::Vec sumAcc = acc;
+    double sumDedt = dedt;
+    for (std::size_t j = 0; j < m; ++j) {
+        if (!k.apart(j)) continue;  // coincident: no direction, no pair force
+        for (int d = 0; d < D; ++d) sumAcc[d] += rock.acc[d][j];
+        sumDedt -= rock.dedt[j];
+    }
+    acc = sumAcc;
+    dedt = sumDedt;
+}
+
 /// The settings of pass 1 (numerics.continuity and numerics.solid_rates).
 struct KinematicSettings {
     bool volumeForm, solidEq19, bounded, solidOwnRates;  // "volume"; "volume_gas"; "volume_bounded"
+};
+
+/// Whether pass 1 does pass 2's work for rock among rock (kinematicSums). Measured in 2D (the
+/// paper's rock blast: -7% on one thread, -8% on two) and in 3D (rock_blast_3d: +6-7%, so off
+/// there; docs/benchmarks.md); 1D has one block of neighbours per particle, as 2D.
+template <int D>
+constexpr bool kFusedPasses = D < 3;
+
+/// Where pass 1 does pass 2's work too (kinematicSums).
+template <int D>
+struct FusedForces {
+    const ForceSettings& settings;
+    RockForceTerms<D>& terms;
+    std::uint8_t* done;       ///< per particle: 1 where pass 2's results are written here
+    double* interfaceWork;    ///< per particle: the rate of work to the interface account (0 here)
 };
 
 /// Pass 1 of particle a (the header comment): its density rate, velocity gradient, div v and XSPH
 /// sum, and for a gas particle next to rock its interface stress (Eqs. 25-27), written to a's own
 /// entries of P. Compiled as forceSums; blocks of rock neighbours of a rock particle go the staged
 /// way (RockPairTerms.hpp), every other block pair by pair.
+/// A rock particle whose neighbours are all rock needs nothing from pass 1 for its pass 2 (which
+/// reads no interface stress then): with `fused`, its pass-2 sums are taken in the same sweep over
+/// its neighbours, one kernel evaluation per pair instead of two, and written (dv/dt, de/dt, no
+/// interface work) with done[a] = 1; pass 2 then skips it. The sums are pass 2's own, term for
+/// term and in the same order.
 template <int D, class Parts, class Grid>
 static BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const std::vector<std::uint8_t>& isSolid,
                                               const typename Dim<D>::Tensor* L, const KinematicSettings& s,
-                                              RockKinematicTerms<D>& rock, std::size_t a) {
+                                              RockKinematicTerms<D>& rock, const FusedForces<D>* fused,
+                                              std::size_t a) {
     using Vec = typename Dim<D>::Vec;
     const Vec va = P.v[a];
     const double rhoa = P.rho[a];
@@ -285,16 +344,29 @@ static BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const 
         }
     };
     const bool rockA = !gasA && !L;  // its blocks of rock neighbours go the staged way
+    bool withForces = rockA && fused;  // pass 2 here too, while every block is one of rock
+    Vec acc = Vec::Zero();
+    double dedt = 0;
     forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
         if (rockA && allRock(P, isSolid, list, m)) {
             rock.gather(P, va, list, m);
             rock.compute(k, m, rhoa);
             sums.addBlock(rock, k, m);
+            if (withForces) addRockForces<D>(P, a, fused->settings, fused->terms, k, list, m, acc, dedt);
             return;
         }
+        withForces = false;  // pass 2 does it
         for (std::size_t j = 0; j < m; ++j) pair(k, j, list[j]);
     });
     sums.store(P, a, rhoa, s.volumeForm && !(s.solidEq19 && !gasA));
+    if (fused) {
+        fused->done[a] = withForces;
+        if (withForces) {
+            P.dvdt[a] = acc;
+            P.dedt[a] = dedt;
+            fused->interfaceWork[a] = 0.0;
+        }
+    }
     if (gasA) {
         P.touchesRock[a] = rockWeight > 0;
         if (rockWeight > 0) {
@@ -313,25 +385,24 @@ void Simulation<D>::pairPass1() {
     const KinematicSettings settings{nu.volumeContinuity, nu.volumeContinuityGasOnly,
                                      nu.volumeContinuity && nu.volumeContinuityBounded, nu.solidRatesFromSolids};
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
+    const ForceSettings forces = forceSettings(nu);
+    passTwoDone_.resize(P_.size());
+    interfaceWorkRate_.resize(P_.size());
     pass1Balance_.prepare();
 #pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
         const auto [first, last] = pass1Balance_.range(grid_);
         const double start = omp_get_wtime();
         RockKinematicTerms<D> rock;
-        for (std::size_t a = first; a < last; ++a) kinematicSums<D>(P_, grid_, isSolidMaterial_, L, settings, rock, a);
+        RockForceTerms<D> forceTerms;
+        const FusedForces<D> fused{forces, forceTerms, passTwoDone_.data(), interfaceWorkRate_.data()};
+        for (std::size_t a = first; a < last; ++a)
+            kinematicSums<D>(P_, grid_, isSolidMaterial_, L, settings, rock, kFusedPasses<D> ? &fused : nullptr, a);
         pass1Balance_.record(omp_get_wtime() - start);
     }
     pass1Balance_.update();
     exchangeShares(P_.drhodt, P_.gradv, P_.divv, P_.xsph, P_.touchesRock, P_.interfaceSigmaOverRho2);
 }
-
-/// The settings of pass 2 (numerics).
-struct ForceSettings {
-    bool useR, productForm, ownPressureWork;  // artificial stress; interface_form, interface_energy
-    int nR;                                   // the artificial stress's exponent n
-    double betaOverAlpha;
-};
 
 /// Pass 2 of particle a (Eqs. 20-23, 28-29; the header comment): its acceleration, internal energy
 /// rate and the rate of work it hands to the interface account. Compiled for AVX2 and for the
@@ -400,23 +471,7 @@ static BLASTSPH_X86_CLONES void forceSums(const Parts& P, const Grid& grid, cons
     const bool rockA = solidA && !L;  // its blocks of rock neighbours go the staged way
     forEachNeighbourBlock<D>(P, grid, a, [&](const NeighbourBlock<D>& k, const std::uint32_t* list, std::size_t m) {
         if (rockA && allRock(P, isSolid, list, m)) {
-            rock.gather(P, va, list, m, s.useR);
-            if (s.useR)
-                rock.template compute<true>(k, m, rhoa, ca, alphaa, P.sigmaOverRho2[a], P.artificialStress[a],
-                                            P.spacing[a], s.nR, s.betaOverAlpha);
-            else
-                rock.template compute<false>(k, m, rhoa, ca, alphaa, P.sigmaOverRho2[a], P.artificialStress[a],
-                                             P.spacing[a], s.nR, s.betaOverAlpha);
-            // the sums in neighbour order, in registers (the captured ones may alias the terms)
-            Vec sumAcc = acc;
-            double sumDedt = dedt;
-            for (std::size_t j = 0; j < m; ++j) {
-                if (!k.apart(j)) continue;  // coincident: no direction, no pair force
-                for (int d = 0; d < D; ++d) sumAcc[d] += rock.acc[d][j];
-                sumDedt -= rock.dedt[j];
-            }
-            acc = sumAcc;
-            dedt = sumDedt;
+            addRockForces<D>(P, a, s, rock, k, list, m, acc, dedt);
             return;
         }
         for (std::size_t j = 0; j < m; ++j) pair(k, j, list[j]);
@@ -430,10 +485,8 @@ template <int D>
 void Simulation<D>::pairPass2() {
     const auto& nu = spec_.numerics;
     const std::size_t n = P_.size();
-    const ForceSettings settings{nu.artificialStress, nu.interfaceProductForm, nu.interfaceOwnPressureWork,
-                                 static_cast<int>(nu.artificialStressN), nu.betaOverAlpha};
+    const ForceSettings settings = forceSettings(nu);
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
-    interfaceWorkRate_.resize(n);
     pass2Balance_.prepare();
 #pragma omp parallel  // one contiguous range per thread, sized to the threads' speeds (LoadBalance)
     {
@@ -441,7 +494,9 @@ void Simulation<D>::pairPass2() {
         const double start = omp_get_wtime();
         RockForceTerms<D> rock;
         for (std::size_t a = first; a < last; ++a)
-            forceSums<D>(P_, grid_, isSolidMaterial_, L, settings, rock, a, P_.dvdt[a], P_.dedt[a], interfaceWorkRate_[a]);
+            if (!(kFusedPasses<D> && passTwoDone_[a]))  // else pass 1 has written a's results (kinematicSums)
+                forceSums<D>(P_, grid_, isSolidMaterial_, L, settings, rock, a, P_.dvdt[a], P_.dedt[a],
+                             interfaceWorkRate_[a]);
         pass2Balance_.record(omp_get_wtime() - start);
     }
     pass2Balance_.update();

@@ -174,6 +174,8 @@ private:
     /// Per particle, the specific rate of gas-rock pair work that goes to the interface account
     /// (nonzero only for rock next to gas; pass 2), its mass-weighted sum and the account itself.
     std::vector<double> interfaceWorkRate_;
+    /// Per particle: 1 where pass 1 has done its pass-2 sums (a rock particle among rock only)
+    std::vector<std::uint8_t> passTwoDone_;
     double interfaceWorkTotalRate_ = 0, interfaceWork_ = 0;
     long steps_ = 0;
 };
