@@ -61,6 +61,7 @@ set(BLASTSPH_CORE_SOURCES
   src/sim/Simulation.cpp
   src/sim/ParticleState.cpp
   src/sim/PairForces.cpp
+  src/sim/GasPairForces.cpp
   src/sim/GradientCorrection.cpp
   src/sim/Run.cpp
   src/sim/Restart.cpp
@@ -70,7 +71,7 @@ add_library(blastsph_core STATIC ${BLASTSPH_CORE_SOURCES})
 # The pair loops' neighbour-block geometry (square roots, divisions, kernel polynomials) vectorises only
 # when sqrt need not set errno and the selects may be computed unconditionally; neither changes a
 # result (IEEE square root and division are correctly rounded either way; docs/benchmarks.md).
-set_source_files_properties(src/sim/PairForces.cpp src/sim/GradientCorrection.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(src/sim/PairForces.cpp src/sim/GasPairForces.cpp src/sim/GradientCorrection.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(blastsph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(blastsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus)
 target_compile_options(blastsph_core PRIVATE -Wall -Wextra)

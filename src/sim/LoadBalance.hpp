@@ -1,4 +1,4 @@
-// Load balance of a pair loop (PairForces.cpp, GradientCorrection.cpp) over the threads: each
+// Load balance of a pair loop (PairForces.cpp, GasPairForces.cpp, GradientCorrection.cpp) over the threads: each
 // thread gets one contiguous range of particles, and the ranges' shares of the pair-loop work
 // follow the speeds the threads showed in the loop's previous call.
 //

@@ -1,4 +1,4 @@
-// Neighbour blocks of the pair loops (PairForces.cpp, GradientCorrection.cpp): for a particle a,
+// Neighbour blocks of the pair loops (PairForces.cpp, GasPairForces.cpp, GradientCorrection.cpp): for a particle a,
 // its neighbours b in blocks of up to 32 with x_ab, r, h_ab = (h_a + h_b)/2, the cubic-spline
 // kernel W(r, h_ab) (Eq. 18) and (dW/dr)/r, so that grad_a W_ab = x_ab (dW/dr)/r.
 // Internal to src/sim.
@@ -27,7 +27,7 @@ inline void kernelTerms(double r, double hab, double& W, double& dWoverR) {
 /// W(r, h_ab) and (dW/dr)/r, so that grad_a W_ab = x_ab (dW/dr)/r. Computed for the whole block
 /// before the sums: the loop over the block has no loads through the neighbour list and no
 /// branch, so GCC runs its square roots and divisions two neighbours at a time in SSE2 registers
-/// (PairForces.cpp and GradientCorrection.cpp are compiled with -fno-math-errno
+/// (the pair loops' files are compiled with -fno-math-errno
 /// -fno-trapping-math for that; benchmarks.md).
 /// Coincident particles (r < 1e-9 h_ab) have no direction: apart() false, W = (dW/dr)/r = 0.
 template <int D>

@@ -1,6 +1,6 @@
 // Simulation driver: leapfrog (kick-drift-kick) integration, time step (Eqs. 30-32), storage
 // reordering, blow-up detection and conserved quantities. The physics of a rate evaluation lives in
-// ParticleState.cpp (per-particle) and PairForces.cpp (pair loops).
+// ParticleState.cpp (per-particle) and PairForces.cpp and GasPairForces.cpp (pair loops).
 #include "sim/Simulation.hpp"
 
 #include <algorithm>
