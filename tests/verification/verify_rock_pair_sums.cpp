@@ -19,6 +19,7 @@
 #include <string>
 
 #include "VerifyUtil.hpp"
+#include "sim/RockPairTerms.hpp"
 #include "sph/Kernel.hpp"
 
 using namespace blastsph;
@@ -143,4 +144,24 @@ TEST(RockPairSums, SmallBlock3D) {
     spec.regions[1].shape.lo.z() = -0.006;  // the charge: the centres of its end discs
     spec.regions[1].shape.hi.z() = 0.006;
     expectPairSums<3>(spec, 3e-6, "3D rock blast");
+}
+
+// The staged pass 2 evaluates W(dd, h_ab) of the artificial stress without branches
+// (kernelValueSelect): it must be CubicSpline::value to the bit, inside, between and beyond the
+// spline's pieces, or the staged blocks would not give the per-pair code's sums.
+template <int D>
+void expectSelectIsValue() {
+    int differing = 0;
+    for (double h : {1e-4, 4.8e-4, 1.5e-3, 0.7})
+        for (int i = 0; i <= 25000; ++i) {
+            const double r = 2.5 * h * i / 25000.0;
+            differing += kernelValueSelect<D>(r, h) != CubicSpline<D>::value(r, h);
+        }
+    EXPECT_EQ(differing, 0) << D << "D";
+}
+
+TEST(RockPairSums, BranchFreeKernelValueIsTheSplinesToTheBit) {
+    expectSelectIsValue<1>();
+    expectSelectIsValue<2>();
+    expectSelectIsValue<3>();
 }
