@@ -11,6 +11,7 @@
 // neighbours are all rock, on the reduced rock blast (2D) and a small 3D block with a charge,
 // each a few microseconds after detonation (stressed, plastic, with tension where the artificial
 // stress acts). The state must exercise every term, or the test could not fail on one left out.
+// Also: the staged pass 2's branch-free W(dd, h_ab) is the spline's own value, to the bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
