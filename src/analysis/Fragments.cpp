@@ -344,10 +344,10 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.crushedRadius = crushedRadius(samples, hole.holeRadius, hbar, hole.crushedToEdge);
         if (P.peakSpeed.size() == n) {
             // the volume of space between two distances from the hole, where its rock is measured
+            // (not asked for in 1D, whose rings are judged side by side)
             const double length = 2.0 * measured;
             auto annulus = [&](double r0, double r1) {
                 if (cylinder) return kPi * (r1 * r1 - r0 * r0) * length;
-                if (D == 1) return 2.0 * (r1 - r0);
                 if (D == 2) return kPi * (r1 * r1 - r0 * r0);
                 return 4.0 / 3.0 * kPi * (r1 * r1 * r1 - r0 * r0 * r0);
             };

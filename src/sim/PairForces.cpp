@@ -126,6 +126,8 @@ void Simulation<D>::pairForces() {
     }
 }
 
+namespace {
+
 /// The settings of pass 2 (numerics).
 struct ForceSettings {
     bool useR, productForm, ownPressureWork;  // artificial stress; interface_form, interface_energy
@@ -133,7 +135,7 @@ struct ForceSettings {
     double betaOverAlpha;
 };
 
-inline ForceSettings forceSettings(const NumericsSpec& nu) {
+ForceSettings forceSettings(const NumericsSpec& nu) {
     return {nu.artificialStress, nu.interfaceProductForm, nu.interfaceOwnPressureWork,
             static_cast<int>(nu.artificialStressN), nu.betaOverAlpha};
 }
@@ -192,7 +194,7 @@ struct FusedForces {
 /// interface work) with done[a] = 1; pass 2 then skips it. The sums are pass 2's own, term for
 /// term and in the same order.
 template <int D, class Parts, class Grid>
-static BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const std::vector<std::uint8_t>& isSolid,
+BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const std::vector<std::uint8_t>& isSolid,
                                               const typename Dim<D>::Tensor* L, const KinematicSettings& s,
                                               RockKinematicTerms<D>& rock, const FusedForces<D>* fused,
                                               std::size_t a) {
@@ -255,6 +257,8 @@ static BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const 
         }
     }
 }
+
+}  // namespace
 
 template <int D>
 void Simulation<D>::pairPass1() {

@@ -23,19 +23,6 @@
 
 namespace blastsph {
 
-/// CubicSpline<D>::value(r, h) without branches (both pieces computed, one selected): the same
-/// value to the bit, vectorisable.
-template <int D>
-inline double kernelValueSelect(double r, double h) {
-    using K = CubicSpline<D>;
-    const double s = r / h;
-    const double inner = 2.0 / 3.0 - s * s + 0.5 * s * s * s;
-    const double t = 2.0 - s;
-    const double outer = t * t * t / 6.0;
-    const double w = s < 1.0 ? inner : outer;
-    return s < 2.0 ? K::norm() / K::hPow(h) * w : 0.0;
-}
-
 /// The block's neighbours are all rock: false at the first that is not (the block then takes
 /// the per-pair code).
 template <class Parts>
@@ -117,7 +104,7 @@ struct RockForceTerms {
         if constexpr (UseR) {  // artificialStressFactor(W_ab, W(dd, h_ab), nR), its loop over n outside the block's
             Column f, Wdd;
             for (std::size_t j = 0; j < m; ++j) {
-                Wdd[j] = kernelValueSelect<D>(0.5 * (spacinga + spacingb[j]), k.hab[j]);
+                Wdd[j] = CubicSpline<D>::value(0.5 * (spacinga + spacingb[j]), k.hab[j]);
                 f[j] = k.W[j] / Wdd[j];
                 factor[j] = 1.0;
             }

@@ -23,14 +23,14 @@ struct CubicSpline {
         else if constexpr (D == 2) return h * h;
         else return h * h * h;
     }
-    /// W(r, h)
+    /// W(r, h). Both pieces are computed and one selected, without branches, so that the staged
+    /// pair loops vectorise it (sim/RockPairTerms.hpp); each piece is the same expression as in
+    /// Eq. 18 above, so the value is the one branches would give.
     static double value(double r, double h) {
         const double s = r / h;
-        double w;
-        if (s < 1.0) w = 2.0 / 3.0 - s * s + 0.5 * s * s * s;
-        else if (s < 2.0) { const double t = 2.0 - s; w = t * t * t / 6.0; }
-        else return 0.0;
-        return norm() / hPow(h) * w;
+        const double t = 2.0 - s;
+        const double w = s < 1.0 ? 2.0 / 3.0 - s * s + 0.5 * s * s * s : t * t * t / 6.0;
+        return s < 2.0 ? norm() / hPow(h) * w : 0.0;
     }
     /// W and dW/dr together for the pair loops, hinv = 1/h given (a caller can share one
     /// division with 1/r). Branch-free form of Eq. 18: with t = max(2 - s, 0), q = max(1 - s, 0),

@@ -11,7 +11,6 @@
 // neighbours are all rock, on the reduced rock blast (2D) and a small 3D block with a charge,
 // each a few microseconds after detonation (stressed, plastic, with tension where the artificial
 // stress acts). The state must exercise every term, or the test could not fail on one left out.
-// Also: the staged pass 2's branch-free W(dd, h_ab) is the spline's own value, to the bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,7 +19,6 @@
 #include <string>
 
 #include "VerifyUtil.hpp"
-#include "sim/RockPairTerms.hpp"
 #include "sph/Kernel.hpp"
 
 using namespace blastsph;
@@ -147,22 +145,3 @@ TEST(RockPairSums, SmallBlock3D) {
     expectPairSums<3>(spec, 3e-6, "3D rock blast");
 }
 
-// The staged pass 2 evaluates W(dd, h_ab) of the artificial stress without branches
-// (kernelValueSelect): it must be CubicSpline::value to the bit, inside, between and beyond the
-// spline's pieces, or the staged blocks would not give the per-pair code's sums.
-template <int D>
-void expectSelectIsValue() {
-    int differing = 0;
-    for (double h : {1e-4, 4.8e-4, 1.5e-3, 0.7})
-        for (int i = 0; i <= 25000; ++i) {
-            const double r = 2.5 * h * i / 25000.0;
-            differing += kernelValueSelect<D>(r, h) != CubicSpline<D>::value(r, h);
-        }
-    EXPECT_EQ(differing, 0) << D << "D";
-}
-
-TEST(RockPairSums, BranchFreeKernelValueIsTheSplinesToTheBit) {
-    expectSelectIsValue<1>();
-    expectSelectIsValue<2>();
-    expectSelectIsValue<3>();
-}
