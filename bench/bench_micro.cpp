@@ -1,4 +1,4 @@
-// Micro benchmarks: kernel evaluation, neighbour-grid build and one full SPH step of the reduced
+// Micro benchmarks: kernel evaluation, neighbour-grid build (2D, 3D) and one full SPH step of the reduced
 // 2D slab (particle-steps/s). Run: build/bench/bench_micro
 #include <benchmark/benchmark.h>
 
@@ -38,6 +38,26 @@ static void BM_NeighborGrid2d(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * n * n);
 }
 BENCHMARK(BM_NeighborGrid2d)->Arg(64)->Arg(256);
+
+// A 3D lattice at the rock cases' h = 1.2 dx, jittered by up to 0.1 dx (a fixed seed).
+static void BM_NeighborGrid3d(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.1, 0.1);
+    std::vector<Dim<3>::Vec> x;
+    std::vector<double> h;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                x.emplace_back(i + jitter(rng), j + jitter(rng), k + jitter(rng));
+                h.push_back(1.2);
+            }
+    NeighborGrid<3> grid;
+    for (auto _ : state) grid.build(x, h);
+    state.SetItemsProcessed(state.iterations() * n * n * n);
+    state.counters["pairs/particle"] = static_cast<double>(grid.totalPairs()) / static_cast<double>(x.size());
+}
+BENCHMARK(BM_NeighborGrid3d)->Arg(32);
 
 static void BM_SlabStep(benchmark::State& state) {
     const CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR_BENCH) + "/cases/tnt_slab_2d_small.toml");

@@ -60,6 +60,21 @@ Mat3 undamagedStress(const Particles<D>& P, const SolidModel& s, const SolidEos&
     return -solidPressure(s, eos, P.rho[a], P.e[a], pApex) * Mat3::Identity() + P.S[a];
 }
 
+/// n_act of particle a (Grady-Kipp): its flaws whose activation strain the local tensile strain
+/// sigma1/E of the undamaged stress has reached (scaled by the particle's flaw strength, a joint's
+/// weaker rock). Below the stress of its weakest flaw none is active, and sigma1 is not needed:
+/// in 3D a sign test tells that case, which is most rock most of the time (compressed or
+/// unloaded), without the eigen-decomposition (docs/benchmarks.md, 2026-12-21 evening). In 1D and
+/// 2D sigma1 has a closed form about as cheap as the test.
+template <int D>
+int activeFlawCount(const Particles<D>& P, const SolidModel& s, const SolidEos& eos, const FlawTable& flaws,
+                    std::size_t slot, std::size_t a, double pApex) {
+    const Mat3 sigma = undamagedStress(P, s, eos, a, pApex);
+    if constexpr (D == 3)
+        if (maxPrincipalStressBelow(sigma, s.E * P.flawStrength[a] * flaws.minActivationStrain(slot))) return 0;
+    return flaws.activeFlaws(slot, localTensileStrain(sigma, s.E) / P.flawStrength[a]);
+}
+
 }  // namespace
 
 template <int D>
@@ -102,8 +117,7 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
         P.dSdt[a] = 2.0 * G * (epsDot - epsDot.trace() / 3.0 * Mat3::Identity()) + S * omega.transpose() + omega * S;
         P.ddamageRootdt[a] = 0;
         if (damage && P.flawSlot[a] >= 0) {
-            const double eps = localTensileStrain(undamagedStress(P, s, eos, a, pApex), s.E) / P.flawStrength[a];
-            const int nAct = ctx.flaws->activeFlaws(static_cast<std::size_t>(P.flawSlot[a]), eps);
+            const int nAct = activeFlawCount(P, s, eos, *ctx.flaws, static_cast<std::size_t>(P.flawSlot[a]), a, pApex);
             const int nTot = ctx.flaws->flawCount(static_cast<std::size_t>(P.flawSlot[a]));
             if (nAct > 0 && P.damage[a] < damageCap(s, nAct, nTot))
                 P.ddamageRootdt[a] = damageRate(nAct, P.c[a], P.h[a], s.crackGrowth);  // Grady-Kipp growth
@@ -134,8 +148,7 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage
         if (damage && P.flawSlot[a] >= 0) {
             // D = (D^(1/3))^3, never decreasing, capped at n_act/n_tot (Benz & Asphaug 1995) or 1
             const std::size_t slot = static_cast<std::size_t>(P.flawSlot[a]);
-            const double eps = localTensileStrain(undamagedStress(P, s, eos, a, pApex), s.E) / P.flawStrength[a];
-            const int nAct = ctx.flaws->activeFlaws(slot, eps);
+            const int nAct = activeFlawCount(P, s, eos, *ctx.flaws, slot, a, pApex);
             const double cap = damageCap(s, nAct, ctx.flaws->flawCount(slot));
             const double root = std::max(P.damageRoot[a], 0.0);
             double Dnew = std::max(P.damage[a], std::min(root * root * root, cap));

@@ -110,6 +110,13 @@ Vec3 principalStresses(const Mat3& sigma) {
 
 double maxPrincipalStress(const Mat3& sigma) { return principalStresses(sigma)(0); }
 
+bool maxPrincipalStressBelow(const Mat3& sigma, double t) {
+    // sigma1 < t exactly when sigma - t I is negative definite. The margin of definiteness()
+    // keeps the answer exact: where it says so, sigma1 lies below t by at least ~1e-11 of the
+    // largest entry of sigma - t I, far beyond the rounding of a computed sigma1.
+    return definiteness(symmetrised(sigma) - t * Mat3::Identity()) < 0;
+}
+
 Mat3 tensilePart(const Mat3& sigma) {
     const Mat3 s = symmetrised(sigma);
     const int def = definiteness(s);

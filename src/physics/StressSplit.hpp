@@ -13,7 +13,8 @@
 // tridiagonalisation + implicit QL). Eigen's computeDirect (closed-form 3x3) was measured to lose
 // up to ~1e-8 relative accuracy for nearly degenerate principal stresses (sigma_yy = sigma_zz in
 // 1D uniaxial strain), so it is not used.
-// Cheap exact-sign fast paths skip the decomposition for all-compressive and all-tensile stress.
+// Cheap exact-sign fast paths skip the decomposition for all-compressive and all-tensile stress,
+// and tell whether sigma1 lies below a threshold (sigma - t I negative definite) without it.
 #pragma once
 #include "core/Dim.hpp"
 
@@ -30,6 +31,11 @@ Vec3 principalStresses(const Mat3& sigma);
 
 /// Largest principal stress sigma1 (Pa) of a symmetric sigma.
 double maxPrincipalStress(const Mat3& sigma);
+
+/// True when the largest principal stress of a symmetric sigma is certainly below t (Pa), told
+/// from the signs of the leading principal minors of sigma - t I without the principal stresses
+/// (~30 flops); false when it is not, or when that cannot be told so cheaply.
+bool maxPrincipalStressBelow(const Mat3& sigma, double t);
 
 /// Principal stresses (descending) and their unit eigenvectors (column i belongs to value i).
 void principalFrame(const Mat3& sigma, Vec3& values, Mat3& vectors);

@@ -206,3 +206,43 @@ TEST(StressSplit, PlaneStrainTinyTensionNextToLargeCompression) {
     s = Vec3(3.0e6, -2.0e8, -1.0e6).asDiagonal();
     EXPECT_EQ(tensilePart(s), Mat3(Vec3(3.0e6, 0.0, 0.0).asDiagonal()));
 }
+
+// The sign test that spares the Grady-Kipp flaw count its principal stresses: where it says
+// sigma1 < t, the computed sigma1 is below t (never a wrong "below"), and it says so wherever
+// sigma - t I is clearly negative definite; 3D and plane, tension and compression, t of either sign.
+TEST(StressSplit, MaxPrincipalStressBelowIsExactWhereItAnswers) {
+    std::mt19937_64 g(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int below = 0, clearlyBelow = 0;
+    for (int it = 0; it < 20000; ++it) {
+        const Mat3 Q = rotation(g);
+        const double scale = std::pow(10.0, 3.0 + 6.0 * (0.5 + 0.5 * u(g)));  // 1 kPa to 1 GPa
+        Mat3 s = rotatedDiagonal(Q, scale * Vec3(u(g), u(g), u(g)));
+        if (it % 2) s(0, 2) = s(1, 2) = s(2, 0) = s(2, 1) = 0.0;  // plane strain
+        const double s1 = maxPrincipalStress(s);
+        const double t = s1 + scale * u(g) * (it % 3 ? 1.0 : 1e-6);  // some within 1e-6 of sigma1
+        const bool answer = maxPrincipalStressBelow(s, t);
+        if (answer) {
+            ++below;
+            EXPECT_LT(s1, t) << "a wrong 'below' at iteration " << it;
+        }
+        // Clearly below: every principal value of sigma - t I under -1e-3 of its largest entry,
+        // so that its leading minors are far from zero (about 1e-9 of their scale at the least).
+        const Mat3 shifted = s - t * Mat3::Identity();
+        if (s1 - t < -1e-3 * shifted.cwiseAbs().maxCoeff()) {
+            ++clearlyBelow;
+            EXPECT_TRUE(answer) << "sigma1 = " << s1 << " is clearly below t = " << t << " (iteration " << it << ")";
+        }
+        if (s1 >= t) EXPECT_FALSE(answer);
+    }
+    EXPECT_GT(clearlyBelow, 5000);  // the loop tested both answers
+    EXPECT_LT(below, 20000 - 5000);
+    // Unstressed rock: sigma = 0 is below any positive threshold, and not below zero or less.
+    EXPECT_TRUE(maxPrincipalStressBelow(Mat3::Zero(), 1e5));
+    EXPECT_FALSE(maxPrincipalStressBelow(Mat3::Zero(), 0.0));
+    EXPECT_FALSE(maxPrincipalStressBelow(Mat3::Zero(), -1e5));
+    // A NaN stress gets no answer (the caller decomposes, and the blow-up check reports it).
+    Mat3 bad = Mat3::Zero();
+    bad(1, 1) = std::nan("");
+    EXPECT_FALSE(maxPrincipalStressBelow(bad, 1e5));
+}
