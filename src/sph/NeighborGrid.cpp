@@ -167,7 +167,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
         hi = hi.cwiseMax(hiC[ch]);
         hmax = std::max(hmax, hmaxC[ch]);
     }
-    // Two levels only when the largest h exceeds twice the 90th percentile.
+    // Two levels only when the largest h exceeds kTwoLevelRatio times the 90th percentile.
     hScratch_.clear();
     for (std::size_t a = 0; a < n; ++a)
         if (isActive(a)) hScratch_.push_back(h[a]);
@@ -183,7 +183,7 @@ void NeighborGrid<D>::build(const std::vector<Vec>& x, const std::vector<double>
     const std::size_t k90 = std::min(nActive - 1, static_cast<std::size_t>(0.9 * static_cast<double>(nActive)));
     std::nth_element(hScratch_.begin(), hScratch_.begin() + static_cast<std::ptrdiff_t>(k90), hScratch_.end());
     const double h90 = hScratch_[k90];
-    const bool twoLevel = hmax > 2.0 * h90;
+    const bool twoLevel = hmax > kTwoLevelRatio * h90;
     const double maxCells = 4.0 * static_cast<double>(nActive) + 64.0;
     setUpCells(fine_, twoLevel ? h90 : hmax, lo, hi, maxCells);
     level_.resize(n);

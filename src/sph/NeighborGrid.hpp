@@ -5,7 +5,8 @@
 // thread count). One level when the smoothing lengths are alike: cells of side max(h), searched
 // two cells around. When a few particles have a much larger h (products expanded into vacuum or
 // into a blast hole: h grows up to h_max_factor h0), cells sized by them would give every other
-// particle many times the candidates it needs; then the particles with h above the 90th percentile
+// particle many times the candidates it needs; then (max h above 2 h90, in 3D 1.25 h90:
+// kTwoLevelRatio) the particles with h above the 90th percentile
 // h90 go into a second, coarse grid of side max(h), the rest into a fine grid of side h90, and each
 // particle searches both, as far as its own h plus the largest h in that grid requires. The
 // candidates of the fine grid come first, then those of the coarse grid, each in a fixed cell order.
@@ -116,6 +117,10 @@ private:
     std::vector<double> rangeHmax_;
     std::vector<Vec> rangeLo_, rangeHi_;
     static constexpr std::size_t kChunk = 512;  ///< particles per neighbour-list chunk
+    /// Two levels when max h exceeds this times h90. One grid's candidates grow as (max h / h90)^D:
+    /// in 3D already 2x at 1.25, where two levels made the 3D rock blast 15% faster than with
+    /// the factor 2 of 1D and 2D (docs/benchmarks.md, 2026-12-21 evening; 2D not re-measured).
+    static constexpr double kTwoLevelRatio = D == 3 ? 1.25 : 2.0;
     std::vector<std::size_t> offset_;           ///< global prefix of neighbour counts
     std::size_t first_ = 0, last_ = 0;          ///< the listed particles
 };

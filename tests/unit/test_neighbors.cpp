@@ -305,6 +305,32 @@ TEST(NeighborGrid, LargeSmoothingLengthsInsideTheCloud) {
     bigHTest<3>(43, 0.05);
 }
 
+// Moderately larger h (8% of the particles at 1.5 times the others' largest, products expanding
+// in a closed hole; max h / h90 = 1.52): in 3D beyond the two-level ratio (1.25), so a coarse
+// grid holds them, with exactly the brute-force sets; in 2D below its ratio (2), one grid.
+TEST(NeighborGrid, ModeratelyLargerSmoothingLengthsIn3DTakeTwoLevels) {
+    auto cloud = [](auto dim, std::uint64_t seed, double hmin) {
+        constexpr int D = decltype(dim)::value;
+        Cloud<D> c = randomCloud<D>(seed, 2000, 1.0, hmin, 0);
+        std::mt19937_64 rng(seed + 7);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        for (double& h : c.h)
+            if (u(rng) < 0.08) h = 1.5 * 2.0 * hmin;  // the others' h lie in [hmin, 2 hmin]
+        return c;
+    };
+    const Cloud<3> c3 = cloud(std::integral_constant<int, 3>{}, 51, 0.05);
+    NeighborGrid<3> g3;
+    g3.build(c3.x, c3.h);
+    EXPECT_GT(g3.coarseCount(), 0u) << "3D: max h 1.5 h90, the two-level grid was not used";
+    expectEqualsBruteForce(c3, g3);
+    expectSameListsWithThreads(c3, lists(g3, c3.x.size()), {2, 3});
+    const Cloud<2> c2 = cloud(std::integral_constant<int, 2>{}, 52, 0.015);
+    NeighborGrid<2> g2;
+    g2.build(c2.x, c2.h);
+    EXPECT_EQ(g2.coarseCount(), 0u) << "2D: max h 1.5 h90, below the ratio 2";
+    expectEqualsBruteForce(c2, g2);
+}
+
 TEST(NeighborGrid, InactiveParticlesAreNobodysNeighbours) {
     // Escaped products (docs/design.md, "Density cut-off"): an inactive particle has no
     // neighbours and appears in no list; the lists of the others are the full build's minus it
