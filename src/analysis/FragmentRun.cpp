@@ -31,6 +31,7 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
     FragmentOptions opt;
     opt.damageThreshold = damageThreshold;
     opt.holes = holes;
+    opt.time = time;
     FragmentReport report = findFragments<D>(P, solids, opt);
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, report);
@@ -48,6 +49,12 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
     for (std::size_t k = 0; k < report.holes.size(); ++k) {
         const auto& h = report.holes[k];
         const bool cylinder = !h.axis.isZero(0.0);
+        if (!h.fired)
+            s += std::isfinite(h.firesAt)
+                     ? fmt::format("hole {} fires at {:.4g} us, after this state: what follows is other charges' doing\n",
+                                   k, h.firesAt * 1e6)
+                     : fmt::format("hole {} is never lit (no detonator in its charge): what follows is other charges' "
+                                   "doing\n", k);
         s += fmt::format("hole {}{}: wall {:.2f} mm, crushed radius {:.2f} mm{}, ", k,
                          cylinder ? fmt::format(" (cylindrical, axis ({:.3g}, {:.3g}, {:.3g}), {:.1f} mm long)", h.axis[0],
                                                 h.axis[1], h.axis[2], 2e3 * h.halfLength)
@@ -255,7 +262,7 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
                            const std::filesystem::path& dir, double thr) {
     const CaseLattice<D> lattice(spec);
     std::string csv = "time,snapshot,hole,hole_radius,crushed_radius,crushed_to_edge,crack_count,cracks_to_free_face,"
-                      "max_crack_length,fragments,intact_mass_fraction,ppv_coefficient,ppv_exponent\n";
+                      "max_crack_length,fragments,intact_mass_fraction,ppv_coefficient,ppv_exponent,fired\n";
     std::string table = fmt::format("{:>12}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", "t (us)", "hole",
                                     "wall (mm)", "crushed (mm)", "cracks", "to face", "longest (mm)", "fragments");
     // Every snapshot's files go to a staging folder that replaces fragments_history/ only once all
@@ -284,18 +291,19 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
         analyseSnapshot<D>(spec, lattice, vtu, stage / vtu.stem(), thr, &r, &t);
         const double intact = r.solidMass > 0.0 ? r.intactMass / r.solidMass : 0.0;
         if (r.holes.empty()) {  // no charge: the fragments alone
-            csv += fmt::format("{},{},,,,,,,,{},{},,\n", t, vtu.filename().string(), r.fragments.size(), intact);
+            csv += fmt::format("{},{},,,,,,,,{},{},,,\n", t, vtu.filename().string(), r.fragments.size(), intact);
             table += fmt::format("{:>12.4g}  {:>4}  {:>9}  {:>12}  {:>6}  {:>7}  {:>12}  {:>9}\n", t * 1e6, "-", "", "", "",
                                  "", "", r.fragments.size());
         }
         for (std::size_t k = 0; k < r.holes.size(); ++k) {
             const HoleReport& h = r.holes[k];
-            csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, vtu.filename().string(), k, h.holeRadius,
+            csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, vtu.filename().string(), k, h.holeRadius,
                                h.crushedRadius, h.crushedToEdge ? 1 : 0, h.crackCount, h.cracksToFace,
                                h.maxCrackLength, r.fragments.size(), intact,
                                h.ppvFitted ? fmt::format("{}", h.ppvCoefficient) : "",
-                               h.ppvFitted ? fmt::format("{}", h.ppvExponent) : "");
-            table += fmt::format("{:>12.4g}  {:>4}  {:>9.2f}  {:>11.2f}{}  {:>6}  {:>7}  {:>12.1f}  {:>9}\n", t * 1e6, k,
+                               h.ppvFitted ? fmt::format("{}", h.ppvExponent) : "", h.fired ? 1 : 0);
+            table += fmt::format("{:>12.4g}  {:>4}  {:>9.2f}  {:>11.2f}{}  {:>6}  {:>7}  {:>12.1f}  {:>9}\n", t * 1e6,
+                                 fmt::format("{}{}", k, h.fired ? "" : "*"),
                                  h.holeRadius * 1e3, h.crushedRadius * 1e3, h.crushedToEdge ? "+" : " ",
                                  h.cracksTraced ? std::to_string(h.crackCount) : "-",
                                  h.cracksTraced ? std::to_string(h.cracksToFace) : "-", h.maxCrackLength * 1e3,
@@ -314,7 +322,8 @@ static std::string history(const CaseSpec& spec, const std::vector<std::filesyst
     cleanup.done = true;
     writeFileAtomically(dir / "fragments_history.csv", csv);
     fs::remove_all(old, ec);
-    return table + "(+: crushed out to the farthest rock, the block bounds it; -: no cracks traced, or no charge)\n";
+    return table + "(+: crushed out to the farthest rock, the block bounds it; -: no cracks traced, or no charge; "
+                   "*: the charge has not fired yet, its rock's damage is other charges' doing)\n";
 }
 
 std::string fragmentHistory(const CaseSpec& spec, const std::filesystem::path& run, const std::filesystem::path& dir,

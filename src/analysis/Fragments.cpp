@@ -306,6 +306,8 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.axis = geometry.axis;
         hole.halfLength = cylinder ? geometry.halfLength : 0.0;
         hole.spacing = cylinder ? std::max(geometry.spacing, rockSpacing) : 0.0;
+        hole.firesAt = geometry.firesAt;
+        hole.fired = opt.time >= geometry.firesAt;
         // Cylinder: the rock beside the charge, a spacing in from each end (the rock beyond an end
         // sits at least half a spacing farther out, on the axis), and the mid-plane layer(s).
         const double measured = geometry.halfLength - hole.spacing;

@@ -136,6 +136,7 @@ struct FragmentOptions {
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
     double minCrackLength = 3.0;    ///< shortest radial extent of a crack, in units of hbar
     int profilePlanes = 5;          ///< planes of a cylindrical hole's profile along its axis (0: none)
+    double time = 0;                ///< of the state analysed: a hole with BlastHole::firesAt > time has not fired
 };
 
 struct Fragment {
@@ -174,6 +175,10 @@ struct HoleReport {
     Vec3 axis = Vec3::Zero();  ///< unit axis of a cylindrical 3D hole, 0 for a compact one
     double halfLength = 0;     ///< cylindrical: the charge's half-extent along the axis (0 for compact)
     double spacing = 0;        ///< cylindrical: Delta_h, the spacing its end margin and mid-plane use
+    double firesAt = 0;        ///< BlastHole::firesAt (+inf: never lit)
+    /// Fired by the time analysed. Before it fires, its crushed zone and cracks are the damage that
+    /// other charges' waves have done to its rock, not its own.
+    bool fired = true;
     long measuredParticles = 0;  ///< rock particles measured (its own, beside a cylinder's length)
     double holeRadius = 0;     ///< r_w (given or estimated)
     double crushedRadius = 0;  ///< R_c

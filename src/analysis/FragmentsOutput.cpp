@@ -3,6 +3,7 @@
 // as a VTU field.
 #include "analysis/Fragments.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #include "io/AtomicFile.hpp"
@@ -55,6 +56,8 @@ JsonObject fragmentsJson(const FragmentReport& report) {
             o.add("axis", std::vector<double>{h.axis[0], h.axis[1], h.axis[2]})
                 .add("half_length", h.halfLength)
                 .add("spacing", h.spacing);
+        o.add("fired", h.fired);
+        if (std::isfinite(h.firesAt)) o.add("fires_at", h.firesAt);  // absent: never lit
         o.add("rock_particles_measured", h.measuredParticles)
             .add("hole_radius", h.holeRadius)
             .add("crushed_radius", h.crushedRadius)
@@ -101,9 +104,9 @@ JsonObject fragmentsJson(const FragmentReport& report) {
                 .add("median", h.ppvMedian)
                 .add("max", h.ppvMax)
                 .add("fit_from", h.ppvFitFrom)
-                .add("fit_to", h.ppvFitTo)
                 .add("rings_fitted", static_cast<long>(h.ppvRings))
                 .add("fitted", h.ppvFitted);
+            if (h.ppvRings > 0) ppv.add("fit_to", h.ppvFitTo);  // no ring beyond fit_from: no end to name
             if (h.ppvFitted) ppv.add("coefficient", h.ppvCoefficient).add("exponent", h.ppvExponent);
             o.add("peak_particle_velocity", ppv);
         }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 #include "sim/Charges.hpp"
@@ -95,7 +96,14 @@ std::vector<BlastHole> chargeHoles(const CaseSpec& spec, const Particles<D>& ini
     std::vector<Vec3> x;
     std::vector<bool> explosive;
     const std::vector<int> chargeOf = particleCharges<D>(spec, initial, x, explosive);
-    return blastHoles(x, initial.mass, initial.spacing, chargeOf, D);
+    std::vector<BlastHole> holes = blastHoles(x, initial.mass, initial.spacing, chargeOf, D);
+    for (BlastHole& h : holes) h.firesAt = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < initial.size(); ++a)
+        if (chargeOf[a] >= 0) {
+            double& t = holes[static_cast<std::size_t>(chargeOf[a])].firesAt;
+            t = std::min(t, initial.burnTime[a]);
+        }
+    return holes;
 }
 
 template std::vector<int> particleCharges<1>(const CaseSpec&, const Particles<1>&, std::vector<Vec3>&, std::vector<bool>&);

@@ -19,8 +19,8 @@ std::vector<int> particleCharges(const CaseSpec& spec, const Particles<D>& P, st
                                  std::vector<bool>& explosive);
 
 /// The blast hole of each explosive charge of the initial particle set, in charge order: its
-/// centre of mass and, for an elongated 3D charge, its axis (sim/Charges.hpp blastHoles). The
-/// holes of the fragment analysis.
+/// centre of mass and, for an elongated 3D charge, its axis (sim/Charges.hpp blastHoles), and
+/// when it fires (the least lighting time of its particles). The holes of the fragment analysis.
 template <int D>
 std::vector<BlastHole> chargeHoles(const CaseSpec& spec, const Particles<D>& initial);
 

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
@@ -870,6 +871,16 @@ TEST(Fragments, CrushedToTheEdgeIsFlagged) {
     EXPECT_NE(fragmentsJson(findFragments(f.P, {kRock}, opt)).str().find("\"crushed_to_edge\": true"), std::string::npos);
     // and a crushed disc inside the block is not
     EXPECT_FALSE(findFragments(crackField().P, {kRock}, opt).holes[0].crushedToEdge);
+    // Crushed to the edge, no ring lies beyond the crushed zone: the PPV rings are reported, but
+    // nothing is fitted and no fit_to is written (it would be 0, a distance nothing was fitted to).
+    f.P.peakSpeed.assign(f.P.size(), 1.0);
+    const FragmentReport R = findFragments(f.P, {kRock}, opt);
+    ASSERT_FALSE(R.holes[0].ppvDistance.empty());
+    EXPECT_EQ(R.holes[0].ppvRings, 0);
+    EXPECT_FALSE(R.holes[0].ppvFitted);
+    const std::string json = fragmentsJson(R).str();
+    EXPECT_NE(json.find("\"rings_fitted\": 0"), std::string::npos) << json;
+    EXPECT_EQ(json.find("\"fit_to\""), std::string::npos) << json;
 }
 
 // The blast hole of a charge: an elongated 3D charge has its axis and half-length; a compact one,
@@ -1152,7 +1163,7 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
     std::vector<std::string> rows;
     for (std::string line; std::getline(in, line);) rows.push_back(line);
     ASSERT_EQ(rows.size(), 3u) << table;  // header, two snapshots (not the stopped state)
-    EXPECT_EQ(rows[1], "0,snap_0000.vtu,,,,,,,,1,1,,") << table;
+    EXPECT_EQ(rows[1], "0,snap_0000.vtu,,,,,,,,1,1,,,") << table;
     EXPECT_EQ(rows[2].rfind("0,snap_0001.vtu,,,,,,,,2,", 0), 0u) << rows[2];
     EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
     EXPECT_EQ(runSnapshots(run / "snapshots"), runSnapshots(run));
@@ -1221,6 +1232,12 @@ std::string holeCaseHead(int dim) {
            "\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
            "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n"
            "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n";
+}
+
+/// The whole text of a file (a fragments.json).
+std::string textOf(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 /// A [[region]] of the hole tests: `material` at 1 mm spacing in `shape` (an inline TOML table).
@@ -1305,6 +1322,48 @@ TEST(FragmentRun, SummarySaysWhyAHoleHasNoCracks) {
     std::filesystem::remove_all(dir);
 }
 
+// A hole fires when its charge's first particle is lit: a hole analysed before then is flagged, so
+// that the damage another charge's wave did to its rock is not read as its own; a hole that is
+// never lit (set-up refuses such a charge, but the analysis takes holes from its callers) never fires.
+TEST(FragmentRun, AHoleNotYetFiredIsFlagged) {
+    const auto dir = freshTempDir("blastsph_delay_");
+    const std::string head = holeCaseHead(2) + region("granite", "{ type = \"box\", min = [0.0, 0.0], max = [0.04, 0.02] }") +
+                             region("emulsion", "{ type = \"disc\", center = [0.01, 0.01], radius = 0.003 }") +
+                             region("emulsion", "{ type = \"disc\", center = [0.03, 0.01], radius = 0.003 }") +
+                             "[[detonator]]\nposition = [0.01, 0.01]\n\n";
+    std::ofstream(dir / "delay.toml") << head + "[[detonator]]\nposition = [0.032, 0.01]\ntime = 25e-6\n";
+    const CaseSpec spec = readCase(dir / "delay.toml");
+    const Particles<2> P = setupParticles<2>(spec);
+    const std::vector<BlastHole> holes = chargeHoles<2>(spec, P);
+    ASSERT_EQ(holes.size(), 2u);
+    // t_b = t_k + |x - x_k| / D_CJ at the particle nearest the detonator: within a spacing (1 mm)
+    EXPECT_GE(holes[0].firesAt, 0.0);
+    EXPECT_LT(holes[0].firesAt, 1e-3 / 6000.0);
+    EXPECT_GE(holes[1].firesAt, 25e-6);
+    EXPECT_LT(holes[1].firesAt, 25e-6 + 1e-3 / 6000.0);
+    for (const double t : {1e-6, 24e-6}) {
+        const std::string s = writeFragmentAnalysis<2>(P, spec, holes, dir / "early", 0.9, t);
+        EXPECT_NE(s.find("hole 1 fires at 25"), std::string::npos) << s;
+        EXPECT_EQ(s.find("hole 0 fires"), std::string::npos) << s;
+        const std::string json = textOf(dir / "early" / "fragments.json");
+        const auto second = json.find("\"1\": {");
+        ASSERT_NE(second, std::string::npos) << json;
+        EXPECT_NE(json.find("\"fired\": true"), std::string::npos) << json;
+        EXPECT_LT(json.find("\"fired\": true"), second) << json;
+        EXPECT_GT(json.find("\"fired\": false"), second) << json;
+        EXPECT_NE(json.find("\"fires_at\": 2.5", second), std::string::npos) << json;
+    }
+    const std::string late = writeFragmentAnalysis<2>(P, spec, holes, dir / "late", 0.9, 26e-6);
+    EXPECT_EQ(late.find(" fires at "), std::string::npos) << late;
+    std::vector<BlastHole> unlit = holes;
+    unlit[1].firesAt = std::numeric_limits<double>::infinity();
+    const std::string never = writeFragmentAnalysis<2>(P, spec, unlit, dir / "never", 0.9, 1.0);
+    EXPECT_NE(never.find("hole 1 is never lit"), std::string::npos) << never;
+    const std::string json = textOf(dir / "never" / "fragments.json");
+    EXPECT_EQ(json.find("\"fires_at\"", json.find("\"1\": {")), std::string::npos) << json;
+    std::filesystem::remove_all(dir);
+}
+
 // One hole per charge, centred on the charge: a disc charge lit by two detonators either side of
 // its centre is one hole at the disc's centre (every detonator used to be a hole, on itself).
 TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
@@ -1316,8 +1375,7 @@ TEST(FragmentRun, OneHolePerChargeAtItsCentre) {
                           "[[detonator]]\nposition = [0.008, 0.01]\n\n[[detonator]]\nposition = [0.0115, 0.0105]\n");
     EXPECT_NE(summary.find("hole 0:"), std::string::npos) << summary;
     EXPECT_EQ(summary.find("hole 1:"), std::string::npos) << summary;
-    std::ifstream in(dir / "out" / "fragments.json");
-    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string json = textOf(dir / "out" / "fragments.json");
     const auto at = json.find("\"centre\"");
     ASSERT_NE(at, std::string::npos) << json;
     double cx = 0, cy = 0;
