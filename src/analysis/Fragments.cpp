@@ -126,7 +126,7 @@ double holeDistance(const BlastHole& h, const Vec3& x) {
 
 /// One plane through a hole, in its in-plane coordinates (2D: the plane itself, absolute
 /// coordinates; 3D: the layer |along - s| < slab about the plane normal to the axis at s, (u, w)
-/// about the axis): the hole's measured rock there and every other particle there.
+/// about the axis): the hole's measured rock there and every other solid particle there.
 struct PlaneLayer {
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
     std::vector<Eigen::Vector2d> rockX, otherX;
@@ -144,7 +144,7 @@ struct PlaneFrame {
 
 template <int D>
 PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& mine, const std::vector<char>& isMine,
-                      const PlaneFrame& f, double s, const FragmentOptions& opt) {
+                      const std::vector<char>& solid, const PlaneFrame& f, double s, const FragmentOptions& opt) {
     PlaneLayer L;
     const bool cylinder = !f.axis.isZero(0.0);
     if (!cylinder) L.centre = Eigen::Vector2d(f.c.head<2>());
@@ -174,7 +174,7 @@ PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& min
     std::stable_sort(L.samples.begin(), L.samples.end(),
                      [](const RadialSample& a, const RadialSample& b) { return a.d < b.d; });
     for (std::size_t a = 0; a < P.size(); ++a)
-        if (!isMine[a] && project(a, q)) L.otherX.push_back(q);
+        if (!isMine[a] && solid[a] && project(a, q)) L.otherX.push_back(q);  // fluids do not close a void
     return L;
 }
 
@@ -247,12 +247,12 @@ void peakVelocityProfile(const std::vector<RadialSample>& samples, double hbar,
 /// A cylindrical hole's profile along its axis (header "Profile along a cylindrical hole").
 template <int D>
 void profileAlongAxis(const Particles<D>& P, const std::vector<std::size_t>& mine, const std::vector<char>& isMine,
-                      const PlaneFrame& frame, double measured, double hbar, const FragmentOptions& opt, std::size_t k,
-                      HoleReport& hole) {
+                      const std::vector<char>& solid, const PlaneFrame& frame, double measured, double hbar,
+                      const FragmentOptions& opt, std::size_t k, HoleReport& hole) {
     for (int i = 0; i < opt.profilePlanes; ++i) {
         PlaneProfile row;
         row.along = measured * ((2.0 * i + 1.0) / opt.profilePlanes - 1.0);
-        const PlaneLayer L = planeLayer(P, mine, isMine, frame, row.along, opt);
+        const PlaneLayer L = planeLayer(P, mine, isMine, solid, frame, row.along, opt);
         row.rockParticles = static_cast<long>(L.rockX.size());
         if (!L.samples.empty()) {
             HoleReport plane;
@@ -356,10 +356,10 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
             peakVelocityProfile(samples, hbar, annulus, D == 1, hole);
         }
         if (!samples.empty() && (D == 2 || cylinder)) {
-            const PlaneLayer mid = planeLayer(P, mine, isMine, frame, 0.0, opt);
+            const PlaneLayer mid = planeLayer(P, mine, isMine, solid, frame, 0.0, opt);
             if (!mid.rockX.empty()) traceLayer(hole, mid, samples.back().d, hbar, opt);
         }
-        if (cylinder && !samples.empty()) profileAlongAxis(P, mine, isMine, frame, measured, hbar, opt, k, hole);
+        if (cylinder && !samples.empty()) profileAlongAxis(P, mine, isMine, solid, frame, measured, hbar, opt, k, hole);
         report.holes.push_back(std::move(hole));
     }
 }

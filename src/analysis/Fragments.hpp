@@ -61,15 +61,16 @@
 //   and w near y, and for a horizontal hole along y u = -x, w = z. Circles r_j = r_s + j hbar/2,
 //   r_s = R_c + hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
-//   particle within hbar; without one it is "void" if no particle at all is within hbar (in 3D none
-//   of the plane's layer) and the point is connected through such points to the edge of a square
-//   round the circles (on a raster of hbar/4: an exterior void, beyond a free face or in an open
-//   joint through the block), else "outside" (another hole's rock, gas, stemming, or a void
-//   enclosed by the rock, such as an opened crack; products vented round the rock fill the void
-//   beyond a face, which is then not seen as one). Samples with
-//   damage >= damageThreshold are damaged; an outside or void run no longer than 4 hbar between two
-//   damaged runs is an open crack and counts as damaged; a circle without any intact sample has no
-//   arcs (a damaged ring, not cracks). An arc is a maximal run of damaged samples; a face arc is
+//   particle within hbar; without one it is "void" if no solid particle at all is within hbar (in
+//   3D none of the plane's layer) and the point is connected through such points to the edge of a
+//   square round the circles (on a raster of hbar/4: an exterior void, beyond a free face or in an
+//   open joint through the block), else "outside" (another hole's rock or another solid, or a void
+//   enclosed by the rock, such as an opened crack). Fluid particles (the products, vented or still
+//   in the hole) fill a void and do not close it: a face the products have vented onto is still
+//   a face (until 2026-12-21 they hid it), and products in an enclosed opening leave it enclosed.
+//   Samples with damage >= damageThreshold are damaged; an outside or void run no longer than
+//   4 hbar between two damaged runs is an open crack and counts as damaged; a circle without any
+//   intact sample has no arcs (a damaged ring, not cracks). An arc is a maximal run of damaged samples; a face arc is
 //   one next to a void run (damaged rock at a free surface: a free face, an open joint). Arcs on
 //   circles j and j+1 or j+2 are linked when their angular intervals, each widened by hbar/r,
 //   overlap; a crack is a connected set of linked interior (non-face) arcs (a branched crack is one

@@ -78,7 +78,7 @@ private:
     std::vector<std::size_t> items_;
 };
 
-/// Which points of the plane are exterior void: farther than hbar from every particle and
+/// Which points of the plane are exterior void: farther than hbar from every (solid) particle and
 /// connected, through such points, to the edge of a square round the circles (a free face, an open
 /// joint through the block), as opposed to a void enclosed by the rock (an opened crack). A raster
 /// of cells of hbar/4 (coarser for a very large square), a cell empty when its centre is at least
@@ -149,8 +149,8 @@ struct Arc {
 };
 
 /// A sample: the nearest of the hole's rock is intact or damaged; "outside" has none of it within
-/// hbar but another particle (another hole's rock, gas, stemming) or lies in a void enclosed by
-/// the rock; "void" has no particle within hbar and is exterior (ExteriorVoid).
+/// hbar but another solid particle (another hole's rock) or lies in a void enclosed by the rock;
+/// "void" has no solid particle within hbar and is exterior (ExteriorVoid).
 enum Sample : char { Intact = 0, Damaged = 1, Outside = 2, Void = 3 };
 
 /// Damaged arcs on one circle (header: runs of damaged samples, short outside or void runs between
@@ -202,7 +202,7 @@ double midAngle(const Arc& a) {
 }
 
 /// The cracks round the hole centred at c (in the locators' plane coordinates), out to dmax. rock
-/// holds the hole's rock (damage rockDamage), others every other particle of the plane.
+/// holds the hole's rock (damage rockDamage), others every other solid particle of the plane.
 void radialCracks(HoleReport& hole, const Eigen::Vector2d& c, const std::vector<double>& rockDamage,
                   const NearestPoint2& rock, const NearestPoint2& others, const ExteriorVoid& exterior,
                   double dmax, double hbar, const FragmentOptions& opt) {

@@ -857,6 +857,19 @@ TEST(Fragments, CracksEndAtTheFreeFaceTheyReach) {
             EXPECT_NEAR(k.rOuter, 20 * dx / std::cos(35.0 * kPi / 180.0), 2.0 * dx) << glist;
         else EXPECT_FALSE(k.reachesFace) << glist;
     }
+
+    // The same with the gap and the enclosed void filled with explosive products (gas particles on
+    // the removed lattice points: products vented into the joint and into the opening): a fluid
+    // does not close a void, so the cracks end at the gap's face as before, and the opening on C's
+    // path, still enclosed by rock, is not a face. (Until 2026-12-21 the products hid the face:
+    // no crack reached one.)
+    Particles<2> vented = field(false);
+    for (std::size_t a = 0; a < vented.size(); ++a)
+        if (removed(vented.x[a])) vented.material[a] = kGas;
+    const HoleReport v = findFragments(vented, {kRock}, opt).holes[0];
+    EXPECT_EQ(v.crackCount, g.crackCount) << describe(v);
+    EXPECT_EQ(v.cracksToFace, 2) << describe(v);
+    EXPECT_EQ(describe(v), glist);
 }
 
 // Crushed rock out to the farthest rock particle: the crushed radius is the block's, flagged.
