@@ -70,8 +70,9 @@
 //   a face (until 2026-12-21 they hid it), and products in an enclosed opening leave it enclosed.
 //   Samples with damage >= damageThreshold are damaged; an outside or void run no longer than
 //   4 hbar between two damaged runs is an open crack and counts as damaged; a circle without any
-//   intact sample has no arcs (a damaged ring, not cracks). An arc is a maximal run of damaged samples; a face arc is
-//   one next to a void run (damaged rock at a free surface: a free face, an open joint). Arcs on
+//   intact sample has no arcs (a damaged ring, not cracks). An arc is a maximal run of damaged
+//   samples; a face arc is one next to a void run (damaged rock at a free surface: a free face, an
+//   open joint). Arcs on
 //   circles j and j+1 or j+2 are linked when their angular intervals, each widened by hbar/r,
 //   overlap; a crack is a connected set of linked interior (non-face) arcs (a branched crack is one
 //   crack; its tip is its farthest arc). A crack reaches a free face where one of its arcs is
