@@ -181,7 +181,7 @@ PlaneLayer planeLayer(const Particles<D>& P, const std::vector<std::size_t>& min
 /// The radial cracks of a layer (radialCracks) into hole, with its holeRadius and crushedRadius
 /// set, out to the distance dmax.
 void traceLayer(HoleReport& hole, const PlaneLayer& L, double dmax, double hbar, const FragmentOptions& opt) {
-    // The other particles within the circles' reach: where none is near, a sample is void.
+    // The other solid particles within the circles' reach: where none is near, a sample is void.
     const double reach = dmax + hbar;
     std::vector<Eigen::Vector2d> others;
     for (const Eigen::Vector2d& q : L.otherX)
@@ -307,7 +307,7 @@ void analyseHoles(const Particles<D>& P, const std::vector<char>& solid, double 
         hole.halfLength = cylinder ? geometry.halfLength : 0.0;
         hole.spacing = cylinder ? std::max(geometry.spacing, rockSpacing) : 0.0;
         hole.firesAt = geometry.firesAt;
-        hole.fired = opt.time >= geometry.firesAt;
+        hole.fired = std::isfinite(geometry.firesAt) && opt.time >= geometry.firesAt;
         // Cylinder: the rock beside the charge, a spacing in from each end (the rock beyond an end
         // sits at least half a spacing farther out, on the axis), and the mid-plane layer(s).
         const double measured = geometry.halfLength - hole.spacing;

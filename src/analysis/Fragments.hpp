@@ -61,35 +61,39 @@
 //   and w near y, and for a horizontal hole along y u = -x, w = z. Circles r_j = r_s + j hbar/2,
 //   r_s = R_c + hbar, out to the farthest rock particle. Each circle is sampled at M = max(64,
 //   ceil(2 pi r/(hbar/4))) equally spaced angles; a sample takes the damage of the nearest rock
-//   particle within hbar; without one it is "void" if no solid particle at all is within hbar (in
-//   3D none of the plane's layer) and the point is connected through such points to the edge of a
-//   square round the circles (on a raster of hbar/4: an exterior void, beyond a free face or in an
-//   open joint through the block), else "outside" (another hole's rock or another solid, or a void
-//   enclosed by the rock, such as an opened crack). Fluid particles (the products, vented or still
-//   in the hole) fill a void and do not close it: a face the products have vented onto is still
-//   a face (until 2026-12-21 they hid it), and products in an enclosed opening leave it enclosed.
-//   Samples with damage >= damageThreshold are damaged; an outside or void run no longer than
-//   4 hbar between two damaged runs is an open crack and counts as damaged; a circle without any
-//   intact sample has no arcs (a damaged ring, not cracks). An arc is a maximal run of damaged
-//   samples; a face arc is one next to a void run (damaged rock at a free surface: a free face, an
-//   open joint). Arcs on
-//   circles j and j+1 or j+2 are linked when their angular intervals, each widened by hbar/r,
-//   overlap; a crack is a connected set of linked interior (non-face) arcs (a branched crack is one
-//   crack; its tip is its farthest arc). A crack reaches a free face where one of its arcs is
-//   linked to a face arc, or overlaps, in the same way, a void run on a circle within two of its
-//   own (a crack meeting an undamaged face): faceRadius is the smallest such circle radius. Face
-//   arcs link nothing further, so a crack ends at the face it reaches instead of running on along
-//   a damaged face band to the block's corners, two cracks reaching one band stay two, and the
-//   band itself is no crack. rInner, rOuter = smallest and largest circle radius of its arcs (and
-//   of faceRadius); cracks with rOuter - rInner < minCrackLength * hbar are
-//   dropped (isolated damaged particles, noise). A crack starting at rInner <= r_s + hbar is a
-//   radial crack from the crushed zone: crackCount counts these, and their length is rOuter - r_w
-//   (from the hole wall to the tip; cracksToFace counts those that reach a free face). Tips are
-//   where the circles last see damage, so a crack that reaches a face ends up to 1.5 hbar beyond
-//   the face's outermost particles (hbar, the samples' reach, and the circles' spacing hbar/2). Other cracks (initiated away from the hole, e.g. at free faces
-//   or another hole) are listed with fromCrushedZone = false and length rOuter - rInner. Also
-//   reported: the number of arcs on every circle, and on the circle nearest the reference radius
-//   max(1.5 R_c, r_s) (the plain "count on a circle").
+//   particle within hbar; without one it is "void" if no solid particle at all (of the materials
+//   findFragments is given as solids) is within hbar (in 3D none of the plane's layer) and the point
+//   is connected through such points to the edge of a square round the circles (on a raster of
+//   hbar/4: an exterior void, beyond a free face or in an open joint through the block), else
+//   "outside" (another hole's rock or another solid, or a void enclosed by the rock, such as an
+//   opened crack). Fluid particles (the products, vented or still in the hole) fill a void and do
+//   not close it: a face the products have vented onto is still a face (until 2026-12-21 they hid
+//   it), and products in an enclosed opening leave it enclosed. But the hole's cavity is then
+//   exterior too once it has vented to a face through an opening wider than 2 hbar, and a crack
+//   opened wider than 4 hbar from it (the products' path) is then read as reaching a face where it
+//   opens that wide, and is measured only to there. No case of the repository has met this
+//   (docs/design.md "Fragments"). Samples with damage >= damageThreshold are damaged; an outside or
+//   void run no longer than 4 hbar between two damaged runs is an open crack and counts as damaged;
+//   a circle without any intact sample has no arcs (a damaged ring, not cracks). An arc is a maximal
+//   run of damaged samples; a face arc is one next to a void run (damaged rock at a free surface: a
+//   free face, an open joint). Arcs on circles j and j+1 or j+2 are linked when their angular
+//   intervals, each widened by hbar/r, overlap; a crack is a connected set of linked interior
+//   (non-face) arcs (a branched crack is one crack; its tip is its farthest arc). A crack reaches a
+//   free face where one of its arcs is linked to a face arc, or overlaps, in the same way, a void
+//   run on a circle within two of its own (a crack meeting an undamaged face): faceRadius is the
+//   smallest such circle radius. Face arcs link nothing further, so a crack ends at the face it
+//   reaches instead of running on along a damaged face band to the block's corners, two cracks
+//   reaching one band stay two, and the band itself is no crack. rInner, rOuter = smallest and
+//   largest circle radius of its arcs (and of faceRadius); cracks with rOuter - rInner <
+//   minCrackLength * hbar are dropped (isolated damaged particles, noise). A crack starting at
+//   rInner <= r_s + hbar is a radial crack from the crushed zone: crackCount counts these, and their
+//   length is rOuter - r_w (from the hole wall to the tip; cracksToFace counts those that reach a
+//   free face). Tips are where the circles last see damage, so a crack that reaches a face ends up
+//   to 1.5 hbar beyond the face's outermost particles (hbar, the samples' reach, and the circles'
+//   spacing hbar/2). Other cracks (initiated away from the hole, e.g. at free faces or another hole)
+//   are listed with fromCrushedZone = false and length rOuter - rInner. Also reported: the number of
+//   arcs on every circle, and on the circle nearest the reference radius max(1.5 R_c, r_s) (the
+//   plain "count on a circle").
 //
 // Profile along a cylindrical hole (3D). The crushed zone and cracks vary along a long charge (the
 //   primer's end, the stemming, a free face near the collar), so they are also measured in
@@ -119,6 +123,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -138,7 +143,9 @@ struct FragmentOptions {
     double bondBlockRadius = 0.75;  ///< a non-intact particle c cuts a bond within this x Delta_c; 0: off
     double minCrackLength = 3.0;    ///< shortest radial extent of a crack, in units of hbar
     int profilePlanes = 5;          ///< planes of a cylindrical hole's profile along its axis (0: none)
-    double time = 0;                ///< of the state analysed: a hole with BlastHole::firesAt > time has not fired
+    /// Time of the state analysed: a hole with BlastHole::firesAt > time has not fired. +inf (not
+    /// given): every hole that is lit at all counts as fired.
+    double time = std::numeric_limits<double>::infinity();
 };
 
 struct Fragment {
@@ -180,7 +187,7 @@ struct HoleReport {
     double firesAt = 0;        ///< BlastHole::firesAt (+inf: never lit)
     /// Fired by the time analysed. Before it fires, its crushed zone and cracks are the damage that
     /// other charges' waves have done to its rock, not its own.
-    bool fired = true;
+    bool fired = true;         ///< FragmentOptions::time >= firesAt, and firesAt finite
     long measuredParticles = 0;  ///< rock particles measured (its own, beside a cylinder's length)
     double holeRadius = 0;     ///< r_w (given or estimated)
     double crushedRadius = 0;  ///< R_c

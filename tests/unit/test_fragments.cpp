@@ -1039,6 +1039,24 @@ namespace {
 
 /// A 1D granite bar (50 particles) and a snapshot of it: `velocityComponents` values a particle
 /// in its velocity field (a run writes 3).
+/// Writes P as a snapshot VTU at `time`, with the fields the fragment analysis reads (velocity
+/// with `velocityComponents` components, zero).
+template <int D>
+void writeSnapshotOf(const Particles<D>& P, const std::filesystem::path& vtu, double time, int velocityComponents = 3) {
+    const std::size_t n = P.size();
+    std::vector<std::array<double, 3>> pts(n);
+    VtuField id{"id", 1, {}}, mat{"material", 1, {}}, mass{"mass", 1, P.mass}, rho{"density", 1, P.rho},
+        h{"smoothing_length", 1, P.h}, damage{"damage", 1, P.damage},
+        vel{"velocity", velocityComponents, std::vector<double>(n * velocityComponents, 0.0)};
+    for (std::size_t a = 0; a < n; ++a) {
+        const Vec3 x = embed<D>(P.x[a]);
+        pts[a] = {x[0], x[1], x[2]};
+        id.data.push_back(static_cast<double>(P.id[a]));
+        mat.data.push_back(P.material[a]);
+    }
+    writeVtu(vtu, pts, {id, mat, mass, rho, h, damage, vel}, time);
+}
+
 struct SnapshotOfABar {
     std::filesystem::path dir, vtu;
     CaseSpec spec;
@@ -1055,18 +1073,8 @@ struct SnapshotOfABar {
         spec = readCase(dir / "bar.toml");
         Particles<1> P = setupParticles<1>(spec);
         if (edit) edit(P);
-        const std::size_t n = P.size();
-        std::vector<std::array<double, 3>> pts(n);
-        VtuField id{"id", 1, {}}, mat{"material", 1, {}}, mass{"mass", 1, P.mass}, rho{"density", 1, P.rho},
-            h{"smoothing_length", 1, P.h}, damage{"damage", 1, P.damage},
-            vel{"velocity", velocityComponents, std::vector<double>(n * velocityComponents, 0.0)};
-        for (std::size_t a = 0; a < n; ++a) {
-            pts[a] = {P.x[a][0], 0, 0};
-            id.data.push_back(static_cast<double>(P.id[a]));
-            mat.data.push_back(P.material[a]);
-        }
         vtu = dir / "snap.vtu";
-        writeVtu(vtu, pts, {id, mat, mass, rho, h, damage, vel}, time);
+        writeSnapshotOf<1>(P, vtu, time, velocityComponents);
     }
     ~SnapshotOfABar() { std::filesystem::remove_all(dir); }
 };
@@ -1349,11 +1357,11 @@ TEST(FragmentRun, AHoleNotYetFiredIsFlagged) {
     const Particles<2> P = setupParticles<2>(spec);
     const std::vector<BlastHole> holes = chargeHoles<2>(spec, P);
     ASSERT_EQ(holes.size(), 2u);
-    // t_b = t_k + |x - x_k| / D_CJ at the particle nearest the detonator: within a spacing (1 mm)
-    EXPECT_GE(holes[0].firesAt, 0.0);
-    EXPECT_LT(holes[0].firesAt, 1e-3 / 6000.0);
-    EXPECT_GE(holes[1].firesAt, 25e-6);
-    EXPECT_LT(holes[1].firesAt, 25e-6 + 1e-3 / 6000.0);
+    // t_b = t_k + |x - x_k| / D_CJ at the particle nearest the detonator: the lattice points sit at
+    // (i + 1/2) mm, so it is 0.71 mm from each detonator; D_CJ = 5500 m/s
+    const double nearest = std::sqrt(0.5) * 1e-3 / 5500.0;
+    EXPECT_NEAR(holes[0].firesAt, nearest, 1e-12);
+    EXPECT_NEAR(holes[1].firesAt, 25e-6 + nearest, 1e-12);
     for (const double t : {1e-6, 24e-6}) {
         const std::string s = writeFragmentAnalysis<2>(P, spec, holes, dir / "early", 0.9, t);
         EXPECT_NE(s.find("hole 1 fires at 25"), std::string::npos) << s;
@@ -1373,7 +1381,32 @@ TEST(FragmentRun, AHoleNotYetFiredIsFlagged) {
     const std::string never = writeFragmentAnalysis<2>(P, spec, unlit, dir / "never", 0.9, 1.0);
     EXPECT_NE(never.find("hole 1 is never lit"), std::string::npos) << never;
     const std::string json = textOf(dir / "never" / "fragments.json");
-    EXPECT_EQ(json.find("\"fires_at\"", json.find("\"1\": {")), std::string::npos) << json;
+    const auto second = json.find("\"1\": {");
+    ASSERT_NE(second, std::string::npos) << json;
+    EXPECT_EQ(json.find("\"fires_at\"", second), std::string::npos) << json;
+    EXPECT_NE(json.find("\"fired\": false", second), std::string::npos) << json;
+
+    // The history of two snapshots, at 1 us and 26 us: the second hole's row at 1 us is flagged
+    // (fired 0, marked * in the table), the others are not.
+    const auto run = dir / "run";
+    std::filesystem::create_directories(run / "snapshots");
+    writeSnapshotOf<2>(P, run / "snapshots" / "snap_0000.vtu", 1e-6);
+    writeSnapshotOf<2>(P, run / "snapshots" / "snap_0001.vtu", 26e-6);
+    const std::string table = fragmentHistory(spec, run, run, 0.9);
+    std::vector<std::string> rows;
+    {
+        std::ifstream in(run / "fragments_history.csv");
+        for (std::string line; std::getline(in, line);) rows.push_back(line);
+    }
+    ASSERT_EQ(rows.size(), 5u) << table;
+    EXPECT_EQ(rows[0].substr(rows[0].rfind(',')), ",fired");
+    const std::vector<std::string> fired = {",1", ",0", ",1", ",1"};  // snapshot 0 holes 0, 1; snapshot 1
+    for (std::size_t r = 1; r < rows.size(); ++r)
+        EXPECT_EQ(rows[r].substr(rows[r].rfind(',')), fired[r - 1]) << rows[r];
+    std::size_t marks = 0;
+    for (std::size_t at = table.find("1*"); at != std::string::npos; at = table.find("1*", at + 1)) ++marks;
+    EXPECT_EQ(marks, 1u) << table;
+    EXPECT_EQ(table.find("0*"), std::string::npos) << table;
     std::filesystem::remove_all(dir);
 }
 

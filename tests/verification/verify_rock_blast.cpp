@@ -258,7 +258,8 @@ TEST(BlastDesign, CubeRootCrackGrowthGivesRadialCracks) {
 // axis, pointing up and leaning towards the face (the principal axis of the 150 lattice points
 // of a charge at 2 mm spacing is 16.8 degrees from the vertical, docs/validation.md), and each is
 // measured over its own rock: at 5 us the first has a crushed zone while the second, lit only
-// now, has none yet; at 10 us both have one.
+// now, has none yet (and is flagged as not fired: its first particle lights just after 5 us); at
+// 10 us both have fired and have one.
 TEST(BlastDesign, BenchWithInclinedDelayedHoles) {
     const CaseSpec spec = verify::loadCase("bench_3d.toml");
     const std::vector<BlastHole> holes = chargeHoles<3>(spec, setupParticles<3>(spec));
@@ -276,6 +277,7 @@ TEST(BlastDesign, BenchWithInclinedDelayedHoles) {
     verify::runTo<3>(spec, {5e-6, 10e-6}, [&](const Simulation<3>& sim) {
         FragmentOptions opt;
         opt.holes = holes;
+        opt.time = sim.time();
         at.push_back(findFragments<3>(sim.particles(), {0}, opt).holes);
     });
     ASSERT_EQ(at.size(), 2u);
@@ -286,6 +288,10 @@ TEST(BlastDesign, BenchWithInclinedDelayedHoles) {
         }
     EXPECT_GT(at[0][0].crushedRadius, at[0][0].holeRadius + 3e-3);     // measured 8.4 mm, wall 3.6 mm
     EXPECT_DOUBLE_EQ(at[0][1].crushedRadius, at[0][1].holeRadius);     // not crushed yet
+    EXPECT_TRUE(at[0][0].fired);
+    EXPECT_GT(holes[1].firesAt, 5e-6);  // lit at 5 us plus its detonator's distance to its nearest particle over D_CJ
+    EXPECT_FALSE(at[0][1].fired);
+    EXPECT_TRUE(at[1][0].fired && at[1][1].fired);
     EXPECT_GT(at[1][1].crushedRadius, at[1][1].holeRadius + 3e-3);     // measured 8.2 mm, wall 3.7 mm
     EXPECT_GT(at[1][0].crushedRadius, at[1][1].crushedRadius);         // the first, fired earlier: 19.0 mm
 }
