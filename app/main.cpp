@@ -17,6 +17,7 @@
 #include <system_error>
 #include <fmt/format.h>
 
+#include "OptionSuggestion.hpp"
 #include "analysis/ExactCase.hpp"
 #include "analysis/FragmentRun.hpp"
 #include "core/Error.hpp"
@@ -66,6 +67,24 @@ static bool isSubcommand(CLI::App& app, const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         if (sub->get_name() == name) return true;
     return false;
+}
+
+/// After a usage error: for each "--word" of the subcommand's arguments that is none of its
+/// options, the nearest option's name, if one is near (app/OptionSuggestion.hpp).
+static void suggestOptions(CLI::App& app, int argc, char** argv) {
+    if (argc < 3 || !isSubcommand(app, argv[1])) return;
+    const CLI::App* sub = app.get_subcommand(argv[1]);
+    std::vector<std::string> names;
+    for (const CLI::Option* o : sub->get_options())
+        for (const std::string& n : o->get_lnames()) names.push_back(n);
+    for (int i = 2; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
+        const std::string word = arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+        if (std::find(names.begin(), names.end(), word) != names.end()) continue;
+        if (const std::string near = nearestName(word, names); !near.empty())
+            fmt::print(stderr, "blastsph: '--{}' is not an option of '{}': did you mean '--{}'?\n", word, argv[1], near);
+    }
 }
 
 static int runCommandLine(int argc, char** argv);
@@ -156,7 +175,9 @@ static int runCommandLine(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         // --help and --version exit 0; every usage error exits 2 (CLI11's own codes vary)
-        return app.exit(e) == 0 ? 0 : 2;
+        if (app.exit(e) == 0) return 0;
+        suggestOptions(app, argc, argv);
+        return 2;
     }
     try {
         const CaseSpec spec = readCase(caseFile);
