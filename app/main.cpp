@@ -69,7 +69,8 @@ static bool isSubcommand(CLI::App& app, const std::string& name) {
     return false;
 }
 
-/// After a usage error: for each "--word" of the subcommand's arguments that is none of its
+/// After an unexpected argument or a missing required option (the usage errors a misspelt option
+/// gives): for each "--word" of the subcommand's arguments, up to a bare "--", that is none of its
 /// options, the nearest option's name, if one is near (app/OptionSuggestion.hpp).
 static void suggestOptions(CLI::App& app, int argc, char** argv) {
     if (argc < 3 || !isSubcommand(app, argv[1])) return;
@@ -79,6 +80,7 @@ static void suggestOptions(CLI::App& app, int argc, char** argv) {
         for (const std::string& n : o->get_lnames()) names.push_back(n);
     for (int i = 2; i < argc; ++i) {
         const std::string arg = argv[i];
+        if (arg == "--") break;
         if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
         const std::string word = arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
         if (std::find(names.begin(), names.end(), word) != names.end()) continue;
@@ -176,7 +178,8 @@ static int runCommandLine(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         // --help and --version exit 0; every usage error exits 2 (CLI11's own codes vary)
         if (app.exit(e) == 0) return 0;
-        suggestOptions(app, argc, argv);
+        if (dynamic_cast<const CLI::ExtrasError*>(&e) || dynamic_cast<const CLI::RequiredError*>(&e))
+            suggestOptions(app, argc, argv);
         return 2;
     }
     try {

@@ -31,6 +31,12 @@ foreach(t ${BLASTSPH_UNIT_TESTS})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
+# The command line's "did you mean" (a header of app/, not of the core library).
+add_executable(test_option_suggestion unit/test_option_suggestion.cpp)
+target_include_directories(test_option_suggestion PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(test_option_suggestion PRIVATE GTest::gtest_main)
+gtest_discover_tests(test_option_suggestion DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # Whole cases against exact solutions and the paper's numbers.
 set(BLASTSPH_VERIFICATION_TESTS
   verify_sod

@@ -185,9 +185,9 @@ struct HoleReport {
     double halfLength = 0;     ///< cylindrical: the charge's half-extent along the axis (0 for compact)
     double spacing = 0;        ///< cylindrical: Delta_h, the spacing its end margin and mid-plane use
     double firesAt = 0;        ///< BlastHole::firesAt (+inf: never lit)
-    /// Fired by the time analysed. Before it fires, its crushed zone and cracks are the damage that
-    /// other charges' waves have done to its rock, not its own.
-    bool fired = true;         ///< FragmentOptions::time >= firesAt, and firesAt finite
+    /// Fired by the time analysed (FragmentOptions::time >= firesAt, and firesAt finite). Before it
+    /// fires, its crushed zone and cracks are the damage other charges' waves did to its rock.
+    bool fired = true;
     long measuredParticles = 0;  ///< rock particles measured (its own, beside a cylinder's length)
     double holeRadius = 0;     ///< r_w (given or estimated)
     double crushedRadius = 0;  ///< R_c

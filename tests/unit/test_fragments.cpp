@@ -1037,10 +1037,8 @@ TEST(Fragments, RejectsInconsistentInput) {
 
 namespace {
 
-/// A 1D granite bar (50 particles) and a snapshot of it: `velocityComponents` values a particle
-/// in its velocity field (a run writes 3).
 /// Writes P as a snapshot VTU at `time`, with the fields the fragment analysis reads (velocity
-/// with `velocityComponents` components, zero).
+/// with `velocityComponents` components, zero; a run writes 3).
 template <int D>
 void writeSnapshotOf(const Particles<D>& P, const std::filesystem::path& vtu, double time, int velocityComponents = 3) {
     const std::size_t n = P.size();
@@ -1057,6 +1055,8 @@ void writeSnapshotOf(const Particles<D>& P, const std::filesystem::path& vtu, do
     writeVtu(vtu, pts, {id, mat, mass, rho, h, damage, vel}, time);
 }
 
+/// A 1D granite bar (50 particles) and a snapshot of it: `velocityComponents` values a particle
+/// in its velocity field (a run writes 3).
 struct SnapshotOfABar {
     std::filesystem::path dir, vtu;
     CaseSpec spec;

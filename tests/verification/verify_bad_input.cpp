@@ -514,15 +514,17 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
     const CliResult unknown = runCli(dir, "frobnicate " + f);
     EXPECT_EQ(unknown.exitCode, 2) << unknown.err;
     EXPECT_NE(unknown.err.find("unknown subcommand 'frobnicate'"), std::string::npos) << unknown.err;
-    // a misspelt option gets the nearest of its subcommand's options (CLI11 alone only lists it);
-    // an unrelated word gets no suggestion
+    // a misspelt option gets the nearest of its subcommand's options (CLI11 alone lists it as
+    // unexpected, or, where a required option is missing, only says that); an unrelated word, or a
+    // value of another option (-o --quite), gets no suggestion
     for (const auto& [args, hint] : std::vector<std::pair<std::string, std::string>>{
              {"run " + f + " --thread 2", "'--thread' is not an option of 'run': did you mean '--threads'?"},
              {"run " + f + " --quite", "did you mean '--quiet'?"},
              {"run " + f + " --checkpoint-evry=1e-6", "'--checkpoint-evry' is not an option of 'run': did you mean '--checkpoint-every'?"},
              {"fragments " + f + " x.vtu --treshold 0.5", "did you mean '--threshold'?"},
              {"exact " + f + " --tiem 1e-6", "did you mean '--time'?"},
-             {"run " + f + " --frobnicate", ""}}) {
+             {"run " + f + " --frobnicate", ""},
+             {"run " + f + " -o --quite --threads 0", ""}}) {
         const CliResult r = runCli(dir, args);
         EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
         if (hint.empty()) EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << args << ": " << r.err;
