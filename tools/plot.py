@@ -35,9 +35,11 @@ KIND:
              coloured by id and the damage with the crushed zone and cracks marked (2D; 3D in the
              mid-plane of the first cylindrical hole), the peak particle velocity against distance
              with its fitted attenuation law, the passing curve with its Rosin-Rammler and Swebrec
-             fits, and in 3D the crushed radius and cracks along each cylindrical hole.
+             fits, and in 3D the crushed radius and cracks along each cylindrical hole; when
+             `blastsph fragments CASE RUN_DIR` has written RUN_DIR/fragments_history.csv, each
+             hole's crushed radius and cracks against time (open markers before it fires).
              -> fragments_map.png, fragments_ppv.png, fragments_passing.png (two fragments or
-                more), fragments_profile.png (3D cylindrical holes)
+                more), fragments_profile.png (3D cylindrical holes), fragments_history.png
     slice_3d  damage and pressure of a 3D run in a plane (the first cylindrical hole's mid-plane,
              or --plane-normal x|y|z --plane-at M) at --times (default: its snapshots, at most
              four). -> slice_3d.png
@@ -1114,6 +1116,49 @@ def plot_fragments(args):
         savefig(fig, out / "fragments_passing.png")
     else:
         print("note: no passing.csv (fewer than two fragments)")
+    _plot_fragments_history(Path(args.run_dir) / "fragments_history.csv", out)
+
+
+def _plot_fragments_history(csv_path, out):
+    """Crushed radius and radial cracks of each hole against time, from the table `blastsph
+    fragments CASE RUN` writes (fragments_history.csv): open markers where the hole has not fired
+    yet (its rock's damage is other holes' doing), the cracks that reach a free face dashed."""
+    if not csv_path.exists():
+        return
+    import csv
+    import matplotlib.pyplot as plt
+    with open(csv_path, newline="") as f:
+        table = list(csv.DictReader(f))
+    if not table or "fired" not in table[0]:
+        print(f"note: {csv_path.name} has no 'fired' column (written before 2026-12-21): not drawn")
+        return
+    table = [r for r in table if r["hole"] != ""]  # a case without a charge: rows without a hole
+    if not table:
+        print(f"note: {csv_path.name} has no hole rows (a case without a charge): not drawn")
+        return
+    d = {key: np.array([float(r[key]) for r in table])
+         for key in ("time", "hole", "crushed_radius", "crack_count", "cracks_to_free_face", "fired")}
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    for k in np.unique(d["hole"]).astype(int):
+        rows = {key: v[d["hole"] == k] for key, v in d.items()}
+        t = rows["time"] * 1e6
+        fired = rows["fired"] == 1
+        line, = ax[0].plot(t, rows["crushed_radius"] * 1e3, "-", label=f"hole {k}")
+        ax[0].plot(t[fired], rows["crushed_radius"][fired] * 1e3, "o", color=line.get_color())
+        ax[0].plot(t[~fired], rows["crushed_radius"][~fired] * 1e3, "o", mfc="none", color=line.get_color())
+        ax[1].plot(t, rows["crack_count"], "-o", color=line.get_color(), label=f"hole {k}: radial cracks")
+        ax[1].plot(t, rows["cracks_to_free_face"], "--", color=line.get_color(), label=f"hole {k}: to a free face")
+        ax[1].plot(t[~fired], rows["crack_count"][~fired], "o", mfc="white", color=line.get_color())
+    ax[0].set_xlabel("t (us)")
+    ax[0].set_ylabel("crushed radius (mm)")
+    ax[0].set_title("crushed radius (open: the hole has not fired yet)")
+    ax[1].set_xlabel("t (us)")
+    ax[1].set_ylabel("cracks")
+    ax[1].set_title("radial cracks from the crushed zone (open: not fired yet)")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    savefig(fig, out / "fragments_history.png")
 
 
 KINDS = {"tnt_1d": plot_tnt_1d, "sod": plot_sod, "gauges": plot_gauges, "slab_2d": plot_slab_2d,
