@@ -197,7 +197,7 @@ RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const
         throw std::runtime_error(name + ": " + e.what());
     }
     checkOutputsState(spec, r.state, name);
-    if (r.state.time > endTime * (1 + 1e-12))
+    if (r.state.time > endTime * (1 + kTimeRounding))
         throw std::runtime_error(fmt::format("{}: checkpoint at t = {:.6e} s lies past the case's end_time ({:.6e} s)", name,
                                              r.state.time, endTime));
     return r;

@@ -15,6 +15,10 @@
 
 namespace blastsph {
 
+/// Relative rounding of the simulated time: two times closer than this are the same output or
+/// checkpoint time (t is a sum of thousands of steps, and a case's times are decimal).
+inline constexpr double kTimeRounding = 1e-12;
+
 /// A run's work and conservation counters. (Its next output time is not stored: a restart finds
 /// it from the checkpoint's time, as the output times may have changed.)
 struct RunCounters {

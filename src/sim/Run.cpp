@@ -38,10 +38,6 @@ std::string usedParametersToml(const CaseSpec& spec) {
     return s.str();
 }
 
-/// Relative rounding of the simulated time: two times closer than this are the same output or
-/// checkpoint time (t is a sum of thousands of steps, and a case's times are decimal).
-constexpr double kTimeRounding = 1e-12;
-
 /// The absolute tolerance of a match with the output time `target`.
 static double timeTolerance(double target) { return kTimeRounding * std::max(target, 1e-30); }
 
