@@ -82,7 +82,8 @@ static void suggestOptions(CLI::App& app, int argc, char** argv) {
         const std::string arg = argv[i];
         if (arg == "--") break;
         if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
-        const std::string word = arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+        std::string word = arg.substr(2);
+        word = word.substr(0, word.find('='));  // --name=value: the name
         if (std::find(names.begin(), names.end(), word) != names.end()) continue;
         if (const std::string near = nearestName(word, names); !near.empty())
             fmt::print(stderr, "blastsph: '--{}' is not an option of '{}': did you mean '--{}'?\n", word, argv[1], near);

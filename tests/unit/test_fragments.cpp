@@ -40,6 +40,20 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kRock = 1, kGas = 0;
 constexpr double kRho = 2600.0;
 
+/// The whole content of a file, as bytes.
+std::string textOf(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The lines of a text file (a CSV), without their line ends.
+std::vector<std::string> linesOf(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
 /// Square (cubic) lattice of n[0] x ... particles at (i + 1/2) dx, h = 1.2 dx, rock, undamaged;
 /// id = lattice index (i fastest), v = (x, 2y, 3z).
 template <int D>
@@ -1016,12 +1030,8 @@ TEST(Fragments, OutputsCsvJsonVtu) {
     const auto dir = std::filesystem::temp_directory_path() / ("blastsph_fragments_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     writeFragmentReport(dir, R);
-    std::ifstream c(dir / "fragments.csv"), j(dir / "fragments.json");
-    std::stringstream cs, js;
-    cs << c.rdbuf();
-    js << j.rdbuf();
-    EXPECT_EQ(cs.str(), csv);
-    EXPECT_EQ(js.str(), json + "\n");
+    EXPECT_EQ(textOf(dir / "fragments.csv"), csv);
+    EXPECT_EQ(textOf(dir / "fragments.json"), json + "\n");
     std::filesystem::remove_all(dir);
 }
 
@@ -1120,10 +1130,7 @@ TEST(FragmentRun, OutputFolderThatIsAFileIsNamed) {
     EXPECT_EQ(what.rfind(out.string() + ": ", 0), 0u) << what;
     EXPECT_NE(what.find("not a directory"), std::string::npos) << what;
     EXPECT_EQ(what.find(s.vtu.string()), std::string::npos) << what;
-    std::ifstream in(out);
-    std::string text;
-    std::getline(in, text);
-    EXPECT_EQ(text, "keep");
+    EXPECT_EQ(textOf(out), "keep\n");
 }
 
 // A snapshot with a non-finite position (a blow-up's last state) is refused, naming the particle;
@@ -1180,9 +1187,7 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
     }
     std::filesystem::copy_file(run / "snapshots" / "snap_0000.vtu", run / "snapshots" / "stopped_state.vtu");
     const std::string table = fragmentHistory(spec, run, run, 0.9);
-    std::ifstream in(run / "fragments_history.csv");
-    std::vector<std::string> rows;
-    for (std::string line; std::getline(in, line);) rows.push_back(line);
+    const std::vector<std::string> rows = linesOf(run / "fragments_history.csv");
     ASSERT_EQ(rows.size(), 3u) << table;  // header, two snapshots (not the stopped state)
     EXPECT_EQ(rows[1], "0,snap_0000.vtu,,,,,,,,1,1,,,") << table;
     EXPECT_EQ(rows[2].rfind("0,snap_0001.vtu,,,,,,,,2,", 0), 0u) << rows[2];
@@ -1193,12 +1198,9 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
     // CSV and every snapshot's folder, here one marked as older) is intact and no staging folder
     // is left. (The analysis used to rewrite the snapshots' folders one by one up to the bad one.)
     std::ofstream(run / "fragments_history" / "snap_0000" / "fragments.json") << "{\"older\": true}\n";
-    const auto csvBefore = [&] { std::ifstream f(run / "fragments_history.csv"); std::stringstream t; t << f.rdbuf(); return t.str(); }();
-    {
-        std::ifstream whole(run / "snapshots" / "snap_0001.vtu", std::ios::binary);
-        std::string bytes((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
-        std::ofstream(run / "snapshots" / "snap_0002.vtu", std::ios::binary) << bytes.substr(0, 1000);
-    }
+    const std::string csvBefore = textOf(run / "fragments_history.csv");
+    std::ofstream(run / "snapshots" / "snap_0002.vtu", std::ios::binary)
+        << textOf(run / "snapshots" / "snap_0001.vtu").substr(0, 1000);
     EXPECT_NE(errorOf([&] { fragmentHistory(spec, run, run, 0.9); }).find("snap_0002.vtu"), std::string::npos);
     {  // a run writing into the folder (it holds the folder's lock): refused, nothing touched
         const DirectoryLock running(run);
@@ -1209,18 +1211,8 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
         EXPECT_NE(errorOf([&] { fragmentsFromSnapshot(one.spec, one.vtu, run, 0.9); }).find("another blastsph run"),
                   std::string::npos);
     }
-    {
-        std::ifstream f(run / "fragments_history.csv");
-        std::stringstream t;
-        t << f.rdbuf();
-        EXPECT_EQ(t.str(), csvBefore);
-    }
-    {
-        std::ifstream f(run / "fragments_history" / "snap_0000" / "fragments.json");
-        std::string first;
-        std::getline(f, first);
-        EXPECT_EQ(first, "{\"older\": true}");
-    }
+    EXPECT_EQ(textOf(run / "fragments_history.csv"), csvBefore);
+    EXPECT_EQ(textOf(run / "fragments_history" / "snap_0000" / "fragments.json"), "{\"older\": true}\n");
     EXPECT_TRUE(std::filesystem::exists(run / "fragments_history" / "snap_0001" / "fragments.json"));
     EXPECT_FALSE(std::filesystem::exists(run / "fragments_history" / "snap_0002"));
     for (const auto& e : std::filesystem::directory_iterator(run))
@@ -1253,12 +1245,6 @@ std::string holeCaseHead(int dim) {
            "\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
            "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n"
            "[[material]]\nname = \"emulsion\"\nfile = \"data/explosives/emulsion.toml\"\n\n";
-}
-
-/// The whole text of a file (a fragments.json).
-std::string textOf(const std::filesystem::path& file) {
-    std::ifstream in(file);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 /// A [[region]] of the hole tests: `material` at 1 mm spacing in `shape` (an inline TOML table).
@@ -1393,11 +1379,7 @@ TEST(FragmentRun, AHoleNotYetFiredIsFlagged) {
     writeSnapshotOf<2>(P, run / "snapshots" / "snap_0000.vtu", 1e-6);
     writeSnapshotOf<2>(P, run / "snapshots" / "snap_0001.vtu", 26e-6);
     const std::string table = fragmentHistory(spec, run, run, 0.9);
-    std::vector<std::string> rows;
-    {
-        std::ifstream in(run / "fragments_history.csv");
-        for (std::string line; std::getline(in, line);) rows.push_back(line);
-    }
+    const std::vector<std::string> rows = linesOf(run / "fragments_history.csv");
     ASSERT_EQ(rows.size(), 5u) << table;
     EXPECT_EQ(rows[0].substr(rows[0].rfind(',')), ",fired");
     const std::vector<std::string> fired = {",1", ",0", ",1", ",1"};  // snapshot 0 holes 0, 1; snapshot 1
