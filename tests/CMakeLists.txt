@@ -22,6 +22,7 @@ set(BLASTSPH_UNIT_TESTS
   test_density_cutoff
   test_viscosity_switch
   test_plastic_flow
+  test_jaumann
   test_solid_eos
   test_directory_lock
 )
