@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <optional>
+#include <memory>
 #include <unistd.h>
 
 #include "analysis/Fragments.hpp"
@@ -219,13 +219,25 @@ static void checkAnalysis(const CaseSpec& spec, const std::filesystem::path& dir
         throw std::runtime_error(dir.string() + ": exists and is not a directory (the output folder, -o)");
 }
 
-/// The analysis writes into `dir`, often a run's folder: while a run writes there (or another
-/// analysis), it is refused, as a second run would be (io/DirectoryLock.hpp). A folder that does
-/// not exist yet is not being written.
-static std::optional<DirectoryLock> lockOutputFolder(const std::filesystem::path& dir) {
+/// The analysis writes into `dir`, often a run's folder or a folder inside one (a snapshot's
+/// snap_NNNN_fragments/, the run's fragments/): while a run writes there (or another analysis),
+/// it is refused, as a second run would be (io/DirectoryLock.hpp). So it locks every folder
+/// above `dir` that holds a lock file (a run's folder: this also keeps a run from starting there
+/// and clearing it while the analysis writes), and `dir` itself where it exists and either no
+/// folder above it was locked or it has a lock file of its own (a run's folder inside another's).
+static std::vector<std::unique_ptr<DirectoryLock>> lockOutputFolder(const std::filesystem::path& dir) {
+    namespace fs = std::filesystem;
+    std::vector<std::unique_ptr<DirectoryLock>> locks;
     std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) return std::nullopt;
-    return std::optional<DirectoryLock>(std::in_place, dir);
+    fs::path above = fs::weakly_canonical(fs::absolute(dir, ec), ec);
+    while (!ec && above.has_relative_path()) {
+        above = above.parent_path();
+        std::error_code missing;  // a folder without a lock file sets it
+        if (fs::is_regular_file(above / DirectoryLock::kFileName, missing)) locks.push_back(std::make_unique<DirectoryLock>(above));
+    }
+    if (fs::is_directory(dir, ec) && (locks.empty() || fs::is_regular_file(dir / DirectoryLock::kFileName, ec)))
+        locks.push_back(std::make_unique<DirectoryLock>(dir));
+    return locks;
 }
 
 std::string fragmentsFromSnapshot(const CaseSpec& spec, const std::filesystem::path& vtu, const std::filesystem::path& dir,

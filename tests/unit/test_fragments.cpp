@@ -1210,6 +1210,14 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
         const SnapshotOfABar one(3);
         EXPECT_NE(errorOf([&] { fragmentsFromSnapshot(one.spec, one.vtu, run, 0.9); }).find("another blastsph run"),
                   std::string::npos);
+        // and so is one into a folder inside the run's, new or not (a snapshot's own
+        // snap_NNNN_fragments/ is one), without leaving a lock file there
+        for (const auto& inside : {run / "snapshots" / "snap_0001_fragments", run / "fragments_history"}) {
+            const std::string refused = errorOf([&] { fragmentsFromSnapshot(one.spec, one.vtu, inside, 0.9); });
+            EXPECT_NE(refused.find("another blastsph run"), std::string::npos) << inside << ": " << refused;
+            EXPECT_FALSE(std::filesystem::exists(inside / DirectoryLock::kFileName)) << inside;
+        }
+        EXPECT_FALSE(std::filesystem::exists(run / "snapshots" / "snap_0001_fragments"));
     }
     EXPECT_EQ(textOf(run / "fragments_history.csv"), csvBefore);
     EXPECT_EQ(textOf(run / "fragments_history" / "snap_0000" / "fragments.json"), "{\"older\": true}\n");
