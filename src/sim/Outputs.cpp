@@ -270,6 +270,13 @@ void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
     }
     for (const char* state : {"stopped_state", "blowup_last_state", "max_steps_last_state"})
         notA(dir / "snapshots" / (std::string(state) + ".vtu"), false);
+    // snap_NNNN.vtu (and the profiles' .csv): how many is known only as the run goes, so any entry
+    // with such a name
+    for (const char* sub : {"snapshots", "profiles"}) {
+        if (!fs::is_directory(dir / sub, ec)) continue;
+        for (const auto& e : fs::directory_iterator(dir / sub, ec))
+            if (std::regex_match(e.path().filename().string(), kRunFile)) notA(e.path(), false);
+    }
 }
 
 bool writtenByARun(const fs::path& dir) {

@@ -353,18 +353,21 @@ TEST(BadOutputDirectory, UncreatableDirectoryIsAnErrorBeforeTheRun) {
     fs::remove_all(dir);
 }
 
-// Something standing where the run writes (a folder named summary.json, a file named gauges):
+// Something standing where the run writes (a folder named summary.json, a file named snapshots,
+// a folder named like a later snapshot):
 // an error naming it before the run, where the run used to go to its end and then fail to write
 // its summary.
 TEST(BadOutputDirectory, AnObstacleInTheFolderIsAnErrorBeforeTheRun) {
     const fs::path dir = freshDir("bad_output_obstacle");
     const fs::path file = dir / "good.toml";
     std::ofstream(file, std::ios::binary) << GAS_HEAD GAS_REGION;
-    const fs::path a = dir / "a", b = dir / "b";
+    const fs::path a = dir / "a", b = dir / "b", c = dir / "c";
     fs::create_directories(a / "summary.json");
     fs::create_directories(b);
     std::ofstream(b / "snapshots") << "mine\n";
-    for (const auto& [out, obstacle] : {std::pair{a, a / "summary.json"}, std::pair{b, b / "snapshots"}}) {
+    fs::create_directories(c / "snapshots" / "snap_0001.vtu");  // a later snapshot's name: found before the first
+    for (const auto& [out, obstacle] :
+         {std::pair{a, a / "summary.json"}, std::pair{b, b / "snapshots"}, std::pair{c, c / "snapshots" / "snap_0001.vtu"}}) {
         const CliResult r = runCli(dir, fmt::format("run {} -o {} --quiet", quote(file.string()), quote(out.string())));
         EXPECT_EQ(r.exitCode, 1) << r.err;
         EXPECT_NE(r.err.find("'" + obstacle.string() + "' is "), std::string::npos) << r.err;
