@@ -125,6 +125,22 @@ static int runCommandLine(int argc, char** argv) {
             },
             what);
     };
+    // A whole number in [lo, hi] ("2.5" and "1e3" are not: CLI11's range check would call them out of range).
+    auto wholeWithin = [](long lo, long hi) {
+        return CLI::Validator(
+            [=](std::string& v) {
+                std::size_t used = 0;
+                long n = 0;
+                try {
+                    n = std::stol(v, &used);
+                } catch (const std::exception&) {
+                    used = 0;
+                }
+                const bool ok = used > 0 && used == v.size() && n >= lo && n <= hi;
+                return ok ? std::string() : fmt::format("must be a whole number from {} to {}", lo, hi);
+            },
+            fmt::format("{}-{}", lo, hi));
+    };
     CLI::App app{"blastsph: SPH simulation of explosive detonation and rock fragmentation"};
     app.require_subcommand(1);
     std::string caseFile, outDir;
@@ -133,7 +149,7 @@ static int runCommandLine(int argc, char** argv) {
     double time = 0;
 
     auto* run = app.add_subcommand("run", "run a case");
-    run->add_option("case", caseFile, "case file (TOML)")->required();
+    run->add_option("case", caseFile, "case file (TOML)")->required()->check(nonEmpty);
     run->add_option("-o,--output", outDir, "output directory (default: out/<case name>)")->check(nonEmpty);
     run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(threadCount, "1-1024");
     run->add_flag("-q,--quiet", quiet, "no progress output");
@@ -149,20 +165,20 @@ static int runCommandLine(int argc, char** argv) {
                 "4 stopped (a checkpoint written).");
 
     auto* check = app.add_subcommand("check", "validate a case; print particle count, steps and memory");
-    check->add_option("case", caseFile, "case file (TOML)")->required();
+    check->add_option("case", caseFile, "case file (TOML)")->required()->check(nonEmpty);
 
     auto* exact = app.add_subcommand("exact", "exact 1D solution of the case's [exact] section as CSV");
-    exact->add_option("case", caseFile, "case file (TOML)")->required();
+    exact->add_option("case", caseFile, "case file (TOML)")->required()->check(nonEmpty);
     exact->add_option("--time", time, "time, s")->required()->check(within(0.0, 1e300, false, "a finite time >= 0"));
-    exact->add_option("-n,--points", points, "number of sample points (default 2001)")->check(CLI::Range(2, 10000000));
+    exact->add_option("-n,--points", points, "number of sample points (default 2001)")->check(wholeWithin(2, 10000000));
 
     auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot, or of every snapshot of a run: sizes, "
                                                  "crushed zone, cracks");
     std::string snapshot;
     double threshold = 0.9;
-    frag->add_option("case", caseFile, "the case file of the run")->required();
+    frag->add_option("case", caseFile, "the case file of the run")->required()->check(nonEmpty);
     frag->add_option("snapshot", snapshot, "snapshot .vtu written by the run, or the run's folder (or its snapshots/) "
-                                           "for the history of every snapshot")->required();
+                                           "for the history of every snapshot")->required()->check(nonEmpty);
     frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments; for "
                                             "a run, the run's folder)")->check(nonEmpty);
     frag->add_option("--threshold", threshold, "damage below which rock is intact, in (0, 1] (default 0.9)")

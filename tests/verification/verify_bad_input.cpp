@@ -507,10 +507,18 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
     }
     for (const std::string& args : {"exact " + f + " --time nan", "exact " + f + " --time -1", "exact " + f + " --time inf",
                                     "exact " + f + " --time 1e-4 -n 1", "fragments " + f + " x.vtu --threshold 2",
-                                    "fragments " + f + " x.vtu --threshold nan", "fragments " + f + " x.vtu --threshold 0"}) {
+                                    "fragments " + f + " x.vtu --threshold nan", "fragments " + f + " x.vtu --threshold 0",
+                                    std::string("run ''"), std::string("check ''"), std::string("exact '' --time 1e-4"),
+                                    std::string("fragments '' x.vtu"), "fragments " + f + " ''"}) {
         const CliResult r = runCli(dir, args);
         std::cout << "[Usage '" << args << "'] exit " << r.exitCode << ", stderr: " << r.err;
         EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
+    }
+    // a point count that is not a whole number is called that, not "out of range"
+    for (const char* n : {"2.5", "1e3", "1", "ten"}) {
+        const CliResult r = runCli(dir, "exact " + f + " --time 1e-4 -n " + n);
+        EXPECT_EQ(r.exitCode, 2) << n << ": " << r.err;
+        EXPECT_NE(r.err.find("--points: must be a whole number from 2 to 10000000"), std::string::npos) << n << ": " << r.err;
     }
     EXPECT_FALSE(fs::exists(dir / "out"));
     // an unknown subcommand is named (CLI11 alone says "A subcommand is required")
