@@ -168,11 +168,17 @@ static Particles<D> fromSnapshot(const VtuData& v, const Particles<D>& initial) 
         if (peak) P.peakSpeed[a] = (*peak)[a];
         // A blow-up's last state may hold NaN or infinite values: the analysis's grids and radii
         // need finite positions and volumes (an infinite one made it loop for ever).
-        if (!P.x[a].allFinite() || !(std::isfinite(mass[a]) && mass[a] > 0) || !(std::isfinite(rho[a]) && rho[a] > 0) ||
-            !(std::isfinite(h[a]) && h[a] > 0) || !std::isfinite(dmg[a]) || (peak && !std::isfinite((*peak)[a])))
-            throw std::runtime_error(fmt::format("particle {} (id {}) has a non-finite position or a non-positive or "
-                                                 "non-finite mass, density or smoothing length (the last state of a "
-                                                 "blow-up?): the fragment analysis needs a sound state", a, id[a]));
+        const auto positive = [](double x) { return std::isfinite(x) && x > 0; };
+        std::string bad;
+        for (const auto& [wrong, field] :
+             {std::pair{!P.x[a].allFinite(), "a non-finite position"}, {!positive(mass[a]), "a non-positive or non-finite mass"},
+              {!positive(rho[a]), "a non-positive or non-finite density"},
+              {!positive(h[a]), "a non-positive or non-finite smoothing length"}, {!std::isfinite(dmg[a]), "a non-finite damage"},
+              {peak && !std::isfinite((*peak)[a]), "a non-finite peak speed"}})
+            if (wrong) bad += (bad.empty() ? "" : ", ") + std::string(field);
+        if (!bad.empty())
+            throw std::runtime_error(fmt::format("particle {} (id {}) has {} (the last state of a blow-up?): the fragment "
+                                                 "analysis needs a sound state", a, id[a], bad));
     }
     for (std::size_t a = 0; a < n; ++a) {
         P.body[a] = initial.body[static_cast<std::size_t>(P.id[a])];

@@ -270,7 +270,11 @@ static bool isFileNameChar(char ch) {
 
 /// Such a name must be made of them and not start with '.', so that it cannot leave the run folder.
 static void requireFileName(const TomlTable& t, std::string_view key, const std::string& name) {
-    const bool ok = !name.empty() && name.size() <= 200 && name[0] != '.' && std::all_of(name.begin(), name.end(), isFileNameChar);
+    constexpr std::size_t kLongest = 200;
+    if (name.size() > kLongest)
+        t.fail(key, fmt::format("'{}...' is {} characters long, more than the {} a name may have: it names an output file",
+                                name.substr(0, 40), name.size(), kLongest));
+    const bool ok = !name.empty() && name[0] != '.' && std::all_of(name.begin(), name.end(), isFileNameChar);
     if (!ok)
         t.fail(key, "'" + name + "' is not a plain file name (letters, digits, _ - . +; not starting with '.'): "
                     "it names an output file");

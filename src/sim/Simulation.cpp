@@ -363,7 +363,7 @@ std::string Simulation<D>::findBlowUp() const {
     else if (P_.v[a].norm() > vmax)
         what = fmt::format("runaway velocity {:.6g} m/s (limit numerics.max_velocity = {:.6g})", P_.v[a].norm(), vmax);
     else
-        what = fmt::format("runaway compression: density {:.6g} kg/m^3, {:.4g} times its initial {:.6g} (limit "
+        what = fmt::format("runaway compression: density {:.6g} kg/m^3, {:.6g} times its initial {:.6g} (limit "
                            "numerics.max_density_ratio = {:.6g})", P_.rho[a], P_.rho[a] / P_.rho0[a], P_.rho0[a], rhoMax);
     return fmt::format("blow-up at t = {:.6e} s (step {}): {}", time_, steps_, describe(a, what));
 }

@@ -1061,6 +1061,14 @@ TEST_F(CaseReaderTest, NamesThatAreNotPlainFileNames) {
                     "gauge[0].name");
     }
     EXPECT_NO_THROW(readCase(write("fine.toml", replaced(kGasHead, "name = \"gas\"", "name = \"tnt_slab-2d.v2+\"") + kGasRegion)));
+    // a name of plain characters that is too long is called too long (it was called not plain)
+    const std::string longest(200, 'a');
+    EXPECT_NO_THROW(readCase(write("long.toml", replaced(kGasHead, "name = \"gas\"", "name = \"" + longest + "\"") + kGasRegion)));
+    const fs::path tooLong = write("toolong.toml", replaced(kGasHead, "name = \"gas\"", "name = \"a" + longest + "\"") + kGasRegion);
+    const InputError e = expectInputError([&] { readCase(tooLong); });
+    expectNames(e, tooLong, 2, "case.name");
+    EXPECT_NE(std::string(e.what()).find("is 201 characters long, more than the 200 a name may have"), std::string::npos)
+        << e.what();
 }
 
 TEST_F(CaseReaderTest, MissingDimensionIsAMissingKey) {

@@ -1143,6 +1143,12 @@ TEST(FragmentRun, NonFinitePositionIsAnError) {
         EXPECT_NE(what.find("particle 7"), std::string::npos) << what;
         EXPECT_NE(what.find("non-finite position"), std::string::npos) << what;
     }
+    // the field that is wrong is the one named (a NaN damage was reported as a bad position,
+    // mass, density or smoothing length)
+    const SnapshotOfABar s(3, [&](Particles<1>& P) { P.damage[4] = std::nan(""); });
+    const std::string what = errorOf([&] { fragmentsFromSnapshot(s.spec, s.vtu, s.dir / "out", 0.9); });
+    EXPECT_NE(what.find("particle 4 (id 4) has a non-finite damage ("), std::string::npos) << what;
+    EXPECT_EQ(what.find("position"), std::string::npos) << what;
 }
 
 // The size distribution of an earlier analysis into the same folder does not outlive one that
