@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -49,12 +50,18 @@ static std::size_t editDistance(std::string_view a, std::string_view b) {
     return d[a.size()][b.size()];
 }
 
-// Close enough to be a misspelling: one edit for short keys, two for keys of 5 or more letters
-// ("min" and "max" are two apart and both legitimate).
+// Close enough to be a misspelling: one edit for keys of 3 or 4 letters, two for keys of 5 or more
+// ("min" and "max" are two apart and both legitimate). Keys of one or two letters (the JWL set's
+// A, B, E, the rock's E and nu) are each one edit from every other: only a difference of case
+// ("e" for "E") counts there.
 static bool looksLikeMisspelling(std::string_view a, std::string_view b) {
     if (a == b) return false;
-    const std::size_t allowed = std::min(a.size(), b.size()) >= 5 ? 2 : 1;
-    return editDistance(a, b) <= allowed;
+    const std::size_t shorter = std::min(a.size(), b.size());
+    if (shorter < 3)
+        return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+                   return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+               });
+    return editDistance(a, b) <= (shorter >= 5 ? 2u : 1u);
 }
 
 void TomlTable::failMissing(std::string_view key, const std::string& message) const {

@@ -625,6 +625,26 @@ TEST_F(CaseReaderTest, MisspeltRequiredKeyIsNamed) {
         const std::string bare = given.front() == '[' ? given.substr(2, given.size() - 4) : given;
         EXPECT_NE(std::string(e.what()).find("'" + bare + "'"), std::string::npos) << e.what();
     }
+    // Keys of one or two letters are each one edit from every other: only a difference of case is
+    // taken for a misspelling (an explosive's data given as rock was asked if its 'A' meant 'E').
+    const std::string rock = kGasHead + R"(
+[[material]]
+name = "stone"
+type = "rock"
+rho0 = 2261.0
+A = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+)";
+    const fs::path f = write("one_letter.toml", rock);
+    const std::string other = expectInputError([&] { readCase(f); }).what();
+    EXPECT_NE(other.find("missing required key"), std::string::npos) << other;
+    EXPECT_EQ(other.find("misspelling"), std::string::npos) << other;
+    const fs::path g = write("one_letter_case.toml", replaced(rock, "A = ", "e = "));
+    const InputError lower = expectInputError([&] { readCase(g); });
+    expectNames(lower, g, lineOf(rock, "A = "), "material[1].E");
+    EXPECT_NE(std::string(lower.what()).find("is 'e' on this line a misspelling of it?"), std::string::npos) << lower.what();
 }
 
 TEST_F(CaseReaderTest, UnknownKeySuggestsTheKnownOne) {
