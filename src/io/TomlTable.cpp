@@ -1,6 +1,8 @@
 #include "io/TomlTable.hpp"
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 
 #include <algorithm>
 #include <cctype>
@@ -297,6 +299,34 @@ void TomlTable::finish() const {
     }
 }
 
+/// The first character outside ASCII on line `line` of `file` that is not in a string or a
+/// comment (a look-alike letter from another alphabet in a key), as its UTF-8 bytes and code
+/// point; empty when there is none.
+static std::pair<std::string, char32_t> nonAsciiOutsideStrings(const std::string& file, long line) {
+    std::ifstream in(file, std::ios::binary);
+    std::string text;
+    for (long k = 0; k < line && std::getline(in, text); ++k) {
+    }
+    char quote = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const auto byte = static_cast<unsigned char>(text[i]);
+        if (quote) {
+            if (text[i] == quote) quote = 0;
+            else if (text[i] == '\\' && quote == '"') ++i;
+            continue;
+        }
+        if (text[i] == '"' || text[i] == '\'') quote = text[i];
+        if (text[i] == '#') break;
+        if (byte < 0x80) continue;
+        const std::size_t length = byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC0 ? 2 : 1;
+        char32_t point = length == 1 ? byte : byte & (0x7F >> length);
+        for (std::size_t k = 1; k < length && i + k < text.size(); ++k)
+            point = (point << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
+        return {text.substr(i, length), point};
+    }
+    return {};
+}
+
 toml::table parseTomlFile(const std::string& file) {
     // A directory or a device would read as an empty table and fail later on a missing key.
     std::error_code ec;
@@ -311,6 +341,13 @@ toml::table parseTomlFile(const std::string& file) {
         if (msg.find("redefine existing table") != std::string::npos)
             msg += " (a table that may appear several times, such as [[material]], [[region]], [[detonator]], "
                    "[[gauge]] or [[joint]], takes double brackets)";
+        // toml++ shows a character outside ASCII by its first byte alone ('Ð' for a Cyrillic 'е')
+        if (const auto [character, point] = nonAsciiOutsideStrings(file, static_cast<long>(src.begin.line)); !character.empty()) {
+            if (const std::size_t saw = msg.rfind(", saw '"); saw != std::string::npos) msg.erase(saw);
+            msg += fmt::format(" at '{}' (U+{:04X}), a character outside ASCII: keys are ASCII letters, digits, _ and -, and "
+                               "text goes in quotes (a look-alike letter from another alphabet?)",
+                               character, static_cast<std::uint32_t>(point));
+        }
         if (src.begin.line == 0) msg = "cannot read file: " + std::string(err.description());
         throw InputError(file, static_cast<long>(src.begin.line), "", msg);
     }

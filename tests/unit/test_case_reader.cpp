@@ -538,6 +538,21 @@ TEST_F(CaseReaderTest, TomlSyntaxError) {
     EXPECT_NE(std::string(e.what()).find("syntax"), std::string::npos) << e.what();
 }
 
+// A key with a look-alike letter from another alphabet (a Cyrillic "е" in end_time) is named by
+// the character and its code point: TOML's bare keys are ASCII. One in a string or a comment is
+// not the error's cause and is not named.
+TEST_F(CaseReaderTest, LetterOutsideAsciiInAKeyIsNamed) {
+    const std::string text = replaced(kGasHead, "end_time", "# \xc3\xa9t\xc3\xa9 \"\xc3\xbc\"\n\xd0\xb5nd_time");
+    const fs::path f = write("cyrillic.toml", text);
+    const InputError e = expectInputError([&] { readCase(f); });
+    expectNames(e, f, lineOf(text, "\xd0\xb5nd_time"), "");
+    EXPECT_NE(std::string(e.what()).find("at '\xd0\xb5' (U+0435), a character outside ASCII"), std::string::npos) << e.what();
+    const std::string quoted = replaced(kGasHead, "end_time", "x = \"\xc3\xbc\" = 3\nend_time");
+    const fs::path g = write("quoted_unicode.toml", quoted);
+    const std::string other = expectInputError([&] { readCase(g); }).what();
+    EXPECT_EQ(other.find("outside ASCII"), std::string::npos) << other;
+}
+
 TEST_F(CaseReaderTest, UnterminatedArrayIsASyntaxError) {
     const std::string text = "[case]\ndimension = 1\nend_time = 1.0\ntimes = [0.1, 0.2\n[[material]]\n";
     const fs::path f = write("syntax2.toml", text);
