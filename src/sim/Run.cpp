@@ -479,6 +479,8 @@ static std::string checkDim(const CaseSpec& spec) {
         sim.initialise();
         dtRelaxed = std::max(dt0, sim.dt());
     }
+    // whole steps, the last one shortened to land on end_time, so never 0; a count beyond 1e9 as such
+    const auto steps = [](double x) { return x < 1e9 ? fmt::format("{:.0f}", std::ceil(x)) : fmt::format("{:.3g}", x); };
     std::string s = fmt::format("case '{}' ({}), dimension {}\n", spec.name, spec.file.string(), D);
     s += fmt::format("particles: {}\n", n);
     const char* massUnit = D == 1 ? "kg/m^2" : D == 2 ? "kg/m" : "kg";  // per unit area, thickness
@@ -500,12 +502,12 @@ static std::string checkDim(const CaseSpec& spec) {
     s += fmt::format("neighbours per particle: {:.1f}\n", pairs / std::max<std::size_t>(n, 1));
     if (dtRelaxed > dt0 * (1.0 + 1e-9))
         s += fmt::format("initial time step: {:.3e} s, {:.3e} s once the viscosity switch has relaxed to alpha* = {:g}; "
-                         "estimated steps to end_time {:.3e} s: {:.0f} to {:.0f} (fewer if the time step grows as the flow expands, "
+                         "estimated steps to end_time {:.3e} s: {} to {} (fewer if the time step grows as the flow expands, "
                          "more if it falls)\n",
-                         dt0, dtRelaxed, spec.numerics.alphaMin, spec.endTime, spec.endTime / dtRelaxed, estSteps);
+                         dt0, dtRelaxed, spec.numerics.alphaMin, spec.endTime, steps(spec.endTime / dtRelaxed), steps(estSteps));
     else
-        s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {:.0f} (more if the time step "
-                         "falls)\n", dt0, spec.endTime, estSteps);
+        s += fmt::format("initial time step: {:.3e} s; estimated steps to end_time {:.3e} s: {} (more if the time step "
+                         "falls)\n", dt0, spec.endTime, steps(estSteps));
     const double maxSteps = static_cast<double>(spec.numerics.maxSteps);
     if (!(spec.endTime / dtRelaxed <= maxSteps))
         s += fmt::format("warning: that is more than numerics.max_steps ({}): the run will probably stop there (exit 3)\n",
