@@ -162,6 +162,21 @@ static Material readMaterialBody(const TomlTable& t, Material m) {
     return m;
 }
 
+/// Whether reading the material of data file `data` asks for `key` once the file has it (with any
+/// value: a wrong type is an error after the key has been asked for, and so is a clash with
+/// another key the file gives).
+static bool isParameterOf(const toml::table& data, const fs::path& path, const std::string& key) {
+    toml::table probe = data;
+    probe.insert_or_assign(key, 0.0);
+    toml::table echo;
+    const TomlTable p(probe, path.string(), "", &echo);
+    try {
+        readMaterialBody(p, Material{});
+    } catch (const std::exception&) {
+    }
+    return p.asked(key);
+}
+
 Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
     Material m;
     m.name = t.string("name");
@@ -182,11 +197,13 @@ Material readMaterial(const TomlTable& t, const fs::path& caseDir) {
         if (auto* j = std::get_if<Jwl>(&m.eos)) j->Ku = t.nonNegative("unreacted_bulk_modulus", j->Ku);
         // The material's own parameters (every key its data file gave or defaulted) belong in the
         // data file: one set in the case, and not read above as a switch, says so.
-        for (auto&& [key, value] : dataUsed)
-            if (t.has(key.str()) && !t.read(key.str()))
-                t.fail(key.str(), "a parameter of a material taken from a data file: set it in the data file, or give the "
-                                  "material inline (a case may set only plasticity, the damage switches damage, damage_growth, "
-                                  "damage_cap, min_flaws and seed, and unreacted_bulk_modulus on it)");
+        // So is a key the data file did not give but could have (weibull_k beside a file's
+        // sigma_t): the data file read again with the key added asks for it.
+        for (const std::string& key : t.unreadKeys())
+            if (dataUsed.contains(key) || isParameterOf(data, path, key))
+                t.fail(key, "a parameter of a material taken from a data file: set it in the data file, or give the "
+                            "material inline (a case may set only plasticity, the damage switches damage, damage_growth, "
+                            "damage_cap, min_flaws and seed, and unreacted_bulk_modulus on it)");
         m.source = path.string() + " (" + m.source + ")";
         // used_parameters.toml records the material inline: every parameter it ran with, and a
         // case that re-reads to the same material without the data file.

@@ -13,7 +13,7 @@ namespace blastsph {
 
 TomlTable::TomlTable(const toml::table& table, std::string file, std::string path, toml::table* echo)
     : table_(&table), file_(std::move(file)), path_(std::move(path)), echo_(echo),
-      used_(std::make_shared<std::set<std::string>>()) {}
+      used_(std::make_shared<std::set<std::string>>()), asked_(std::make_shared<std::set<std::string>>()) {}
 
 std::string TomlTable::qualified(std::string_view key) const {
     return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
@@ -99,9 +99,21 @@ void TomlTable::unecho(std::string_view key) const {
     if (echo_) echo_->erase(key);
 }
 
-bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
+bool TomlTable::has(std::string_view key) const {
+    asked_->insert(std::string(key));
+    return table_->contains(key);
+}
 
 bool TomlTable::read(std::string_view key) const { return used_->count(std::string(key)) > 0; }
+
+bool TomlTable::asked(std::string_view key) const { return read(key) || asked_->count(std::string(key)) > 0; }
+
+std::vector<std::string> TomlTable::unreadKeys() const {
+    std::vector<std::string> keys;
+    for (auto&& [k, v] : *table_)
+        if (!read(k.str())) keys.emplace_back(k.str());
+    return keys;
+}
 
 static double asNumber(const TomlTable& t, std::string_view key, const toml::node& n) {
     if (auto v = n.value<double>()) {

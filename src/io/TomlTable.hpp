@@ -23,6 +23,10 @@ public:
 
     bool has(std::string_view key) const;
     bool read(std::string_view key) const;  ///< some accessor has read the key
+    /// The reader has asked about the key: read it, or asked whether the table has it.
+    bool asked(std::string_view key) const;
+    /// The keys of the table no accessor has read (in the table's order).
+    std::vector<std::string> unreadKeys() const;
     double number(std::string_view key) const;
     double number(std::string_view key, double fallback) const;
     double positive(std::string_view key) const;                 ///< required, > 0
@@ -70,6 +74,7 @@ private:
     std::string path_;
     toml::table* echo_;
     std::shared_ptr<std::set<std::string>> used_;
+    std::shared_ptr<std::set<std::string>> asked_;  ///< used_ and the keys has() was asked of
 };
 
 /// Parse a TOML file; syntax errors become InputError with file and line.

@@ -1333,6 +1333,21 @@ TEST_F(CaseReaderTest, DataFileMaterialParameterInTheCase) {
         const std::string name = std::string(key).substr(0, std::string(key).find(' '));
         expectNames(expectInputError([&] { readCase(g); }), g, lineOf(tnt, key), "material[0]." + name);
     }
+    // and one the data file does not give but could have (its rock gives sigma_c, sigma_t and
+    // weibull_vref, not these alternatives): it was called an unknown key
+    for (const char* key : {"weibull_k = 1e30", "cohesion = 1e6", "eos = \"mie_gruneisen\""}) {
+        const std::string other = replaced(replaced(text, "weibull_m = 6", key), "material = \"air\"", "material = \"rock\"");
+        const fs::path g = write("override_other.toml", other);
+        const std::string name = std::string(key).substr(0, std::string(key).find(' '));
+        const InputError alt = expectInputError([&] { readCase(g); });
+        expectNames(alt, g, lineOf(other, key), "material[0]." + name);
+        EXPECT_NE(std::string(alt.what()).find("set it in the data file"), std::string::npos) << alt.what();
+    }
+    // a misspelt switch is still a misspelling
+    const std::string typo = replaced(replaced(text, "weibull_m = 6", "plasticty = false"), "material = \"air\"",
+                                      "material = \"rock\"");
+    const fs::path g = write("override_typo.toml", typo);
+    EXPECT_NE(std::string(expectInputError([&] { readCase(g); }).what()).find("did you mean 'plasticity'?"), std::string::npos);
     // the switches a case may set stay allowed
     const std::string switches = replaced(replaced(text, "weibull_m = 6", "plasticity = false\nseed = 7"),
                                           "material = \"air\"", "material = \"rock\"");
