@@ -21,11 +21,13 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+/// The median: the middle value, or the mean of the two middle ones for an even count (0 when empty).
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
     std::nth_element(v.begin(), mid, v.end());
-    return *mid;
+    if (v.size() % 2 == 1) return *mid;
+    return 0.5 * (*mid + *std::max_element(v.begin(), mid));  // the lower middle: the largest below mid
 }
 
 template <int D>

@@ -1,7 +1,8 @@
 // Fragment analysis of a damaged rock state: fragments (connected intact rock), crushed-zone
 // radius and radial cracks around blast holes. Post-processing only; reads Particles<D>.
 //
-// Definitions (hbar = median smoothing length h of the rock particles, Delta_b = (m_b/rho_b)^(1/D)
+// Definitions (a median is the middle value, or the mean of the two middle ones for an even
+// count; hbar = median smoothing length h of the rock particles, Delta_b = (m_b/rho_b)^(1/D)
 // the volume-equivalent spacing of particle b, "rock" = a particle whose material is listed in
 // solidMaterials; distances from a hole are Euclidean in D dimensions from the hole centre's
 // first D coordinates, except for a cylindrical 3D hole, below):

@@ -72,12 +72,12 @@ LmResult levenbergMarquardt(F&& residual, Eigen::VectorXd p, Eigen::Index m, int
             }
             lambda *= 10.0;
         }
-        if (!accepted || converged) break;
+            if (!accepted || converged) break;
     }
     res.p = p;
     res.sse = sse;
-    res.iterations = it + 1;
-    res.ok = true;
+    res.iterations = std::min(it + 1, maxIter);
+    res.ok = it < maxIter;  // a minimum reached, not the iteration cap
     return res;
 }
 
@@ -160,11 +160,6 @@ RosinRammlerFit fitRosinRammler(const std::vector<double>& xIn, const std::vecto
             lx.push_back(std::log(pts.x[i]));
             ly.push_back(std::log(-std::log1p(-pts.P[i])));
         }
-    double n0 = 1.0, lnx50 = std::log(medianSize(pts)), slope, intercept;
-    if (lineFit(lx, ly, slope, intercept) && slope > 0.0) {
-        n0 = slope;
-        lnx50 = (std::log(std::numbers::ln2) - intercept) / slope;
-    }
     const auto m = static_cast<Eigen::Index>(pts.x.size());
     auto residual = [&](const Eigen::VectorXd& p, Eigen::VectorXd& r) {
         if (!(p[1] > 0.0) || !(std::abs(p[0]) < 700.0)) return false;
@@ -172,7 +167,23 @@ RosinRammlerFit fitRosinRammler(const std::vector<double>& xIn, const std::vecto
         for (Eigen::Index i = 0; i < m; ++i) r[i] = rosinRammlerPassing(pts.x[i], x50, p[1]) - pts.P[i];
         return true;
     };
-    const LmResult lm = levenbergMarquardt(residual, Eigen::Vector2d(lnx50, n0), m);
+    // Starts: the regression's, and the best three of the curve's median with uniformity indices
+    // from 0.5 to 4096 (sizes bunched round one value want a steep curve the regression's start
+    // does not lead to)
+    struct Start { Eigen::Vector2d p; double sse; };
+    std::vector<Start> grid;
+    Eigen::VectorXd r(m);
+    for (double n = 0.5; n <= 4096.0; n *= 2.0)
+        if (const Eigen::Vector2d p(std::log(medianSize(pts)), n); residual(p, r)) grid.push_back({p, r.squaredNorm()});
+    std::stable_sort(grid.begin(), grid.end(), [](const Start& a, const Start& b) { return a.sse < b.sse; });
+    std::vector<Eigen::Vector2d> starts;
+    double slope, intercept;
+    if (lineFit(lx, ly, slope, intercept) && slope > 0.0)
+        starts.emplace_back((std::log(std::numbers::ln2) - intercept) / slope, slope);
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, grid.size()); ++k) starts.push_back(grid[k].p);
+    LmResult lm;
+    for (const Eigen::Vector2d& start : starts)
+        if (const LmResult trial = levenbergMarquardt(residual, start, m); trial.ok && trial.sse < lm.sse) lm = trial;
     if (!lm.ok) return fit;
     fit.x50 = std::exp(lm.p[0]);
     fit.n = lm.p[1];
@@ -187,15 +198,17 @@ SwebrecFit fitSwebrec(const std::vector<double>& xIn, const std::vector<double>&
     SwebrecFit fit;
     if (pts.x.size() < 4) return fit;
     const auto m = static_cast<Eigen::Index>(pts.x.size());
-    // Parameters (ln x50, ln ln(xmax/x50), b).
+    // Parameters (ln x50, ln ln(xmax/x50), b); xmax is the largest size there is, so not below the
+    // largest fragment (the curve would pass all of it, and the sizes up to it, short of it)
+    const double x50 = medianSize(pts), xl = *std::max_element(pts.x.begin(), pts.x.end());
     auto residual = [&](const Eigen::VectorXd& p, Eigen::VectorXd& r) {
         if (!(p[2] > 0.0) || !(std::abs(p[0]) < 700.0) || !(p[1] > -50.0 && p[1] < 5.0)) return false;
         const double x50 = std::exp(p[0]), xmax = x50 * std::exp(std::exp(p[1]));
+        if (!(xmax >= xl)) return false;
         for (Eigen::Index i = 0; i < m; ++i) r[i] = swebrecPassing(pts.x[i], x50, xmax, p[2]) - pts.P[i];
         return true;
     };
     // Starts: x50 from the curve, xmax a little to far above the largest size, b by regression.
-    const double x50 = medianSize(pts), xl = *std::max_element(pts.x.begin(), pts.x.end());
     struct Start { Eigen::Vector3d p; double sse; };
     std::vector<Start> starts;
     Eigen::VectorXd r(m);

@@ -11,14 +11,18 @@
 // Percentiles. x_p = size at which passingMid reaches p, linear interpolation in x between
 //   points; size[0] below the first point, the largest size above the last.
 // Fits (least squares of the passing fraction over the curve points, each point weight 1):
-//   Rosin-Rammler  P(x) = 1 - exp(-ln2 (x/x50)^n), parameters x50 > 0, n > 0; start from linear
-//     regression of ln(-ln(1 - P)) on ln x.
+//   Rosin-Rammler  P(x) = 1 - exp(-ln2 (x/x50)^n), parameters x50 > 0, n > 0 (x50 = x_c (ln2)^(1/n)
+//     of the form 1 - exp(-(x/x_c)^n)); starts from linear regression of ln(-ln(1 - P)) on ln x
+//     and from the three best of the curve's x50 with n = 0.5, 1, 2, ... 4096, the best refined
+//     fit kept (sizes bunched round one value want a steep curve the regression's start does not
+//     lead to).
 //   Swebrec        P(x) = 1/(1 + (ln(xmax/x)/ln(xmax/x50))^b) for x < xmax, 1 for x >= xmax,
-//     parameters 0 < x50 < xmax, b > 0; starts: x50 from the curve, xmax = largest size x
-//     {1.0001 ... 10}, b by regression of ln(1/P - 1) on ln(ln(xmax/x)/ln(xmax/x50)), the best
-//     three refined.
+//     parameters 0 < x50 < xmax, xmax >= the largest size (it is the largest size there is), b > 0;
+//     starts: x50 from the curve, xmax = largest size x {1.0001 ... 10}, b by regression of
+//     ln(1/P - 1) on ln(ln(xmax/x)/ln(xmax/x50)), the best three refined.
 //   Both refined by Levenberg-Marquardt (numerical Jacobian) in the parameters (ln x50, n) and
-//   (ln x50, ln ln(xmax/x50), b). Goodness of fit: R^2 = 1 - SS_res/SS_tot of the passing
+//   (ln x50, ln ln(xmax/x50), b); a refinement that reaches its 200 iterations without a minimum
+//   does not count. Goodness of fit: R^2 = 1 - SS_res/SS_tot of the passing
 //   fraction, rms = sqrt(SS_res/points). A fit needs more points than parameters (ok = false and
 //   NaN parameters otherwise).
 // Units: sizes in m (any length unit), masses in kg (any), passing fractions in [0, 1].

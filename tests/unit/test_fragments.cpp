@@ -157,6 +157,17 @@ TEST(Fragments, UncutBlockIsOneFragment) {
     for (int f : R.fragmentOf) ASSERT_EQ(f, 0);
 }
 
+// hbar is the median h of the rock: for an even count the mean of the two middle values (the
+// upper one was taken, as for the PPV rings' medians).
+TEST(Fragments, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
+    const std::array<int, 2> dims{10, 10};
+    Particles<2> P = lattice<2>(dims, 0.01);
+    for (std::size_t a = 0; a < P.size(); ++a) P.h[a] = a < 50 ? 0.010 : 0.014;
+    EXPECT_DOUBLE_EQ(findFragments(P, {kRock}).hbar, 0.012);
+    P.h[0] = 0.014;  // 51 of 100 at 0.014: the middle two are both 0.014
+    EXPECT_DOUBLE_EQ(findFragments(P, {kRock}).hbar, 0.014);
+}
+
 TEST(Fragments, BodiesCutByAnOpenJointAreSeparateUnlessTheyTouch) {
     // A 40 x 20 block whose column i = 20 is removed (an open gap one spacing wide): the faces are
     // 2 dx apart, within the kernel support 2.4 dx. One body: one fragment; two bodies (the

@@ -230,3 +230,67 @@ TEST(SizeDistribution, FromFragmentReportAndOutputs) {
     EXPECT_EQ(csv.rfind("size,mass,passing,passing_mid,rosin_rammler,swebrec\n", 0), 0u);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 51);
 }
+
+namespace {
+
+/// Sum of squared residuals of the passing fraction (the fits' objective), from our own formulas.
+template <class Curve>
+double squaredResiduals(const SizeDistribution& d, Curve&& P) {
+    double s = 0;
+    for (std::size_t i = 0; i < d.size.size(); ++i) s += std::pow(P(d.size[i]) - d.passingMid[i], 2);
+    return s;
+}
+
+}  // namespace
+
+// Sizes bunched round one value (ten within 0.5%, one a third below, two half again above, as
+// the last states of a small rock blast give): the least-squares Rosin-Rammler curve is a steep
+// one (n = 499, residual 0.022). A single start from the regression stopped at n = 4.1 with a
+// residual of 0.49. The fit must be no worse than the best point of a fine grid over (x50, n)
+// (0.090: the minimum is a narrow valley between the bunched sizes).
+TEST(SizeDistribution, RosinRammlerFitIsTheLeastSquaresMinimumOnBunchedSizes) {
+    const double x0 = 1.125e-3;
+    std::vector<double> x{x0 / 1.5, 1.5 * x0, 1.515 * x0}, m;
+    for (int k = 0; k < 10; ++k) x.push_back(x0 * (1 + 5e-4 * k));
+    m.assign(x.size(), 1.0);
+    const SizeDistribution d = sizeDistribution(x, m);
+    ASSERT_TRUE(d.rosinRammler.ok);
+    const auto rr = [](double x50, double n) {
+        return [=](double s) { return 1.0 - std::exp(-std::numbers::ln2 * std::pow(s / x50, n)); };
+    };
+    const double fitted = squaredResiduals(d, rr(d.rosinRammler.x50, d.rosinRammler.n));
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 400; ++i)
+        for (int j = 0; j <= 400; ++j) {
+            const double x50 = x0 / 1.5 * std::pow(2.25, i / 400.0), n = 0.1 * std::pow(1e5, j / 400.0);
+            best = std::min(best, squaredResiduals(d, rr(x50, n)));
+        }
+    EXPECT_LE(fitted, best * (1 + 1e-6)) << "x50 " << d.rosinRammler.x50 << " n " << d.rosinRammler.n;
+}
+
+// The Swebrec x_max is the largest size there is: never below the largest fragment. A sample of
+// a Swebrec curve with one fragment far beyond its x_max: the fit keeps x_max at or above it and
+// is no worse than the best point of a grid over that domain.
+TEST(SizeDistribution, SwebrecMaximumIsNotBelowTheLargestFragment) {
+    const double x50 = 0.2, xmax = 1.0, b = 2.2;
+    Uniform u(11);
+    std::vector<double> x, m;
+    for (int i = 0; i < 120; ++i) x.push_back(swebrecInverse(u(), x50, xmax, b));
+    x.push_back(1.5);
+    m.assign(x.size(), 1.0);
+    const SizeDistribution d = sizeDistribution(x, m);
+    ASSERT_TRUE(d.swebrec.ok);
+    EXPECT_GE(d.swebrec.xmax, 1.5);
+    const auto sw = [](double x50, double xmax, double b) {
+        return [=](double s) { return s >= xmax ? 1.0 : 1.0 / (1.0 + std::pow(std::log(xmax / s) / std::log(xmax / x50), b)); };
+    };
+    const double fitted = squaredResiduals(d, sw(d.swebrec.x50, d.swebrec.xmax, d.swebrec.b));
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 60; ++i)
+        for (int j = 0; j <= 60; ++j)
+            for (int k = 0; k <= 60; ++k) {
+                const double g50 = 0.05 * std::pow(20.0, i / 60.0), gmax = 1.5 * std::pow(10.0, j / 60.0), gb = 0.3 * std::pow(30.0, k / 60.0);
+                if (g50 < gmax) best = std::min(best, squaredResiduals(d, sw(g50, gmax, gb)));
+            }
+    EXPECT_LE(fitted, best * (1 + 1e-6)) << "x50 " << d.swebrec.x50 << " xmax " << d.swebrec.xmax << " b " << d.swebrec.b;
+}
