@@ -15,11 +15,13 @@ namespace blastsph {
 
 /// Charge number (0, 1, ...) of each point, -1 where `isExplosive` is false. Two explosive points
 /// belong to the same charge when a chain of explosive points links them, each step no longer
-/// than `linkFactor` times the larger of the two points' lattice spacings (1.5: lattice
-/// neighbours along the axes and the diagonals of a square lattice, not across a gap of one
-/// missing particle). Charges are numbered in the order of their first point.
+/// than `linkFactor` times the larger of the two points' lattice spacings (1.8: lattice
+/// neighbours along the axes, the face diagonals and, in 3D, the body diagonals, 1, sqrt 2 and
+/// sqrt 3 spacings, not across a gap of one missing particle, 2; with 1.5 a thin inclined charge
+/// whose points touch only across body diagonals fell apart into charges without a detonator).
+/// Charges are numbered in the order of their first point.
 std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<double>& spacing,
-                                  const std::vector<bool>& isExplosive, double linkFactor = 1.5);
+                                  const std::vector<bool>& isExplosive, double linkFactor = 1.8);
 
 /// A charge as a blast hole (core/BlastHole.hpp). In 3D a long charge is a cylindrical hole: its
 /// axis is the unit principal axis of its mass distribution (the eigenvector of the largest

@@ -975,6 +975,15 @@ TEST(Fragments, BlastHolesOfCharges) {
         const Vec3 e = d.z() < 0 || (d.z() == 0 && d.x() < 0) ? Vec3(-d) : d;
         EXPECT_GT(r[0].axis.dot(e), std::cos(1.0 * kPi / 180.0)) << r[0].axis.transpose();
     }
+    // a thin rod along a body diagonal, radius 0.8: its points touch only across body diagonals
+    // (sqrt 3 spacings), and it is one charge (with links up to 1.5 spacings it fell apart)
+    const std::vector<BlastHole> thin = holesOf(3, [](const Vec3& p) {
+        const Vec3 d = Vec3(1, 1, 1).normalized(), r = p - Vec3(10, 10, 10);
+        const double s = r.dot(d);
+        return std::abs(s) < 8 && (r - s * d).norm() < 0.8;
+    }, {20, 20, 20});
+    ASSERT_EQ(thin.size(), 1u);
+    EXPECT_GT(thin[0].axis.dot(Vec3(1, 1, 1).normalized()), std::cos(1.0 * kPi / 180.0)) << thin[0].axis.transpose();
     // two particles in a row: too short to be a cylinder
     const std::vector<BlastHole> pair = holesOf(3, [](const Vec3& p) { return p[1] < 1 && p[2] < 1 && p[0] < 2; }, {6, 6, 6});
     ASSERT_EQ(pair.size(), 1u);
