@@ -27,7 +27,8 @@ using namespace blastsph;
 
 namespace {
 
-/// A cube (square in 2D) of elastic rock of side `side`, 1 mm spacing, centred on side/2.
+/// A cube (square in 2D) of the paper's rock, elastic (no plasticity, no damage), of side `side`,
+/// 1 mm spacing, centred on side/2.
 CaseSpec spinningBlock(int dimension, double side) {
     const std::string file = ::testing::TempDir() + "/jaumann_block_" + std::to_string(dimension) + "d.toml";
     const std::string corner = dimension == 2 ? "[0.0, 0.0]" : "[0.0, 0.0, 0.0]";
@@ -39,12 +40,7 @@ end_time = 1e-5
 
 [[material]]
 name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
+file = "data/rocks/paper_rock.toml"
 plasticity = false
 damage = false
 
