@@ -13,6 +13,7 @@
 #include "io/DirectoryLock.hpp"
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
+#include "sim/Outputs.hpp"
 #include "sim/Setup.hpp"
 #include "sim/SetupReport.hpp"
 
@@ -227,10 +228,11 @@ static void checkAnalysis(const CaseSpec& spec, const std::filesystem::path& dir
 
 /// The analysis writes into `dir`, often a run's folder or a folder inside one (a snapshot's
 /// snap_NNNN_fragments/, the run's fragments/): while a run writes there (or another analysis),
-/// it is refused, as a second run would be (io/DirectoryLock.hpp). So it locks every folder
-/// above `dir` that holds a lock file (a run's folder: this also keeps a run from starting there
-/// and clearing it while the analysis writes), and `dir` itself where it exists and either no
-/// folder above it was locked or it has a lock file of its own (a run's folder inside another's).
+/// it is refused, as a second run would be (io/DirectoryLock.hpp). So it locks every run's folder
+/// above `dir` (one with a lock file that a run wrote: this also keeps a run from starting there
+/// and clearing it while the analysis writes; a plain folder that an analysis once locked is not
+/// one, or every analysis below it would take its lock), and `dir` itself where it exists and
+/// either no folder above it was locked or it has a lock file of its own.
 static std::vector<std::unique_ptr<DirectoryLock>> lockOutputFolder(const std::filesystem::path& dir) {
     namespace fs = std::filesystem;
     std::vector<std::unique_ptr<DirectoryLock>> locks;
@@ -239,7 +241,8 @@ static std::vector<std::unique_ptr<DirectoryLock>> lockOutputFolder(const std::f
     while (!ec && above.has_relative_path()) {
         above = above.parent_path();
         std::error_code missing;  // a folder without a lock file sets it
-        if (fs::is_regular_file(above / DirectoryLock::kFileName, missing)) locks.push_back(std::make_unique<DirectoryLock>(above));
+        if (fs::is_regular_file(above / DirectoryLock::kFileName, missing) && writtenByARun(above))
+            locks.push_back(std::make_unique<DirectoryLock>(above));
     }
     if (fs::is_directory(dir, ec) && (locks.empty() || fs::is_regular_file(dir / DirectoryLock::kFileName, ec)))
         locks.push_back(std::make_unique<DirectoryLock>(dir));

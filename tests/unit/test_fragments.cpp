@@ -9,6 +9,7 @@
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
 #include "sim/Charges.hpp"
+#include "sim/Outputs.hpp"
 #include "sim/Setup.hpp"
 #include "sim/SetupReport.hpp"
 
@@ -1201,6 +1202,7 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
     const auto run = std::filesystem::temp_directory_path() / ("blastsph_history_" + std::to_string(::getpid()));
     std::filesystem::remove_all(run);
     std::filesystem::create_directories(run / "snapshots");
+    std::ofstream(run / "used_parameters.toml") << kUsedParametersHeader << "a bar\n";  // a run's folder
     CaseSpec spec;
     {
         const SnapshotOfABar intact(3);
@@ -1244,6 +1246,13 @@ TEST(FragmentRun, HistoryOfEverySnapshotOfARun) {
             EXPECT_FALSE(std::filesystem::exists(inside / DirectoryLock::kFileName)) << inside;
         }
         EXPECT_FALSE(std::filesystem::exists(run / "snapshots" / "snap_0001_fragments"));
+        // a folder above with a lock file that is not a run's (an analysis once wrote there) does
+        // not stand in the way of one below it, even while it is locked
+        const auto plain = run.parent_path() / ("blastsph_plain_" + std::to_string(::getpid()));
+        std::filesystem::create_directories(plain);
+        const DirectoryLock other(plain);
+        EXPECT_NO_THROW(fragmentsFromSnapshot(one.spec, one.vtu, plain / "out", 0.9));
+        std::filesystem::remove_all(plain);
     }
     EXPECT_EQ(textOf(run / "fragments_history.csv"), csvBefore);
     EXPECT_EQ(textOf(run / "fragments_history" / "snap_0000" / "fragments.json"), "{\"older\": true}\n");
