@@ -107,10 +107,20 @@ std::string writeFragmentAnalysis(const Particles<D>& P, const CaseSpec& spec, c
         writeFileAtomically(dir / "size_distribution.json", sizeDistributionJson(sd).str() + "\n");
         s += fmt::format("sizes (equivalent diameter): x20 {:.3g} mm, x50 {:.3g} mm, x80 {:.3g} mm\n", sd.x20 * 1e3,
                          sd.x50 * 1e3, sd.x80 * 1e3);
+        // a fit needs more sizes than parameters, and a refinement that ends in a minimum
+        const auto noFit = [&](const char* name, std::size_t parameters) {
+            return fmt::format("{}: no fit ({})\n", name, sd.size.size() <= parameters
+                                                              ? fmt::format("{} distinct sizes, too few", sd.size.size())
+                                                              : std::string("no least-squares minimum found"));
+        };
         if (sd.rosinRammler.ok)
             s += fmt::format("Rosin-Rammler: x50 {:.3g} mm, n {:.3g}, R^2 {:.4f}\n", sd.rosinRammler.x50 * 1e3,
                              sd.rosinRammler.n, sd.rosinRammler.r2);
-        if (sd.swebrec.ok && !sd.swebrec.bounded)
+        else
+            s += noFit("Rosin-Rammler", 2);
+        if (!sd.swebrec.ok)
+            s += noFit("Swebrec", 3);
+        else if (!sd.swebrec.bounded)
             s += fmt::format("Swebrec: no bounded fit (xmax runs away to {:.3g} mm: the sizes show no maximum below the "
                              "largest fragment)\n", sd.swebrec.xmax * 1e3);
         else if (sd.swebrec.ok)

@@ -1187,6 +1187,9 @@ TEST(FragmentRun, FewerThanTwoFragmentsRemoveAnEarlierDistribution) {
     ASSERT_TRUE(std::filesystem::exists(out / "passing.csv"));
     ASSERT_TRUE(std::filesystem::exists(out / "size_distribution.json"));
     EXPECT_NE(two.find("only 2 fragments: the percentiles and fits below are indicative"), std::string::npos) << two;
+    // and the fits say why there are none (the summary was silent)
+    EXPECT_NE(two.find("Rosin-Rammler: no fit (2 distinct sizes, too few)"), std::string::npos) << two;
+    EXPECT_NE(two.find("Swebrec: no fit (2 distinct sizes, too few)"), std::string::npos) << two;
     EXPECT_EQ(two.find("single particles"), std::string::npos) << two;
     const std::string one = fragmentsFromSnapshot(cut.spec, cut.vtu, out, 0.4);
     EXPECT_NE(one.find("fragments: 1 "), std::string::npos) << one;
