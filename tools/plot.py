@@ -1108,8 +1108,9 @@ def plot_fragments(args):
         d = np.genfromtxt(pc, delimiter=",", names=True)
         fig, ax = plt.subplots(figsize=(6.5, 4.5))
         ax.semilogx(d["size"] * 1e3, d["passing"], "k.", ms=3, label="fragments (mass passing)")
-        ax.semilogx(d["size"] * 1e3, d["rosin_rammler"], "b-", label="Rosin-Rammler fit")
-        ax.semilogx(d["size"] * 1e3, d["swebrec"], "r--", label="Swebrec fit")
+        for col, style, name in (("rosin_rammler", "b-", "Rosin-Rammler fit"), ("swebrec", "r--", "Swebrec fit")):
+            if np.isfinite(d[col]).any():  # a fit that failed is a column of NaN: no curve, no legend entry
+                ax.semilogx(d["size"] * 1e3, d[col], style, label=name)
         ax.set_xlabel("equivalent diameter (mm)")
         ax.set_ylabel("mass fraction passing")
         ax.legend()
