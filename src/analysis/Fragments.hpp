@@ -65,7 +65,8 @@
 //   particle within hbar; without one it is "void" if no solid particle at all (of the materials
 //   findFragments is given as solids) is within hbar (in 3D none of the plane's layer) and the point
 //   is connected through such points to the edge of a square round the circles (on a raster of
-//   hbar/4: an exterior void, beyond a free face or in an open joint through the block), else
+//   hbar/4, the point's cell or one of the eight round it: an exterior void, beyond a free face
+//   or in an open joint through the block), else
 //   "outside" (another hole's rock or another solid, or a void enclosed by the rock, such as an
 //   opened crack). Fluid particles (the products, vented or still in the hole) fill a void and do
 //   not close it: a face the products have vented onto is still a face (until 2026-12-21 they hid

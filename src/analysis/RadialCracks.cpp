@@ -125,10 +125,19 @@ public:
             if (j + 1 < n_) seed(i, j + 1);
         }
     }
+    /// Whether a point farther than hbar from every particle is exterior: its cell or one of the
+    /// eight round it is. Its own cell alone is not enough: the cell's centre can lie within hbar
+    /// of a particle while the point does not, and the void next to a face then read as enclosed
+    /// by a sample's width, which made the damaged band along the face a crack that joined the
+    /// cracks reaching it, depending on where the hole sat on the raster. A void enclosed by rock
+    /// is at least 2 hbar of non-empty cells from the exterior, so a neighbour cannot reach it.
     bool at(const Eigen::Vector2d& q) const {
         const long i = static_cast<long>(std::floor((q[0] - origin_[0]) / cell_));
         const long j = static_cast<long>(std::floor((q[1] - origin_[1]) / cell_));
-        return i < 0 || j < 0 || i >= n_ || j >= n_ || exterior_[index(i, j)];
+        for (long b = j - 1; b <= j + 1; ++b)
+            for (long a = i - 1; a <= i + 1; ++a)
+                if (a < 0 || b < 0 || a >= n_ || b >= n_ || exterior_[index(a, b)]) return true;
+        return false;
     }
 
 private:

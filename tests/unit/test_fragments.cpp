@@ -800,7 +800,7 @@ TEST(Fragments, EachHoleIsMeasuredOverItsOwnRock) {
 // block with an open gap (no particles) instead of the band: A ends at the gap, a free face too.
 TEST(Fragments, CracksEndAtTheFreeFaceTheyReach) {
     const double dx = 1e-3;
-    const Vec3 c(60 * dx, 40.5 * dx, 0.0);
+    Vec3 c(60 * dx, 40.5 * dx, 0.0);
     const double down = -kPi / 2, beside = -kPi / 2 + 35.0 * kPi / 180.0, up = kPi / 2;
     auto field = [&](bool band) {
         Particles<2> P = lattice<2>({120, 100}, dx);
@@ -849,6 +849,21 @@ TEST(Fragments, CracksEndAtTheFreeFaceTheyReach) {
     EXPECT_NEAR(C.rOuter, 30 * dx, 1.5 * dx) << list;
     EXPECT_NEAR(A.length, A.rOuter - h.holeRadius, 1e-12);
     EXPECT_GE(A.rOuter, A.faceRadius);
+    // The same wherever the hole sits on the lattice (the field moves with it): the exterior void
+    // was read at the raster cell of a sample, whose centre can be within hbar of the face's
+    // particles while the sample is not, and in 7 of these 20 shifts the band joined A and B into
+    // one crack or was listed as cracks of its own (a review's finding).
+    for (double sx : {0.0, 0.13, 0.27, 0.41})
+        for (double sy : {0.0, 0.07, 0.19, 0.33, 0.45}) {
+            c = Vec3((60 + sx) * dx, (40.5 + sy) * dx, 0.0);
+            opt.holes = {{c}};
+            const HoleReport shifted = findFragments(field(true), {kRock}, opt).holes[0];
+            EXPECT_EQ(shifted.crackCount, 3) << "shift " << sx << ", " << sy << " dx:\n" << describe(shifted);
+            EXPECT_EQ(shifted.cracksToFace, 2) << "shift " << sx << ", " << sy << " dx:\n" << describe(shifted);
+            EXPECT_EQ(shifted.cracks.size(), 3u) << "shift " << sx << ", " << sy << " dx:\n" << describe(shifted);
+        }
+    c = Vec3(60 * dx, 40.5 * dx, 0.0);
+    opt.holes = {{c}};
 
     // The same cracks without the band, the block cut at 16 dx < y < 20 dx by an open gap (no
     // particles): A and B end at the gap's upper face, a free face without damage, met
