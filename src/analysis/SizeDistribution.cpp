@@ -72,7 +72,7 @@ LmResult levenbergMarquardt(F&& residual, Eigen::VectorXd p, Eigen::Index m, int
             }
             lambda *= 10.0;
         }
-            if (!accepted || converged) break;
+        if (!accepted || converged) break;
     }
     res.p = p;
     res.sse = sse;
