@@ -34,7 +34,7 @@ endforeach()
 
 # The command line's "did you mean" (a header of app/, not of the core library).
 add_executable(test_option_suggestion unit/test_option_suggestion.cpp)
-target_include_directories(test_option_suggestion PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_include_directories(test_option_suggestion PRIVATE ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_option_suggestion PRIVATE GTest::gtest_main)
 gtest_discover_tests(test_option_suggestion DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

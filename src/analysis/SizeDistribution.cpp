@@ -173,8 +173,9 @@ RosinRammlerFit fitRosinRammler(const std::vector<double>& xIn, const std::vecto
     struct Start { Eigen::Vector2d p; double sse; };
     std::vector<Start> grid;
     Eigen::VectorXd r(m);
+    const double lnMedian = std::log(medianSize(pts));
     for (double n = 0.5; n <= 4096.0; n *= 2.0)
-        if (const Eigen::Vector2d p(std::log(medianSize(pts)), n); residual(p, r)) grid.push_back({p, r.squaredNorm()});
+        if (const Eigen::Vector2d p(lnMedian, n); residual(p, r)) grid.push_back({p, r.squaredNorm()});
     std::stable_sort(grid.begin(), grid.end(), [](const Start& a, const Start& b) { return a.sse < b.sse; });
     std::vector<Eigen::Vector2d> starts;
     double slope, intercept;

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "core/EditDistance.hpp"
+
 namespace blastsph {
 
 TomlTable::TomlTable(const toml::table& table, std::string file, std::string path, toml::table* echo)
@@ -33,23 +35,6 @@ void TomlTable::fail(std::string_view key, const std::string& message) const {
 const toml::node* TomlTable::node(std::string_view key) const {
     used_->insert(std::string(key));
     return table_->get(key);
-}
-
-// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions: "centre" and
-// "center" are 1 apart).
-static std::size_t editDistance(std::string_view a, std::string_view b) {
-    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-        }
-    }
-    return d[a.size()][b.size()];
 }
 
 // Close enough to be a misspelling: one edit for keys of 3 or 4 letters, two for keys of 5 or more
@@ -353,7 +338,8 @@ toml::table parseTomlFile(const std::string& file) {
         if (msg.find("redefine existing table") != std::string::npos)
             msg += " (a table that may appear several times, such as [[material]], [[region]], [[detonator]], "
                    "[[gauge]] or [[joint]], takes double brackets)";
-        // toml++ shows a character outside ASCII by its first byte alone ('Ð' for a Cyrillic 'е')
+        // a character outside ASCII where a key or value should be: named with its code point, which
+        // tells a look-alike (a Cyrillic 'е') from the Latin letter it resembles
         if (const auto [character, point] = nonAsciiOutsideStrings(file, static_cast<long>(src.begin.line)); !character.empty()) {
             if (const std::size_t saw = msg.rfind(", saw '"); saw != std::string::npos) msg.erase(saw);
             msg += fmt::format(" at '{}' (U+{:04X}), a character outside ASCII: keys are ASCII letters, digits, _ and -, and "

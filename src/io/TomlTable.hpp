@@ -74,7 +74,7 @@ private:
     std::string path_;
     toml::table* echo_;
     std::shared_ptr<std::set<std::string>> used_;
-    std::shared_ptr<std::set<std::string>> asked_;  ///< used_ and the keys has() was asked of
+    std::shared_ptr<std::set<std::string>> asked_;  ///< the keys has() was asked of (asked() adds used_)
 };
 
 /// Parse a TOML file; syntax errors become InputError with file and line.

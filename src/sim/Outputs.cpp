@@ -268,10 +268,8 @@ void checkOutputPaths(const fs::path& dir, const CaseSpec& spec) {
         for (const char* file : {"fragments.vtu", "fragments.csv", "fragments.json", "passing.csv", "size_distribution.json"})
             notA(dir / "fragments" / file, false);
     }
-    for (const char* state : {"stopped_state", "blowup_last_state", "max_steps_last_state"})
-        notA(dir / "snapshots" / (std::string(state) + ".vtu"), false);
-    // snap_NNNN.vtu (and the profiles' .csv): how many is known only as the run goes, so any entry
-    // with such a name
+    // snap_NNNN.vtu, the stopped, blow-up and max_steps states, and the profiles' .csv (how many
+    // snapshots is known only as the run goes): any entry with a run file's name
     for (const char* sub : {"snapshots", "profiles"}) {
         if (!fs::is_directory(dir / sub, ec)) continue;
         for (const auto& e : fs::directory_iterator(dir / sub, ec))
