@@ -350,13 +350,17 @@ def plot_gauges(args):
     gauges = read_gauges(run)
     if not gauges:
         raise SystemExit(f"{run}: no gauges")
-    fields = [("p", "pressure (GPa)", GPa), ("vx", "velocity $v_x$ (m/s)", 1.0),
+    # 1D: the signed velocity; 2D and 3D: the particle speed |v| (a v_x alone reads about zero on
+    # a slab's centre line, where the motion is along y)
+    planar = all(not np.any(g["vy"]) and not np.any(g["vz"]) for g in gauges.values())
+    fields = [("p", "pressure (GPa)", GPa),
+              ("vx", "velocity $v_x$ (m/s)", 1.0) if planar else ("speed", "particle speed |v| (m/s)", 1.0),
               ("rho", r"density (kg/m$^3$)", 1.0), ("Y", "burn fraction Y", 1.0)]
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
     cs = colors(len(gauges), "tab10") if len(gauges) > 1 else ["C0"]
     for ax, (key, label, scale) in zip(axes.flat, fields):
         for (name, g), c in zip(gauges.items(), cs):
-            ax.plot(g["t"] * US, g[key] * scale, "-", color=c, label=name)
+            ax.plot(g["t"] * US, (_speed(g) if key == "speed" else g[key]) * scale, "-", color=c, label=name)
         ax.set_ylabel(label)
     for ax in axes[1]:
         ax.set_xlabel("t (µs)")
@@ -411,27 +415,13 @@ def _panel_grid(n, ncols=4, w=3.6, h=3.4):
 # ---------------------------------------------------------------------------------------------
 # slab_2d: Figs. 9-11 of the paper (2D TNT slab, section 4.2)
 
-def plot_slab_2d(args):
-    from plotlib.maps import (arrival_time, fit_line, load_snapshot, particle_map, particle_size,
-                              pick_snapshots, snapshot_index)
-    run, case_path, out = Path(args.run_dir), Path(args.case), Path(args.out)
-    case = load_case(case_path)
-    try:
-        eos = JWL.from_table(jwl_params(case, case_path))
-        cj = eos.cj()
-    except (KeyError, FileNotFoundError) as exc:
-        print(f"note: no CJ reference ({exc})")
-        cj = None
-    gauges = read_gauges(run)
-    if not gauges:
-        raise SystemExit(f"{run}: no gauges")
+def _slab_gauge_figures(args, run, case, gauges, cj, det, boxes, metrics, out):
+    """Figs. 9 and 10 of plot_slab_2d, and the gauges' metrics (into `metrics`)."""
+    from plotlib.maps import arrival_time, fit_line
     order = _case_gauges(case, gauges)
     centre = [n for n in _name_list(args.centre_gauges, order[:3]) if n in gauges]
     surface = [n for n in _name_list(args.surface_gauge, order[3:4]) if n in gauges]
     case_g = {g["name"]: np.asarray(g["position"], float) for g in case.get("gauge", [])}
-    dets = [np.asarray(d["position"], float) for d in case.get("detonator", [])]
-    det = dets[0] if dets else np.zeros(2)
-    boxes = _box_regions(case)
     spacing = min((float(r["spacing"]) for r in case.get("region", []) if "spacing" in r), default=np.nan)
     cs = tab_colors(len(order))
     col = {n: c for n, c in zip(order, cs)}
@@ -442,7 +432,6 @@ def plot_slab_2d(args):
         return np.array([gauges[n]["x"][0], gauges[n]["y"][0]])
 
     # ---- metrics
-    metrics = {"run": str(run), "case": str(case_path), "cj": cj, "gauges": {}}
     for n in order:
         g = gauges[n]
         sp = _speed(g)
@@ -528,6 +517,27 @@ def plot_slab_2d(args):
         savefig(fig, out / "fig10_surface_gauge.png")
     else:
         print("note: no surface gauge: fig10 skipped")
+
+
+def plot_slab_2d(args):
+    from plotlib.maps import load_snapshot, particle_map, particle_size, pick_snapshots, snapshot_index
+    run, case_path, out = Path(args.run_dir), Path(args.case), Path(args.out)
+    case = load_case(case_path)
+    try:
+        eos = JWL.from_table(jwl_params(case, case_path))
+        cj = eos.cj()
+    except (KeyError, FileNotFoundError) as exc:
+        print(f"note: no CJ reference ({exc})")
+        cj = None
+    gauges = read_gauges(run)
+    dets = [np.asarray(d["position"], float) for d in case.get("detonator", [])]
+    det = dets[0] if dets else np.zeros(2)
+    boxes = _box_regions(case)
+    metrics = {"run": str(run), "case": str(case_path), "cj": cj, "gauges": {}}
+    if gauges:
+        _slab_gauge_figures(args, run, case, gauges, cj, det, boxes, metrics, out)
+    else:
+        print(f"note: {run} has no gauges: fig9 and fig10 skipped")
 
     # ---- Fig. 11: pressure maps
     index = snapshot_index(run)
@@ -776,7 +786,6 @@ def plot_rock_2d(args):
         print("note: no snapshots near the Fig. 15 times: fig15 skipped")
 
     # ---- Fig. 16: peak pressure along the gauge line y = y_c, from the hole wall to the free face
-    case_g = {g["name"]: np.asarray(g["position"], float)[:2] for g in case.get("gauge", [])}
     gnames = _case_gauges(case, gauges) if gauges else []
     if geo is not None:
         yl = args.line_y if args.line_y is not None else float(geo["centre"][1])
@@ -818,7 +827,7 @@ def plot_rock_2d(args):
         gpk = {}
         for n in gnames:
             g = gauges[n]
-            pos = case_g.get(n, np.array([g["x"][0], g["y"][0]]))
+            pos = np.array([g["x"][0], g["y"][0]])  # where it measures: its particle's initial position
             if abs(pos[1] - yl) > 2 * dx:
                 continue
             gpk[n] = {"distance_mm": float((pos[0] - r0) * MM), "p_max_MPa": float(np.max(g["p"]) * MPa),
@@ -856,7 +865,7 @@ def plot_rock_2d(args):
         metrics["gauges"] = {}
         for n, c in zip(gnames, cs):
             g = gauges[n]
-            pos = case_g.get(n, np.array([g["x"][0], g["y"][0]]))
+            pos = np.array([g["x"][0], g["y"][0]])  # where it measures: its particle's initial position
             r = float(np.linalg.norm(pos - geo["centre"])) if geo is not None else float("nan")
             lab = f"{n} (r = {r * MM:.1f} mm)" if np.isfinite(r) else n
             for ax, key in zip(axes, ("sxx", "syy")):
@@ -1022,6 +1031,10 @@ def plot_fragments(args):
     from plotlib.io import read_vtu
     fdir = Path(args.run_dir) / "fragments"
     out = Path(args.out)
+    if not (fdir / "fragments.vtu").is_file() or not (fdir / "fragments.json").is_file():
+        raise SystemExit(f"{fdir}: no fragment analysis (a run of a case with damaging rock writes it when it completes; for one that "
+                         f"stopped or blew up, `blastsph fragments CASE SNAPSHOT -o NEW/fragments` analyses a "
+                         f"snapshot, and `tools/plot.py fragments NEW CASE` draws it)")
     out.mkdir(parents=True, exist_ok=True)
     pts, data = read_vtu(str(fdir / "fragments.vtu"))
     rep = json.loads((fdir / "fragments.json").read_text())

@@ -159,9 +159,9 @@ void PvdSeries::add(double time, const std::string& relativeFile) {
     save();
 }
 
-void PvdSeries::truncateAfter(double time) {
+void PvdSeries::truncateAfter(double time, const std::function<bool(const std::string&)>& dropFile) {
     const std::size_t before = entries_.size();
-    std::erase_if(entries_, [time](const auto& e) { return e.first > time; });
+    std::erase_if(entries_, [&](const auto& e) { return e.first > time || (dropFile && dropFile(e.second)); });
     if (entries_.size() != before) save();
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,9 +38,9 @@ public:
     /// Replaces the entries by those of the existing .pvd (as written by this class), for restarts.
     /// Throws std::runtime_error if the file cannot be read or parsed.
     void load();
-    /// Drops entries with time > `time` (restart without duplicates); rewrites the .pvd if any
-    /// were dropped.
-    void truncateAfter(double time);
+    /// Drops entries with time > `time`, and those whose file `dropFile` (when given) names
+    /// (restart without duplicates); rewrites the .pvd if any were dropped.
+    void truncateAfter(double time, const std::function<bool(const std::string&)>& dropFile = nullptr);
     const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
 
 private:

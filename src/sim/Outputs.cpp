@@ -179,6 +179,8 @@ const std::regex kSnapshotFragmentsDir(R"((snap_\d+|stopped_state|blowup_last_st
 const std::regex kStagedHistoryDir(R"(\.fragments_history\.(tmp|old)\.\d+)");
 const std::regex kGaugeFile(R"(.*\.csv(\.tmp\.\d+)?)");
 const std::regex kGaugeTemporary(R"(.*\.csv\.tmp\.\d+)");
+// What killed writes leave in the run's folder itself (ensureWritableDirectory's probe among them)
+const std::regex kRunTemporary(R"((snapshots\.pvd|summary\.json|used_parameters\.toml)\.tmp\.\d+|\.blastsph_write_probe\.\d+)");
 
 bool isFile(const fs::directory_entry& e) { return e.is_regular_file() && !e.is_symlink(); }
 
@@ -306,29 +308,36 @@ bool clearEarlierResults(const fs::path& dir) {
     removeFiles(dir / "checkpoints", kCheckpointFile);
     removeFragmentHistory(dir);
     removeFragmentHistory(dir / "snapshots");
-    removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json)(\.tmp\.\d+)?)"));
+    removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json))"));
+    removeFiles(dir, kRunTemporary);
     std::error_code ec;
     for (const char* sub : {"snapshots", "profiles", "gauges", "fragments", "checkpoints"})
         if (fs::is_directory(dir / sub, ec) && fs::is_empty(dir / sub, ec)) fs::remove(dir / sub, ec);
     return true;
 }
 
-void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
-    // Of what kRunFile and kSnapshotFragmentsDir match: snap_NNNN from firstRewritten on (a
-    // number too long for an integer is past it), and every state of a stop or blow-up (the one
-    // that ended the run being continued).
+bool rewrittenAfterCheckpoint(const std::string& name, int firstRewritten) {
     static const std::regex kNumbered(R"(snap_0*(\d+).*)");
-    const std::string first = std::to_string(firstRewritten);
     static const std::regex kTemporary(R"(.*\.tmp\.\d+)");
-    const auto rewritten = [&](const fs::path& p) {
-        std::smatch m;
+    std::smatch m;
+    if (!std::regex_match(name, m, kNumbered)) return true;  // a stop's or blow-up's state
+    if (std::regex_match(name, kTemporary)) return true;     // a killed write's, whatever its number
+    const std::string first = std::to_string(firstRewritten);
+    const std::string n = m[1].str();  // no leading zeros: compare by length, then digits
+    return n.size() != first.size() ? n.size() > first.size() : n >= first;
+}
+
+void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten, const std::vector<std::string>& gauges) {
+    const auto rewritten = [&](const fs::path& p) { return rewrittenAfterCheckpoint(p.filename().string(), firstRewritten); };
+    // A gauge the case no longer has: its rows after the checkpoint would stay beside the others'
+    const auto notTheCases = [&](const fs::path& p) {
         const std::string name = p.filename().string();
-        if (!std::regex_match(name, m, kNumbered)) return true;  // a stop's or blow-up's state
-        if (std::regex_match(name, kTemporary)) return true;     // a killed write's, whatever its number
-        const std::string n = m[1].str();  // no leading zeros: compare by length, then digits
-        return n.size() != first.size() ? n.size() > first.size() : n >= first;
+        return isGaugeCsv(p) && std::none_of(gauges.begin(), gauges.end(), [&](const std::string& g) { return name == g + ".csv"; });
     };
     try {
+        // the run's summary speaks of results removed here: the continued run writes its own
+        removeFiles(dir, std::regex(R"(summary\.json)"));
+        removeFiles(dir / "gauges", kGaugeFile, notTheCases);
         removeFiles(dir / "snapshots", kRunFile, rewritten);
         removeFiles(dir / "profiles", kRunFile, rewritten);
         removeFragmentFolders(dir / "snapshots", kSnapshotFragmentsDir, rewritten);
@@ -337,7 +346,7 @@ void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten) {
         removeFragmentHistory(dir / "snapshots");
         // what killed writes left (a temporary is never a result; the snapshots' are removed above)
         removeFiles(dir / "gauges", kGaugeTemporary);
-        removeFiles(dir, std::regex(R"((snapshots\.pvd|summary\.json)\.tmp\.\d+)"));
+        removeFiles(dir, kRunTemporary);
     } catch (const fs::filesystem_error& e) {
         throw std::runtime_error(fmt::format("cannot remove '{}', a result of the run being continued: {}",
                                              e.path1().string(), e.code().message()));
@@ -419,7 +428,10 @@ void Outputs<D>::importState(const CheckpointState& s, double t) {
     }
     if (fs::exists(pvd_path())) {
         pvd_.load();
-        pvd_.truncateAfter(t);
+        // by time and by number: a folder of another run of the case can hold other snapshot times
+        pvd_.truncateAfter(t, [&](const std::string& file) {
+            return rewrittenAfterCheckpoint(fs::path(file).filename().string(), snapshotIndex_);
+        });
     }
     flushGauges();
 }

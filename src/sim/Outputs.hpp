@@ -78,11 +78,18 @@ bool writtenByARun(const std::filesystem::path& dir);
 /// or would leave stale: the snapshots from number `firstRewritten` on (with their profiles and
 /// the analyses of `blastsph fragments`), the analyses of the stop or blow-up state that ended it,
 /// the closing fragment analysis (fragments/), and the fragment history of `blastsph fragments
-/// CASE RUN` (which the continued run leaves incomplete: run it again), and the temporaries
-/// NAME.tmp.PID that killed writes left (the checkpoints' are removeCheckpointsAfter's,
-/// sim/Restart.hpp). Only by name, like clearEarlierResults. A file that cannot be removed is a
-/// std::runtime_error naming it.
-void clearResultsAfterCheckpoint(const std::filesystem::path& dir, int firstRewritten);
+/// CASE RUN` (which the continued run leaves incomplete: run it again), summary.json (of the run
+/// continued; the new one writes its own), the CSVs of gauges not among `gauges` (the case's: a
+/// gauge taken out of the case), and the temporaries NAME.tmp.PID that killed writes left (the
+/// checkpoints' are removeCheckpointsAfter's, sim/Restart.hpp). Only by name, like
+/// clearEarlierResults. A file that cannot be removed is a std::runtime_error naming it.
+void clearResultsAfterCheckpoint(const std::filesystem::path& dir, int firstRewritten, const std::vector<std::string>& gauges);
+
+/// Whether a snapshot file (or folder) named `name` (snap_NNNN.vtu, stopped_state.vtu, ...) is one
+/// a restart writes again when the checkpoint's next snapshot number is `firstRewritten`: a
+/// numbered one from that number on (a number too long for an integer is past it), every state of
+/// a stop or blow-up, and every temporary.
+bool rewrittenAfterCheckpoint(const std::string& name, int firstRewritten);
 
 /// Throws std::runtime_error naming the path when something in `dir` stands where the run will
 /// write: a directory where it writes a file (summary.json, a gauge's CSV, ...), or a file where it

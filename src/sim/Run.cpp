@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fstream>
 #include <omp.h>
 #include <optional>
 #include <sstream>
 #include <unistd.h>
+#include <sys/resource.h>
 
 #include "analysis/FragmentRun.hpp"
 #include "io/AtomicFile.hpp"
@@ -232,11 +234,46 @@ static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const R
     return res;
 }
 
-/// The command that continues a run from its checkpoint `file` (under mpirun for a distributed run).
+/// The first line, comments aside, where the file `file` and the text `text` differ, quoted from
+/// both ("'a' there, 'b' here"); empty when they do not.
+static std::string firstDifferentLine(const fs::path& file, const std::string& text) {
+    std::ifstream in(file);
+    std::istringstream here(text);
+    auto next = [](std::istream& s, std::string& line) {
+        while (std::getline(s, line))
+            if (line.empty() || line[0] != '#') return true;
+        line = "(the end)";
+        return false;
+    };
+    std::string a, b;
+    for (;;) {
+        const bool moreA = next(in, a), moreB = next(here, b);
+        if (a != b) return fmt::format("'{}' there, '{}' here", a, b);
+        if (!moreA && !moreB) return "";
+    }
+}
+
+/// A word for a POSIX shell: as it is when it has only safe characters, else in single quotes.
+static std::string shellWord(const std::string& w) {
+    const bool safe = !w.empty() && w.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                        "0123456789_-+=./:,@%") == std::string::npos;
+    if (safe) return w;
+    std::string q = "'";
+    for (char ch : w) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+}
+
+/// The command that continues a run from its checkpoint `file`, to paste into a shell (under
+/// mpirun for a distributed run): the same case, folder, thread count and checkpoint interval. Under MPI, mpirun's own options (--bind-to, --oversubscribe,
+/// --host) are the user's to repeat: the hint says so.
 static std::string resumeCommand(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks, const fs::path& file) {
-    const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
-    return fmt::format("{}blastsph run {} -o {} --restart {}", launcher, spec.file.string(), opt.outDir.string(),
-                       file.string());
+    const std::string launcher = ranks.distributed() ? fmt::format("mpirun [your mpirun options] -np {} ", ranks.size()) : "";
+    std::string cmd = fmt::format("{}blastsph run {} -o {} --restart {}", launcher, shellWord(spec.file.string()),
+                                  shellWord(opt.outDir.string()), shellWord(file.string()));
+    if (opt.threads > 0) cmd += fmt::format(" --threads {}", opt.threads);
+    if (opt.checkpointEvery > 0) cmd += fmt::format(" --checkpoint-every {}", opt.checkpointEvery);
+    if (opt.checkpointWallMinutes > 0) cmd += fmt::format(" --checkpoint-every {}min", opt.checkpointWallMinutes);
+    return cmd;
 }
 
 template <int D>
@@ -262,6 +299,15 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}', and the checkpoint is "
                 "not one of its run's: a restart continues its own run; give another -o", opt.outDir.string(), *other,
                 spec.name));
+        // Another run of the case, with other parameters (output times, resolution): the folder's
+        // snapshots before the checkpoint, which the restart keeps, would not be this run's.
+        if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other && *other == spec.name)
+            if (const std::string diff = firstDifferentLine(opt.outDir / "used_parameters.toml", usedParametersToml(spec));
+                !diff.empty())
+                throw std::runtime_error(fmt::format(
+                    "'{}' holds a run of case '{}' with other parameters than this one's ({}), and the checkpoint is "
+                    "not one of its run's: the results it keeps would not be this run's; restart into the checkpoint's "
+                    "own folder or a new one (another -o)", opt.outDir.string(), spec.name, diff));
         // The restart continues the folder's snapshot collection (Outputs::importState): one it
         // cannot read is refused now, before used_parameters.toml or a gauge record is rewritten.
         if (const fs::path pvd = opt.outDir / "snapshots.pvd"; fs::exists(pvd)) PvdSeries(pvd).load();
@@ -330,6 +376,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     double lastCheckpointWall = 0;
     constexpr double kFallingDtRatio = 1e-3;  // of the initial time step: warn once
     bool warnedFallingDt = false;
+    constexpr double kSqueezeRatio = 1.1;  // an unburnt explosive compressed by 10% with no pressure of its own
+    bool warnedSqueeze = false;
     try {
         next = startSimulation(run, times);
         if (restart) {
@@ -341,7 +389,9 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             out.importState(s, s.time);
             int later = 0;
             if (intoARunsFolder) {
-                clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex());
+                std::vector<std::string> gauges;
+                for (const GaugeSpec& g : spec.gauges) gauges.push_back(g.name);
+                clearResultsAfterCheckpoint(opt.outDir, out.nextSnapshotIndex(), gauges);
                 later = removeCheckpointsAfter(ckptDir, sim.steps());
             }
             if (opt.checkpointEvery > 0) nextCheckpoint = checkpointAfter(sim.time(), opt.checkpointEvery);
@@ -356,6 +406,12 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             for (std::size_t i = 0; i < next; ++i) out.snapshot(sim);  // the time 0 snapshot
         }
         auto afterStep = [&](bool atOutputTime) {
+            // every 20 steps (one pass over the particles) until it has warned once
+            if (!warnedSqueeze && sim.steps() % 20 == 0)
+                if (const std::string w = sim.squeezedUnburntExplosive(kSqueezeRatio); !w.empty()) {
+                    warnedSqueeze = true;
+                    fmt::print(stderr, "\nblastsph: warning: {}\n", w);
+                }
             particleSteps += static_cast<double>(sim.particles().size());
             pairSteps += static_cast<double>(sim.pairCount());
             out.sampleGauges(sim, atOutputTime && next + 1 == times.size());  // end_time always gets a row
@@ -406,9 +462,15 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         res.message = e.what();
         res.stepLimit = dynamic_cast<const StepLimitError*>(&e) != nullptr;
         const std::string name = res.stepLimit ? kLastStates[2] : kLastStates[1];
-        out.snapshot(sim, name);
-        fmt::print(stderr, "\nblastsph: {}\nblastsph: last state written to {}\n", res.message,
-                   (opt.outDir / "snapshots" / (name + ".vtu")).string());
+        // The message first: a state that cannot be written (a full disk) must not hide it.
+        fmt::print(stderr, "\nblastsph: {}\n", res.message);
+        try {
+            out.snapshot(sim, name);
+            fmt::print(stderr, "blastsph: last state written to {}\n", (opt.outDir / "snapshots" / (name + ".vtu")).string());
+        } catch (const std::exception& w) {
+            res.message += fmt::format("; its last state could not be written: {}", w.what());
+            fmt::print(stderr, "blastsph: error: the last state could not be written: {}\n", w.what());
+        }
         if (res.stepLimit) {
             // A complete step's state (the limit is checked before a step): the run can go on
             // from it with a larger numerics.max_steps.
@@ -466,8 +528,6 @@ static std::string checkDim(const CaseSpec& spec) {
     sim.initialise();
     const std::size_t n = sim.particles().size();
     const double pairs = static_cast<double>(sim.pairCount());
-    // Storage estimate: the particle arrays plus the neighbour list.
-    const double bytesPerParticle = 8.0 * (5 * D + 4 * D * D + 4 * 9 + 30) + 4.0 * pairs / std::max<std::size_t>(n, 1);
     const double dt0 = sim.dt(), estSteps = spec.endTime / dt0;
     // Eq. 31's time step grows about twofold once the viscosity switch relaxes from alpha(0) to
     // alpha*, which it does within a few tens of steps away from the shocks: the run's steps
@@ -515,7 +575,21 @@ static std::string checkDim(const CaseSpec& spec) {
     else if (!(estSteps <= maxSteps))
         s += fmt::format("warning: numerics.max_steps ({}) is within that range: the run may stop there (exit 3)\n",
                          spec.numerics.maxSteps);
-    s += fmt::format("estimated memory: {:.1f} MB ({:.0f} bytes per particle)\n", bytesPerParticle * n / 1e6, bytesPerParticle);
+    // Memory: this process's peak after the set-up and the first rates (the particles, neighbour
+    // lists, flaws), measured, plus the largest of what a run adds at times: a snapshot is built
+    // whole in memory (the fields' copies and their base64 text), and damaging rock's closing
+    // fragment analysis; both per particle as measured on the shipped cases (docs/design.md,
+    // "check's memory estimate"). The arrays' own count was 2-3 times too low for rock (a review).
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double setUpBytes = 1024.0 * static_cast<double>(usage.ru_maxrss);  // Linux: kilobytes
+    constexpr double kSnapshotBytes = 800, kFragmentBytes = 750;  // per particle
+    const double extra = std::max(spec.output.vtu ? kSnapshotBytes : 0.0, hasDamagingRock(spec) ? kFragmentBytes : 0.0);
+    const double peak = setUpBytes + extra * static_cast<double>(n);
+    s += fmt::format("memory: {:.1f} MB at set-up (measured: this process's peak), about {:.1f} MB at the run's peak "
+                     "({:.0f} bytes per particle; {})\n", setUpBytes / 1e6, peak / 1e6, peak / std::max<double>(1.0, n),
+                     extra == 0 ? "no snapshots, no fragment analysis"
+                     : extra == kSnapshotBytes ? "writing a snapshot" : "the closing fragment analysis");
     return s;
 }
 

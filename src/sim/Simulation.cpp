@@ -340,12 +340,33 @@ std::size_t Simulation<D>::firstInvalidParticle() const {
     std::size_t first = n;
 #pragma omp parallel for schedule(static) reduction(min : first)
     for (std::size_t a = 0; a < n; ++a) {
+        // p and c too: a NaN sound speed would otherwise drop out of the time step's minimum
         const bool bad = !P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) ||
-                         !std::isfinite(P_.e[a]) || !(P_.rho[a] > 0) || P_.v[a].norm() > vmax ||
+                         !std::isfinite(P_.e[a]) || !std::isfinite(P_.p[a]) || !std::isfinite(P_.c[a]) ||
+                         !(P_.rho[a] > 0) || P_.v[a].norm() > vmax ||
                          P_.rho[a] > rhoMax * P_.rho0[a];
         if (bad) first = std::min(first, a);
     }
     return first;
+}
+
+template <int D>
+std::string Simulation<D>::squeezedUnburntExplosive(double ratio) const {
+    std::size_t worst = P_.size();
+    double most = ratio;
+    for (std::size_t a = 0; a < P_.size(); ++a) {
+        const Jwl* jwl = std::get_if<Jwl>(&spec_.materials[P_.material[a]].eos);
+        if (!jwl || jwl->Ku > 0 || P_.burnFraction[a] > 0 || escaped(a)) continue;
+        if (P_.burnTime[a] - time_ < 4.0 * P_.h[a] / jwl->Dcj) continue;  // its own front's kernel reaches it
+        if (const double r = P_.rho[a] / P_.rho0[a]; r > most) most = r, worst = a;
+    }
+    if (worst == P_.size()) return {};
+    return fmt::format("at t = {:.6e} s the unburnt explosive is compressed to {:.3g} times its initial density {:.2f} us "
+                       "before its detonation reaches it: {}; with unreacted_bulk_modulus = 0 (physics.md Eq. 4) a charge "
+                       "that has not fired has no pressure and is squeezed like a void by the waves of those that have, "
+                       "and its products start from that compression; give the material unreacted_bulk_modulus (e.g. 5e9 "
+                       "Pa, as cases/two_holes_delay.toml; docs/design.md \"Unreacted explosive\")",
+                       time_, most, (P_.burnTime[worst] - time_) * 1e6, describe(worst));
 }
 
 template <int D>
@@ -356,7 +377,8 @@ std::string Simulation<D>::findBlowUp() const {
     if (first == n) return {};
     const std::size_t a = first;
     std::string what;
-    if (!P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) || !std::isfinite(P_.e[a]))
+    if (!P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) || !std::isfinite(P_.e[a]) ||
+        !std::isfinite(P_.p[a]) || !std::isfinite(P_.c[a]))
         what = "a NaN or infinite value";
     else if (!(P_.rho[a] > 0))
         what = fmt::format("non-positive density {:.6g} kg/m^3", P_.rho[a]);

@@ -85,6 +85,11 @@ public:
     double dtInitial() const { return dtInitial_; }
     /// Check the state; returns an empty string if fine, else a description of the first bad particle.
     std::string findBlowUp() const;
+    /// An explosive of zero unreacted pressure (physics.md Eq. 4, unreacted_bulk_modulus = 0) that
+    /// is compressed by more than `ratio` before its detonation gets near (Y = 0, lit more than
+    /// 4 h / D_CJ from now): a charge squeezed like a void by another charge's wave (delays).
+    /// Empty if none; else the most compressed such particle, for a warning.
+    std::string squeezedUnburntExplosive(double ratio) const;
     /// The first particle with a NaN, a non-positive density, a runaway velocity or compression
     /// (size() if none): the one findBlowUp describes.
     std::size_t firstInvalidParticle() const;

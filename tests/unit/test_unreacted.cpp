@@ -68,3 +68,31 @@ TEST(UnreactedExplosive, BulkModulusReadFromTheCase) {
     const CaseSpec spec = readCase(file);
     EXPECT_EQ(std::get<Jwl>(spec.materials[0].eos).Ku, 9.3e9);
 }
+
+// The run's warning for a charge squeezed before it fires (Simulation::squeezedUnburntExplosive, a
+// review's delayed two-hole bench: the second charge reached 1.9 rho0 with no pressure of its own):
+// an unlit column whose middle particle is compressed to 1.15 times its set-up density is named,
+// with the key that cures it; one with a bulk modulus, or compressed by less than the ratio, is
+// not, and neither is a column set up at 1.15 rho0 (its own initial density).
+TEST(UnreactedExplosive, ACompressedUnlitChargeIsNamedInAWarning) {
+    auto warning = [](double Ku, double compression) {
+        const CaseSpec spec = unlitColumn(Ku, 1.0);
+        Simulation<1> sim(spec, setupParticles<1>(spec));
+        sim.initialise();
+        auto& P = sim.particles();
+        P.rho[P.size() / 2] *= compression;
+        return sim.squeezedUnburntExplosive(1.1);
+    };
+    {
+        const CaseSpec pressed = unlitColumn(0.0, 1.15);
+        Simulation<1> sim(pressed, setupParticles<1>(pressed));
+        sim.initialise();
+        EXPECT_EQ(sim.squeezedUnburntExplosive(1.1), "");
+    }
+    const std::string w = warning(0.0, 1.15);
+    EXPECT_NE(w.find("compressed to 1.15 times its initial density"), std::string::npos) << w;
+    EXPECT_NE(w.find("material 'tnt'"), std::string::npos) << w;
+    EXPECT_NE(w.find("give the material unreacted_bulk_modulus"), std::string::npos) << w;
+    EXPECT_EQ(warning(5e9, 1.15), "");
+    EXPECT_EQ(warning(0.0, 1.05), "");
+}

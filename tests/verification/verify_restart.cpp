@@ -20,7 +20,9 @@
 #include <sstream>
 #include <vector>
 
+#include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
+#include "sim/Outputs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -471,6 +473,64 @@ TEST(Restart, ARestartDropsTheResultsAfterItsCheckpoint) {
     EXPECT_FALSE(fs::exists(out / "fragments_history.csv"));
     EXPECT_FALSE(fs::exists(out / "fragments" / "fragments.json"));
     EXPECT_TRUE(fs::exists(out / "snapshots" / "notes.txt"));
+    fs::remove_all(d);
+}
+
+// A restart into a run's folder removes, with the results after its checkpoint, the folder's
+// summary.json (a review killed such a restart and found the earlier run's summary saying
+// "completed" beside results the restart had removed), the CSVs of gauges the case no longer has
+// (their rows after the checkpoint would stay), and what a killed run leaves in the folder itself.
+TEST(Restart, ARestartRemovesTheSummaryAndTheGaugesTheCaseLost) {
+    const fs::path d = fresh("summary");
+    fs::create_directories(d / "gauges");
+    const std::string gaugeRows = std::string(blastsph::kGaugeHeader) + "\n1e-6,0,0,0,1630,0,0,0,0,0,0,0,0,0,0,0,0\n";
+    for (const char* f : {"gauges/kept.csv", "gauges/dropped.csv"}) std::ofstream(d / f) << gaugeRows;
+    std::ofstream(d / "gauges" / "notes.csv") << "the user's table\n";
+    std::ofstream(d / "summary.json") << "{\"status\": \"completed\"}\n";
+    for (const char* f : {"used_parameters.toml.tmp.12", ".blastsph_write_probe.34", "snapshots.pvd.tmp.5"})
+        std::ofstream(d / f) << "killed\n";
+    std::ofstream(d / "mine.tmp.1") << "the user's\n";
+    blastsph::clearResultsAfterCheckpoint(d, 2, {"kept"});
+    for (const char* gone : {"summary.json", "gauges/dropped.csv", "used_parameters.toml.tmp.12",
+                             ".blastsph_write_probe.34", "snapshots.pvd.tmp.5"})
+        EXPECT_FALSE(fs::exists(d / gone)) << gone;
+    for (const char* kept : {"gauges/kept.csv", "gauges/notes.csv", "mine.tmp.1"}) EXPECT_TRUE(fs::exists(d / kept)) << kept;
+    fs::remove_all(d);
+}
+
+// A restart into the folder of another run of the same case (allowed: README) keeps that folder's
+// results before the checkpoint, so the two runs must be the same: a review restarted a run with
+// other output times into such a folder and got a series listing files the restart had removed and
+// one file twice, the folder's early snapshots being the other run's. Refused now, before any
+// output, naming the difference; with the same parameters the series lists what the folder holds
+// (trimmed by number as well as by time).
+TEST(Restart, ARestartIntoAnotherRunsFolderNeedsTheSameParameters) {
+    const fs::path d = fresh("other_run");
+    const fs::path dense = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\nevery = 0.1e-6"}}, "dense.toml");
+    const fs::path sparse = variantCase(d, {}, "sparse.toml");  // the case's own times: 1 and 3 us
+    const fs::path f = d / "f", g = d / "g", same = d / "same";
+    ASSERT_EQ(sh(exe + " run " + dense.string() + " -o " + f.string() + " -q --threads 1"), 0);
+    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + g.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
+    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + same.string() + " -q --threads 1"), 0);
+    const fs::path ckpt = onlyCheckpoint(g / "checkpoints");  // at 2 us: snap_0000 (0) and snap_0001 (1 us) before it
+    const std::string pvdBefore = slurp(f / "snapshots.pvd");
+    const auto [rc, log] = runLogged(sparse.string() + " -o " + f.string() + " -q --threads 1 --restart " + ckpt.string(),
+                                     d / "err.txt");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find("holds a run of case 'tnt_1d_short' with other parameters than this one's ('every = 9.9999999999999995e-08' there, 'every = 0.0' here)"),
+              std::string::npos) << log;
+    EXPECT_EQ(slurp(f / "snapshots.pvd"), pvdBefore);
+    EXPECT_TRUE(fs::exists(f / "snapshots" / "snap_0030.vtu"));
+    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + same.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
+    blastsph::PvdSeries series(same / "snapshots.pvd");
+    series.load();
+    std::vector<std::string> files;
+    for (const auto& [t, file] : series.entries()) {
+        EXPECT_TRUE(fs::exists(same / file)) << file << " at t = " << t;
+        files.push_back(file);
+    }
+    EXPECT_EQ(files, (std::vector<std::string>{"snapshots/snap_0000.vtu", "snapshots/snap_0001.vtu",
+                                               "snapshots/snap_0002.vtu", "snapshots/snap_0003.vtu"}));
     fs::remove_all(d);
 }
 
