@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <system_error>
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "OptionSuggestion.hpp"
 #include "analysis/ExactCase.hpp"
@@ -183,6 +184,7 @@ static int runCommandLine(int argc, char** argv) {
                                             "a run, the run's folder)")->check(nonEmpty);
     frag->add_option("--threshold", threshold, "damage below which rock is intact, in (0, 1] (default 0.9)")
         ->check(within(0.0, 1.0, true, "a number in (0, 1]"));
+    frag->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(threadCount, "1-1024");
 
     // CLI11 answers an unknown subcommand with "A subcommand is required": name it instead.
     if (argc > 1 && argv[1][0] != '-' && !isSubcommand(app, argv[1])) {
@@ -227,6 +229,7 @@ static int runCommandLine(int argc, char** argv) {
             if (const std::string w = exactSolutionWarning(spec, time); !w.empty()) fmt::print(stderr, "blastsph: warning: {}\n", w);
             fmt::print("{}", csv);
         } else if (*frag) {
+            if (threads > 0) omp_set_num_threads(threads);
             std::filesystem::path snap(snapshot);
             std::error_code ec;  // a symlink loop or an unreadable folder: named, not the library's message
             const bool isRun = std::filesystem::is_directory(snap, ec);

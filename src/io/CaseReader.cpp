@@ -29,11 +29,16 @@ static fs::path resolveDataFile(const TomlTable& t, const std::string& rel, cons
         t.fail("file", "data file '" + rel + "' not found");
     }
     std::string tried;
-    for (const fs::path& base : {caseDir, fs::path(BLASTSPH_SOURCE_DIR), fs::path(BLASTSPH_SOURCE_DIR) / "data"}) {
+    // the current directory before the source tree: a copy of the repository run from its root
+    // reads its own data/ (a review edited a copy's data file and got the build tree's)
+    const fs::path cwd = fs::current_path(ec);
+    for (const fs::path& base : {caseDir, cwd, fs::path(BLASTSPH_SOURCE_DIR), fs::path(BLASTSPH_SOURCE_DIR) / "data"}) {
+        if (base.empty()) continue;
         if (found(base / p)) return base / p;
         tried += (tried.empty() ? "" : ", ") + (base / p).lexically_normal().string();
     }
-    t.fail("file", "data file '" + rel + "' not found (looked next to the case file and in the source tree: " + tried + ")");
+    t.fail("file", "data file '" + rel + "' not found (looked next to the case file, in the current directory and in "
+                   "the source tree: " + tried + ")");
 }
 
 // The damage model's switches, with the given values as defaults (so that a case can set them on

@@ -266,6 +266,30 @@ TEST_F(CaseReaderTest, BurnIntervalIsNbOrReactionZone) {
     EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
 }
 
+// A data file is looked up next to the case, then in the current directory, then in the source
+// tree: a copy of the repository, run from its root, reads its own data/ (a review edited a
+// copy's data file and got the source tree's). The case sits in a subfolder, as cases/*.toml do.
+TEST_F(CaseReaderTest, DataFilesOfTheCurrentDirectoryComeBeforeTheSourceTree) {
+    fs::create_directories(dir_ / "cases");
+    fs::create_directories(dir_ / "data" / "explosives");
+    std::ifstream in(std::string(BLASTSPH_SOURCE_DIR) + "/data/explosives/tnt.toml");
+    std::stringstream tnt;
+    tnt << in.rdbuf();
+    std::string edited = tnt.str();
+    const auto at = edited.find("rho0 = 1630");
+    ASSERT_NE(at, std::string::npos);
+    edited.replace(at, 11, "rho0 = 1600");
+    write("data/explosives/tnt.toml", edited);
+    const fs::path c = write("cases/mini.toml", kTnt);
+    const fs::path before = fs::current_path();
+    fs::current_path(dir_);
+    const CaseSpec fromCopy = readCase(c);
+    fs::current_path(before);  // elsewhere: the source tree's
+    const CaseSpec fromSource = readCase(c);
+    EXPECT_DOUBLE_EQ(fromCopy.materials[0].rho0, 1600.0);
+    EXPECT_DOUBLE_EQ(fromSource.materials[0].rho0, 1630.0);
+}
+
 TEST_F(CaseReaderTest, MaterialFromDataDirectoryResolves) {
     const CaseSpec c = readCase(write("mini.toml", kTnt));
     ASSERT_EQ(c.materials.size(), 1u);
