@@ -131,6 +131,15 @@ namespace {
 volatile std::sig_atomic_t stopSignal = 0;
 extern "C" void onStopSignal(int) { stopSignal = 1; }
 
+/// SIGINT and SIGTERM stop the run with a checkpoint, except a signal the process was started
+/// with ignored (a background job of a script, nohup's children): it stays ignored, as POSIX
+/// shells expect of their background jobs.
+void catchStopSignals() {
+    stopSignal = 0;
+    for (const int sig : {SIGINT, SIGTERM})
+        if (std::signal(sig, onStopSignal) == SIG_IGN) std::signal(sig, SIG_IGN);
+}
+
 }  // namespace
 
 /// A run that reached numerics.max_steps: stopped like a blow-up (exit 3), reported as itself.
@@ -219,9 +228,7 @@ static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const R
     Prepared<D> run(spec, opt, ranks);
     const std::vector<double> times = snapshotTimes(spec);
     RunResult res;
-    stopSignal = 0;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
+    catchStopSignals();
     try {
         std::size_t next = startSimulation(run, times);
         res.stopped = stepThroughOutputTimes(run.sim, spec, ranks, opt.outDir / "STOP", times, next, [](bool) {}, [] {}).requested;
@@ -369,9 +376,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         pruneCheckpoints(ckptDir, sim.steps());
         return file;
     };
-    stopSignal = 0;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
+    catchStopSignals();
     double nextCheckpoint = opt.checkpointEvery > 0 ? opt.checkpointEvery : 1e300;
     double lastCheckpointWall = 0;
     constexpr double kFallingDtRatio = 1e-3;  // of the initial time step: warn once

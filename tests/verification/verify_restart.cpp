@@ -159,6 +159,7 @@ TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
+        signal(SIGINT, SIG_DFL);  // as a shell starts a foreground job (a background test runner may ignore it)
         execl(exe.c_str(), exe.c_str(), "run", (cases + "rock_small_short.toml").c_str(), "-o", d.c_str(), "-q",
               "--threads", "1", static_cast<char*>(nullptr));
         _exit(127);
@@ -174,6 +175,30 @@ TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
     EXPECT_TRUE(fs::exists(d / "snapshots" / "stopped_state.vtu"));
     const std::string summary = slurp(d / "summary.json");
     EXPECT_NE(summary.find("\"message\": \"stopped by a signal at t = "), std::string::npos) << summary;
+    fs::remove_all(d);
+}
+
+// A run started with SIGINT ignored (a background job of a script, nohup) keeps ignoring it, as
+// POSIX shells expect of background jobs: it completes (it used to stop at a Ctrl-C meant for the
+// script's foreground job).
+TEST(Restart, AnIgnoredSigintStaysIgnored) {
+    const fs::path d = fresh("sigign");
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        signal(SIGINT, SIG_IGN);
+        execl(exe.c_str(), exe.c_str(), "run", (cases + "tnt_1d_short.toml").c_str(), "-o", d.c_str(), "-q",
+              "--threads", "1", static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    for (int i = 0; i < 200 && !fs::exists(d / "snapshots" / "snap_0000.vtu"); ++i) usleep(50000);
+    usleep(200000);
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "a background run ignores SIGINT";
+    EXPECT_FALSE(fs::exists(d / "snapshots" / "stopped_state.vtu"));
     fs::remove_all(d);
 }
 
