@@ -104,6 +104,10 @@ int main(int argc, char** argv) {
     // stop them all. A blow-up, a stop or a usage error ends every process alike (each prints its
     // own error message, so none is lost when the abort ends the others first).
     if (status == 1 && Ranks::world().distributed()) Ranks::world().abort(status);
+    // Otherwise every process ends here alike: they wait for one another (a collective call) before
+    // any exits, so that a launcher that ends the job at the first non-zero exit (3 or 4) cannot cut
+    // the first process's last writes short (MPI_Finalize need not wait, by the standard).
+    if (Ranks::world().distributed()) Ranks::world().any(false);
     return status;
 }
 
