@@ -154,23 +154,29 @@ TEST(Restart, RockWithDamageStoppedAndRestartedIsBitwiseIdentical) {
     stopAndRestartIsBitwiseIdentical("rock_small_short.toml");
 }
 
-TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
-    const fs::path d = fresh("sigint");
+/// Runs `caseFile` into d with SIGINT's disposition `inherited` (what the shell hands a job),
+/// sends it SIGINT `afterMs` after its first snapshot and returns its exit status (-1 if signalled).
+static int runAndInterrupt(const std::string& caseFile, const fs::path& d, sighandler_t inherited, int afterMs) {
     const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
+    if (pid < 0) return -2;
     if (pid == 0) {
-        signal(SIGINT, SIG_DFL);  // as a shell starts a foreground job (a background test runner may ignore it)
-        execl(exe.c_str(), exe.c_str(), "run", (cases + "rock_small_short.toml").c_str(), "-o", d.c_str(), "-q",
-              "--threads", "1", static_cast<char*>(nullptr));
+        signal(SIGINT, inherited);
+        execl(exe.c_str(), exe.c_str(), "run", (cases + caseFile).c_str(), "-o", d.c_str(), "-q", "--threads", "1",
+              static_cast<char*>(nullptr));
         _exit(127);
     }
     for (int i = 0; i < 200 && !fs::exists(d / "snapshots" / "snap_0000.vtu"); ++i) usleep(50000);
-    usleep(300000);
+    usleep(afterMs * 1000);
     kill(pid, SIGINT);
     int status = 0;
     waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 4) << "stopped runs exit with code 4";
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
+    const fs::path d = fresh("sigint");
+    // SIG_DFL as a shell starts a foreground job (a test runner in the background may ignore SIGINT)
+    EXPECT_EQ(runAndInterrupt("rock_small_short.toml", d, SIG_DFL, 300), 4) << "stopped runs exit with code 4";
     EXPECT_TRUE(fs::exists(d / "checkpoints"));
     EXPECT_TRUE(fs::exists(d / "snapshots" / "stopped_state.vtu"));
     const std::string summary = slurp(d / "summary.json");
@@ -183,21 +189,7 @@ TEST(Restart, SigintStopsCleanlyWithACheckpoint) {
 // script's foreground job).
 TEST(Restart, AnIgnoredSigintStaysIgnored) {
     const fs::path d = fresh("sigign");
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-        signal(SIGINT, SIG_IGN);
-        execl(exe.c_str(), exe.c_str(), "run", (cases + "tnt_1d_short.toml").c_str(), "-o", d.c_str(), "-q",
-              "--threads", "1", static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    for (int i = 0; i < 200 && !fs::exists(d / "snapshots" / "snap_0000.vtu"); ++i) usleep(50000);
-    usleep(200000);
-    kill(pid, SIGINT);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << "a background run ignores SIGINT";
+    EXPECT_EQ(runAndInterrupt("tnt_1d_short.toml", d, SIG_IGN, 200), 0) << "a background run ignores SIGINT";
     EXPECT_FALSE(fs::exists(d / "snapshots" / "stopped_state.vtu"));
     fs::remove_all(d);
 }
