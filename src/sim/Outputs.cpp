@@ -94,7 +94,11 @@ void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
     if (D == 1 && sim.spec().output.profiles) {
         std::vector<std::size_t> order(P.size());
         std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.x[a][0] < P.x[b][0]; });
+        // by x, a NaN position (a blow-up's state) last: std::sort needs a strict weak order
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+            const double xa = P.x[a][0], xb = P.x[b][0];
+            return std::isnan(xb) ? !std::isnan(xa) : xa < xb;
+        });
         std::string csv = fmt::format("# t = {}\nx,rho,p,v,e,Y,h,alpha,c,material,escaped\n", sim.time());
         for (std::size_t a : order)
             csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", P.x[a][0], P.rho[a], P.p[a], P.v[a][0], P.e[a],

@@ -271,10 +271,11 @@ static std::string shellWord(const std::string& w) {
 }
 
 /// The command that continues a run from its checkpoint `file`, to paste into a shell (under
-/// mpirun for a distributed run): the same case, folder, thread count and checkpoint interval. Under MPI, mpirun's own options (--bind-to, --oversubscribe,
-/// --host) are the user's to repeat: the hint says so.
+/// mpirun -np N for a distributed run): the same case, folder, thread count and checkpoint
+/// interval. mpirun's own options (--bind-to, --oversubscribe, --host) are the user's to repeat
+/// (README).
 static std::string resumeCommand(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks, const fs::path& file) {
-    const std::string launcher = ranks.distributed() ? fmt::format("mpirun [your mpirun options] -np {} ", ranks.size()) : "";
+    const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
     std::string cmd = fmt::format("{}blastsph run {} -o {} --restart {}", launcher, shellWord(spec.file.string()),
                                   shellWord(opt.outDir.string()), shellWord(file.string()));
     if (opt.threads > 0) cmd += fmt::format(" --threads {}", opt.threads);
