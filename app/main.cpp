@@ -92,6 +92,7 @@ static void suggestOptions(CLI::App& app, int argc, char** argv) {
 }
 
 static int runCommandLine(int argc, char** argv);
+static bool ranARun = false;  // the command was `run` (every process took part in it)
 
 int main(int argc, char** argv) {
 #ifdef BLASTSPH_HAVE_MPI
@@ -107,7 +108,9 @@ int main(int argc, char** argv) {
     // Otherwise every process ends here alike: they wait for one another (a collective call) before
     // any exits, so that a launcher that ends the job at the first non-zero exit (3 or 4) cannot cut
     // the first process's last writes short (MPI_Finalize need not wait, by the standard).
-    if (Ranks::world().distributed()) Ranks::world().any(false);
+    // (after `run` only: the other commands are the first process's alone, and the others would
+    // busy-wait here for as long as it works)
+    if (Ranks::world().distributed() && ranARun) Ranks::world().any(false);
     return status;
 }
 
@@ -218,6 +221,7 @@ static int runCommandLine(int argc, char** argv) {
                            "or wall-clock minutes (10min)\n", checkpointEvery);
                 return 2;
             }
+            ranARun = true;
             const RunResult r = runCase(spec, opt);
             if (r.stopped) return 4;
             if (!r.completed) return 3;

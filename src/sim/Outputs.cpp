@@ -78,6 +78,8 @@ Outputs<D>::Outputs(fs::path dir, const Simulation<D>& sim) : dir_(std::move(dir
 
 template <int D>
 void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
+    // the gauges first: small files, written even when the snapshot's VTU then fails (a full disk)
+    flushGauges();
     const auto& P = sim.particles();
     const std::string base = tag.empty() ? fmt::format("snap_{:04d}", snapshotIndex_++) : tag;
     // the state of a blow-up or a stop is written for inspection even when snapshots are off
@@ -105,7 +107,6 @@ void Outputs<D>::snapshot(const Simulation<D>& sim, const std::string& tag) {
                                P.burnFraction[a], P.h[a], P.alpha[a], P.c[a], P.material[a], sim.escaped(a) ? 1 : 0);
         writeFileAtomically(dir_ / "profiles" / (base + ".csv"), csv);
     }
-    flushGauges();
 }
 
 /// The sampling interval [k every, (k + 1) every) that t lies in: k (a time within rounding below a

@@ -13,6 +13,8 @@
 #include <unistd.h>
 #include <sys/resource.h>
 
+#include <toml++/toml.h>
+
 #include "analysis/FragmentRun.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/CaseWarnings.hpp"
@@ -132,7 +134,7 @@ volatile std::sig_atomic_t stopSignal = 0;
 extern "C" void onStopSignal(int) { stopSignal = 1; }
 
 /// SIGINT and SIGTERM stop the run with a checkpoint, except a signal the process was started
-/// with ignored (a background job of a script, nohup's children): it stays ignored, as POSIX
+/// with ignored (SIGINT in a script's background job, `trap '' TERM`): it stays ignored, as POSIX
 /// shells expect of their background jobs.
 void catchStopSignals() {
     stopSignal = 0;
@@ -241,23 +243,62 @@ static RunResult followRoot(const CaseSpec& spec, const RunOptions& opt, const R
     return res;
 }
 
-/// The first line, comments aside, where the file `file` and the text `text` differ, quoted from
-/// both ("'a' there, 'b' here"); empty when they do not.
-static std::string firstDifferentLine(const fs::path& file, const std::string& text) {
-    std::ifstream in(file);
-    std::istringstream here(text);
-    auto next = [](std::istream& s, std::string& line) {
-        while (std::getline(s, line))
-            if (line.empty() || line[0] != '#') return true;
-        line = "(the end)";
-        return false;
+/// The first parameter (its key path) where two used_parameters.toml tables differ, quoted from
+/// both ("material[1].E: 2e10 there, 3e10 here"); empty when they agree. `path` is the key so far.
+static std::string firstDifference(const toml::node* a, const toml::node* b, const std::string& path) {
+    const auto quote = [](const toml::node* n) {
+        if (!n) return std::string("(none)");
+        std::ostringstream o;
+        if (const toml::table* t = n->as_table()) o << *t;
+        else if (const toml::array* arr = n->as_array()) o << *arr;
+        else n->visit([&](auto&& v) { o << v; });
+        return o.str();
     };
-    std::string a, b;
-    for (;;) {
-        const bool moreA = next(in, a), moreB = next(here, b);
-        if (a != b) return fmt::format("'{}' there, '{}' here", a, b);
-        if (!moreA && !moreB) return "";
+    const toml::table* ta = a ? a->as_table() : nullptr;
+    const toml::table* tb = b ? b->as_table() : nullptr;
+    if (ta && tb) {
+        std::vector<std::string> keys;
+        for (const auto& [k, v] : *ta) keys.emplace_back(k.str());
+        for (const auto& [k, v] : *tb)
+            if (!ta->contains(k.str())) keys.emplace_back(k.str());
+        for (const std::string& k : keys)
+            if (std::string d = firstDifference(ta->get(k), tb->get(k), path.empty() ? k : path + "." + k); !d.empty())
+                return d;
+        return "";
     }
+    const toml::array* aa = a ? a->as_array() : nullptr;
+    const toml::array* ab = b ? b->as_array() : nullptr;
+    if (aa && ab && aa->is_array_of_tables() && ab->is_array_of_tables()) {
+        for (std::size_t i = 0; i < std::max(aa->size(), ab->size()); ++i)
+            if (std::string d = firstDifference(aa->get(i), ab->get(i), fmt::format("{}[{}]", path, i)); !d.empty())
+                return d;
+        return "";
+    }
+    const std::string qa = quote(a), qb = quote(b);  // one writer made both: equal values print alike
+    return qa == qb ? "" : fmt::format("{}: {} there, {} here", path, qa, qb);
+}
+
+/// Where the run recorded in `file` (a run folder's used_parameters.toml) and this run (`text`,
+/// usedParametersToml) differ in what decides their states, quoted; empty when they do not. What a
+/// restart may change (end_time, [output], [numerics]) and where a material's data came from
+/// (`source`, a path that depends on the case's path and the current directory) are left out.
+static std::string differentRunParameter(const fs::path& file, const std::string& text) {
+    toml::table there, here;
+    try {
+        there = toml::parse_file(file.string());
+        here = toml::parse(text);
+    } catch (const toml::parse_error& e) {
+        return fmt::format("its {} cannot be read: {}", file.string(), e.description());
+    }
+    for (toml::table* t : {&there, &here}) {
+        t->erase("output");
+        t->erase("numerics");
+        if (toml::table* c = (*t)["case"].as_table()) c->erase("end_time");
+        if (toml::array* materials = (*t)["material"].as_array())
+            for (toml::node& m : *materials)
+                if (toml::table* mt = m.as_table()) mt->erase("source");
+    }
+    return firstDifference(&there, &here, "");
 }
 
 /// A word for a POSIX shell: as it is when it has only safe characters, else in single quotes.
@@ -301,7 +342,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     // not mixed in.
     if (restart) {
         std::error_code ec;
-        const bool ownFolder = fs::equivalent(opt.restart.parent_path().parent_path(), opt.outDir, ec);
+        // absolute first: a checkpoint given as checkpoints/NAME has no grandparent of its own
+        const bool ownFolder = fs::equivalent(fs::absolute(opt.restart, ec).parent_path().parent_path(), opt.outDir, ec);
         if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other && *other != spec.name)
             throw std::runtime_error(fmt::format(
                 "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}', and the checkpoint is "
@@ -310,7 +352,7 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         // Another run of the case, with other parameters (output times, resolution): the folder's
         // snapshots before the checkpoint, which the restart keeps, would not be this run's.
         if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other && *other == spec.name)
-            if (const std::string diff = firstDifferentLine(opt.outDir / "used_parameters.toml", usedParametersToml(spec));
+            if (const std::string diff = differentRunParameter(opt.outDir / "used_parameters.toml", usedParametersToml(spec));
                 !diff.empty())
                 throw std::runtime_error(fmt::format(
                     "'{}' holds a run of case '{}' with other parameters than this one's ({}), and the checkpoint is "
@@ -525,8 +567,16 @@ RunResult runCase(const CaseSpec& spec, const RunOptions& opt) {
     }
 }
 
+/// This process's largest resident memory so far, bytes (getrusage: Linux gives kilobytes).
+static double peakResidentBytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return 1024.0 * static_cast<double>(usage.ru_maxrss);
+}
+
 template <int D>
 static std::string checkDim(const CaseSpec& spec) {
+    const double baseBytes = peakResidentBytes();  // the program and the case, before any particle
     Simulation<D> sim(spec, setupParticles<D>(spec));
     std::vector<std::string> placementWarnings;  // the particles the run's gauges would follow
     const std::vector<std::string> gauges = gaugePlacement<D>(spec, sim.particles(), placementWarnings);
@@ -586,16 +636,16 @@ static std::string checkDim(const CaseSpec& spec) {
     // whole in memory (the fields' copies and their base64 text), and damaging rock's closing
     // fragment analysis; both per particle as measured on the shipped cases (docs/design.md,
     // "check's memory estimate"). The arrays' own count was 2-3 times too low for rock (a review).
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    const double setUpBytes = 1024.0 * static_cast<double>(usage.ru_maxrss);  // Linux: kilobytes
+    const double setUpBytes = peakResidentBytes();
     constexpr double kSnapshotBytes = 800, kFragmentBytes = 750;  // per particle
     const double extra = std::max(spec.output.vtu ? kSnapshotBytes : 0.0, hasDamagingRock(spec) ? kFragmentBytes : 0.0);
     const double peak = setUpBytes + extra * static_cast<double>(n);
     s += fmt::format("memory: {:.1f} MB at set-up (measured: this process's peak), about {:.1f} MB at the run's peak "
-                     "({:.0f} bytes per particle; {})\n", setUpBytes / 1e6, peak / 1e6, peak / std::max<double>(1.0, n),
+                     "({}; {:.0f} bytes per particle beyond the {:.1f} MB the program held before the set-up)\n",
+                     setUpBytes / 1e6, peak / 1e6,
                      extra == 0 ? "no snapshots, no fragment analysis"
-                     : extra == kSnapshotBytes ? "writing a snapshot" : "the closing fragment analysis");
+                     : extra == kSnapshotBytes ? "writing a snapshot" : "the closing fragment analysis",
+                     (peak - baseBytes) / std::max<double>(1.0, n), baseBytes / 1e6);
     return s;
 }
 

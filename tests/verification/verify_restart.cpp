@@ -516,38 +516,41 @@ TEST(Restart, ARestartRemovesTheSummaryAndTheGaugesTheCaseLost) {
 }
 
 // A restart into the folder of another run of the same case (allowed: README) keeps that folder's
-// results before the checkpoint, so the two runs must be the same: a review restarted a run with
-// other output times into such a folder and got a series listing files the restart had removed and
-// one file twice, the folder's early snapshots being the other run's. Refused now, before any
-// output, naming the difference; with the same parameters the series lists what the folder holds
-// (trimmed by number as well as by time).
-TEST(Restart, ARestartIntoAnotherRunsFolderNeedsTheSameParameters) {
+// results before the checkpoint, so the two runs must share their physics. A review restarted a
+// run into the folder of one with other output times and got a series listing files the restart
+// had removed and one file twice: the series is now trimmed by snapshot number as well as by time,
+// and lists what the folder holds. A folder whose run had other physics (here the burn's n_b) is
+// refused before any output, naming the parameter; output times, end_time, [numerics] and where a
+// material's data came from may differ (what a restart may change).
+TEST(Restart, ARestartIntoAnotherRunsFolderNeedsTheSamePhysics) {
     const fs::path d = fresh("other_run");
     const fs::path dense = variantCase(d, {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\nevery = 0.1e-6"}}, "dense.toml");
+    const fs::path slower = variantCase(d, {{"n_b = 4", "n_b = 3"}}, "slower.toml");
     const fs::path sparse = variantCase(d, {}, "sparse.toml");  // the case's own times: 1 and 3 us
-    const fs::path f = d / "f", g = d / "g", same = d / "same";
+    const fs::path f = d / "f", g = d / "g", other = d / "other";
     ASSERT_EQ(sh(exe + " run " + dense.string() + " -o " + f.string() + " -q --threads 1"), 0);
+    ASSERT_EQ(sh(exe + " run " + slower.string() + " -o " + other.string() + " -q --threads 1"), 0);
     ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + g.string() + " -q --threads 1 --checkpoint-every 2e-6"), 0);
-    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + same.string() + " -q --threads 1"), 0);
     const fs::path ckpt = onlyCheckpoint(g / "checkpoints");  // at 2 us: snap_0000 (0) and snap_0001 (1 us) before it
-    const std::string pvdBefore = slurp(f / "snapshots.pvd");
-    const auto [rc, log] = runLogged(sparse.string() + " -o " + f.string() + " -q --threads 1 --restart " + ckpt.string(),
+    const std::string pvdBefore = slurp(other / "snapshots.pvd");
+    const auto [rc, log] = runLogged(sparse.string() + " -o " + other.string() + " -q --threads 1 --restart " + ckpt.string(),
                                      d / "err.txt");
     EXPECT_EQ(rc, 1) << log;
-    EXPECT_NE(log.find("holds a run of case 'tnt_1d_short' with other parameters than this one's ('every = 9.9999999999999995e-08' there, 'every = 0.0' here)"),
-              std::string::npos) << log;
-    EXPECT_EQ(slurp(f / "snapshots.pvd"), pvdBefore);
-    EXPECT_TRUE(fs::exists(f / "snapshots" / "snap_0030.vtu"));
-    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + same.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
-    blastsph::PvdSeries series(same / "snapshots.pvd");
+    EXPECT_NE(log.find("holds a run of case 'tnt_1d_short' with other parameters than this one's (burn.n_b: 3.0 there, "
+                       "4.0 here)"), std::string::npos) << log;
+    EXPECT_EQ(slurp(other / "snapshots.pvd"), pvdBefore);
+    ASSERT_EQ(sh(exe + " run " + sparse.string() + " -o " + f.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
+    blastsph::PvdSeries series(f / "snapshots.pvd");
     series.load();
     std::vector<std::string> files;
     for (const auto& [t, file] : series.entries()) {
-        EXPECT_TRUE(fs::exists(same / file)) << file << " at t = " << t;
+        EXPECT_TRUE(fs::exists(f / file)) << file << " at t = " << t;
         files.push_back(file);
     }
+    // the folder's 0 and 0.1 us, then the restart's 3 and 4 us
     EXPECT_EQ(files, (std::vector<std::string>{"snapshots/snap_0000.vtu", "snapshots/snap_0001.vtu",
                                                "snapshots/snap_0002.vtu", "snapshots/snap_0003.vtu"}));
+    EXPECT_FALSE(fs::exists(f / "snapshots" / "snap_0004.vtu"));
     fs::remove_all(d);
 }
 
