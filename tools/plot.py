@@ -415,7 +415,7 @@ def _panel_grid(n, ncols=4, w=3.6, h=3.4):
 # ---------------------------------------------------------------------------------------------
 # slab_2d: Figs. 9-11 of the paper (2D TNT slab, section 4.2)
 
-def _slab_gauge_figures(args, run, case, gauges, cj, det, boxes, metrics, out):
+def _slab_gauge_figures(args, case, gauges, cj, det, boxes, metrics, out):
     """Figs. 9 and 10 of plot_slab_2d, and the gauges' metrics (into `metrics`)."""
     from plotlib.maps import arrival_time, fit_line
     order = _case_gauges(case, gauges)
@@ -535,7 +535,7 @@ def plot_slab_2d(args):
     boxes = _box_regions(case)
     metrics = {"run": str(run), "case": str(case_path), "cj": cj, "gauges": {}}
     if gauges:
-        _slab_gauge_figures(args, run, case, gauges, cj, det, boxes, metrics, out)
+        _slab_gauge_figures(args, case, gauges, cj, det, boxes, metrics, out)
     else:
         print(f"note: {run} has no gauges: fig9 and fig10 skipped")
 
