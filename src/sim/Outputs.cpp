@@ -334,7 +334,8 @@ bool rewrittenAfterCheckpoint(const std::string& name, int firstRewritten) {
 
 void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten, const std::vector<std::string>& gauges) {
     const auto rewritten = [&](const fs::path& p) { return rewrittenAfterCheckpoint(p.filename().string(), firstRewritten); };
-    // A gauge the case no longer has: its rows after the checkpoint would stay beside the others'
+    // A gauge the case no longer has (its rows after the checkpoint would stay beside the others'),
+    // and every gauge temporary a killed write left (isGaugeCsv counts it, and no gauge has its name)
     const auto notTheCases = [&](const fs::path& p) {
         const std::string name = p.filename().string();
         return isGaugeCsv(p) && std::none_of(gauges.begin(), gauges.end(), [&](const std::string& g) { return name == g + ".csv"; });
@@ -349,8 +350,7 @@ void clearResultsAfterCheckpoint(const fs::path& dir, int firstRewritten, const 
         removeFiles(dir / "fragments", kFragmentFile);
         removeFragmentHistory(dir);
         removeFragmentHistory(dir / "snapshots");
-        // what killed writes left (a temporary is never a result; the snapshots' are removed above)
-        removeFiles(dir / "gauges", kGaugeTemporary);
+        // what killed writes left in the folder itself (the snapshots' and gauges' are removed above)
         removeFiles(dir, kRunTemporary);
     } catch (const fs::filesystem_error& e) {
         throw std::runtime_error(fmt::format("cannot remove '{}', a result of the run being continued: {}",

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
-#include <fstream>
 #include <omp.h>
 #include <optional>
 #include <sstream>
@@ -344,20 +343,21 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
         std::error_code ec;
         // absolute first: a checkpoint given as checkpoints/NAME has no grandparent of its own
         const bool ownFolder = fs::equivalent(fs::absolute(opt.restart, ec).parent_path().parent_path(), opt.outDir, ec);
-        if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other && *other != spec.name)
-            throw std::runtime_error(fmt::format(
-                "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}', and the checkpoint is "
-                "not one of its run's: a restart continues its own run; give another -o", opt.outDir.string(), *other,
-                spec.name));
-        // Another run of the case, with other parameters (output times, resolution): the folder's
-        // snapshots before the checkpoint, which the restart keeps, would not be this run's.
-        if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other && *other == spec.name)
+        // Another case's run is refused; another run of this case when its physics differ (the
+        // folder's snapshots before the checkpoint, which the restart keeps, would not be this run's).
+        if (const auto other = earlierRunCaseName(opt.outDir); !ownFolder && other) {
+            if (*other != spec.name)
+                throw std::runtime_error(fmt::format(
+                    "'{}' holds the results of case '{}' (its used_parameters.toml), not of '{}', and the checkpoint is "
+                    "not one of its run's: a restart continues its own run; give another -o", opt.outDir.string(), *other,
+                    spec.name));
             if (const std::string diff = differentRunParameter(opt.outDir / "used_parameters.toml", usedParametersToml(spec));
                 !diff.empty())
                 throw std::runtime_error(fmt::format(
                     "'{}' holds a run of case '{}' with other parameters than this one's ({}), and the checkpoint is "
                     "not one of its run's: the results it keeps would not be this run's; restart into the checkpoint's "
                     "own folder or a new one (another -o)", opt.outDir.string(), spec.name, diff));
+        }
         // The restart continues the folder's snapshot collection (Outputs::importState): one it
         // cannot read is refused now, before used_parameters.toml or a gauge record is rewritten.
         if (const fs::path pvd = opt.outDir / "snapshots.pvd"; fs::exists(pvd)) PvdSeries(pvd).load();

@@ -334,16 +334,20 @@ std::string Simulation<D>::describe(std::size_t a, const std::string& what) cons
 }
 
 template <int D>
+bool Simulation<D>::nonFinite(std::size_t a) const {
+    // p and c too: a NaN sound speed would otherwise drop out of the time step's minimum
+    return !P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) || !std::isfinite(P_.e[a]) ||
+           !std::isfinite(P_.p[a]) || !std::isfinite(P_.c[a]);
+}
+
+template <int D>
 std::size_t Simulation<D>::firstInvalidParticle() const {
     const std::size_t n = P_.size();
     const double vmax = spec_.numerics.maxVelocity, rhoMax = spec_.numerics.maxDensityRatio;
     std::size_t first = n;
 #pragma omp parallel for schedule(static) reduction(min : first)
     for (std::size_t a = 0; a < n; ++a) {
-        // p and c too: a NaN sound speed would otherwise drop out of the time step's minimum
-        const bool bad = !P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) ||
-                         !std::isfinite(P_.e[a]) || !std::isfinite(P_.p[a]) || !std::isfinite(P_.c[a]) ||
-                         !(P_.rho[a] > 0) || P_.v[a].norm() > vmax ||
+        const bool bad = nonFinite(a) || !(P_.rho[a] > 0) || P_.v[a].norm() > vmax ||
                          P_.rho[a] > rhoMax * P_.rho0[a];
         if (bad) first = std::min(first, a);
     }
@@ -377,8 +381,7 @@ std::string Simulation<D>::findBlowUp() const {
     if (first == n) return {};
     const std::size_t a = first;
     std::string what;
-    if (!P_.x[a].allFinite() || !P_.v[a].allFinite() || !std::isfinite(P_.rho[a]) || !std::isfinite(P_.e[a]) ||
-        !std::isfinite(P_.p[a]) || !std::isfinite(P_.c[a]))
+    if (nonFinite(a))
         what = "a NaN or infinite value";
     else if (!(P_.rho[a] > 0))
         what = fmt::format("non-positive density {:.6g} kg/m^3", P_.rho[a]);

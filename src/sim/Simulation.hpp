@@ -90,6 +90,9 @@ public:
     /// 4 h / D_CJ from now): a charge squeezed like a void by another charge's wave (delays).
     /// Empty if none; else the most compressed such particle, for a warning.
     std::string squeezedUnburntExplosive(double ratio) const;
+    /// Whether particle a has a NaN or infinite position, velocity, density, energy, pressure or
+    /// sound speed.
+    bool nonFinite(std::size_t a) const;
     /// The first particle with a NaN, a non-positive density, a runaway velocity or compression
     /// (size() if none): the one findBlowUp describes.
     std::size_t firstInvalidParticle() const;
