@@ -11,4 +11,14 @@ Mat3 artificialStress(const Mat3& sigma, double rho, double eps) {
     return (-eps / (rho * rho)) * tensilePart(sigma);
 }
 
+template <int D>
+typename Dim<D>::Tensor artificialStressBlock(const Mat3& sigma, double rho, double eps) {
+    if constexpr (D == 3) return artificialStress(sigma, rho, eps);
+    else return ((-eps / (rho * rho)) * tensilePartInPlane(sigma)).template topLeftCorner<D, D>();
+}
+
+template typename Dim<1>::Tensor artificialStressBlock<1>(const Mat3&, double, double);
+template typename Dim<2>::Tensor artificialStressBlock<2>(const Mat3&, double, double);
+template typename Dim<3>::Tensor artificialStressBlock<3>(const Mat3&, double, double);
+
 }  // namespace blastsph

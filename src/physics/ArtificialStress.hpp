@@ -15,6 +15,11 @@ namespace blastsph {
 /// R_a of Gray, Monaghan & Swift (2001): -eps sigma+/rho^2 (zero for a compressive sigma).
 Mat3 artificialStress(const Mat3& sigma, double rho, double eps = 0.3);
 
+/// The D x D block of artificialStress(sigma, rho, eps), to the bit; in 1D and 2D from
+/// tensilePartInPlane (StressSplit.hpp), which skips the definiteness test.
+template <int D>
+typename Dim<D>::Tensor artificialStressBlock(const Mat3& sigma, double rho, double eps);
+
 /// (W_ab/W_dd)^n, W_dd = W(initial spacing), n >= 0. Zero where W_dd = 0: a kernel compressed
 /// below half the initial spacing (h_factor near its minimum of 0.5 and strong compression) has no
 /// reference value, and the ratio would be infinite.

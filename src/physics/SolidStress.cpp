@@ -42,10 +42,16 @@ DruckerPrager yieldSurface(const SolidModel& s, const typename Dim<D>::Tensor& g
 
 double apexPressure(const DruckerPrager& dp) { return dp.alphaPhi > 0 ? -dp.kc / (3.0 * dp.alphaPhi) : -1e300; }
 
+/// Particle a's surface: the context's precomputed one, or computed from its grad v.
+template <int D>
+DruckerPrager yieldSurface(const Particles<D>& P, const SolidContext& ctx, std::size_t a) {
+    return ctx.yield ? ctx.yield[a] : yieldSurface<D>(*ctx.material.solid, P.gradv[a]);
+}
+
 /// Apex pressure of particle a (of its own, possibly rate-dependent, surface).
 template <int D>
-double apexPressure(const Particles<D>& P, const SolidModel& s, std::size_t a) {
-    return s.plasticity ? apexPressure(yieldSurface<D>(s, P.gradv[a])) : -1e300;
+double apexPressure(const Particles<D>& P, const SolidContext& ctx, std::size_t a) {
+    return ctx.material.solid->plasticity ? apexPressure(yieldSurface(P, ctx, a)) : -1e300;
 }
 
 /// Largest damage the active flaws allow: n_act/n_tot (Benz & Asphaug 1995), or 1 with the cap off.
@@ -86,7 +92,7 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
         P.h[a] = smoothingLength(P, a, nu.hMaxFactor);
-        const double p = solidPressure(s, eos, P.rho[a], P.e[a], apexPressure(P, s, a));
+        const double p = solidPressure(s, eos, P.rho[a], P.e[a], apexPressure(P, ctx, a));
         P.p[a] = p;
         P.c[a] = s.pWaveSpeed(P.rho[a], eos.bulkModulus(P.rho[a], P.e[a]));
         const Mat3 sigma0 = -p * Mat3::Identity() + P.S[a];
@@ -94,7 +100,7 @@ void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begi
         P.stress[a] = sigma;
         P.sigmaOverRho2[a] = solidStressOverRho2<D>(sigma, P.rho[a]);
         if (nu.artificialStress)
-            P.artificialStress[a] = artificialStress(sigma, P.rho[a], nu.artificialStressEpsilon).template topLeftCorner<D, D>();
+            P.artificialStress[a] = artificialStressBlock<D>(sigma, P.rho[a], nu.artificialStressEpsilon);
         else
             P.artificialStress[a].setZero();
     }
@@ -108,7 +114,7 @@ void solidRates(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std
     const bool damage = s.damage && ctx.flaws;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
-        const double pApex = apexPressure(P, s, a);
+        const double pApex = apexPressure(P, ctx, a);
         const Mat3 L = embedTensor<D>(P.gradv[a]);  // L_ij = dv_i/dx_j
         const Mat3 epsDot = 0.5 * (L + L.transpose());
         const Mat3 omega = 0.5 * (L - L.transpose());
@@ -134,7 +140,7 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage
     const bool damage = s.damage && ctx.flaws && endOfStep;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = begin; a < end; ++a) {
-        const DruckerPrager yield = yieldSurface<D>(s, P.gradv[a]);
+        const DruckerPrager yield = yieldSurface(P, ctx, a);
         const double pApex = s.plasticity ? apexPressure(yield) : -1e300;
         if (s.plasticity) {
             // Return mapping on the undamaged state, from the floored pressure: the apex return of
@@ -162,6 +168,12 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage
 }
 
 template <int D>
+void solidYieldSurfaces(const Particles<D>& P, const SolidModel& s, DruckerPrager* out, std::size_t begin, std::size_t end) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = begin; a < end; ++a) out[a] = yieldSurface<D>(s, P.gradv[a]);
+}
+
+template <int D>
 FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s) {
     std::vector<std::size_t> members;
     for (std::size_t a = 0; a < P.size(); ++a)
@@ -180,6 +192,7 @@ FlawTable assignFlaws(Particles<D>& P, int mat, const SolidModel& s) {
     template void solidStateUpdate<D>(Particles<D>&, const SolidContext&, std::size_t, std::size_t);       \
     template void solidRates<D>(Particles<D>&, const SolidContext&, std::size_t, std::size_t);             \
     template void solidCorrections<D>(Particles<D>&, const SolidContext&, SolidStage, std::size_t, std::size_t); \
+    template void solidYieldSurfaces<D>(const Particles<D>&, const SolidModel&, DruckerPrager*, std::size_t, std::size_t); \
     template FlawTable assignFlaws<D>(Particles<D>&, int, const SolidModel&);
 BLASTSPH_INSTANTIATE(1)
 BLASTSPH_INSTANTIATE(2)

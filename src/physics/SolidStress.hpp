@@ -15,6 +15,7 @@
 #include <cstddef>
 
 #include "io/CaseSpec.hpp"
+#include "material/DruckerPrager.hpp"
 #include "material/GradyKipp.hpp"
 #include "sph/Particles.hpp"
 
@@ -24,7 +25,17 @@ struct SolidContext {
     const Material& material;
     const FlawTable* flaws;  ///< null when damage is off
     const NumericsSpec& numerics;
+    /// Per particle (indexed as P), its Drucker-Prager surface from its current grad v as
+    /// solidYieldSurfaces computes it; null: each function computes it from P.gradv itself.
+    const DruckerPrager* yield = nullptr;
 };
+
+/// The Drucker-Prager surface of each particle in [begin, end) from its velocity gradient (static,
+/// or with Zhao's rate-dependent strength), into out[a]: what solidStateUpdate, solidRates and
+/// solidCorrections would compute for it. grad v changes only in pass 1, so one evaluation serves
+/// the five uses between two pass 1s (two state updates, the rates, two return mappings).
+template <int D>
+void solidYieldSurfaces(const Particles<D>& P, const SolidModel& s, DruckerPrager* out, std::size_t begin, std::size_t end);
 
 template <int D>
 void solidStateUpdate(Particles<D>& P, const SolidContext& ctx, std::size_t begin, std::size_t end);

@@ -108,7 +108,18 @@ Vec3 principalStresses(const Mat3& sigma) {
     return es.eigenvalues().reverse();
 }
 
-double maxPrincipalStress(const Mat3& sigma) { return principalStresses(sigma)(0); }
+double maxPrincipalStress(const Mat3& sigma) {
+    const Mat3 s = symmetrised(sigma);
+    if (zIsPrincipal(s)) {
+        // planeFrame's first value without its sort: of {m + r, m - r, sigma_zz} the sort puts
+        // sigma_zz first exactly when sigma_zz > m + r (m - r never exceeds m + r, NaN included), so
+        // this is principalStresses(sigma)(0) to the bit (StressSplit.MaxPrincipalStressPlaneIsExact).
+        const PlaneBlock q(s);
+        const double l1 = q.m + q.r;
+        return s(2, 2) > l1 ? s(2, 2) : l1;
+    }
+    return principalStresses(sigma)(0);
+}
 
 bool maxPrincipalStressBelow(const Mat3& sigma, double t) {
     // sigma1 < t exactly when sigma - t I is negative definite. definiteness()'s margin is relative
@@ -136,6 +147,16 @@ Mat3 tensilePart(const Mat3& sigma) {
     for (int i = 0; i < 3; ++i)
         if (lam(i) > 0.0) plus.noalias() += lam(i) * n.col(i) * n.col(i).transpose();
     return plus;
+}
+
+Mat3 tensilePartInPlane(const Mat3& sigma) {
+    const Mat3 s = symmetrised(sigma);
+    // With z principal, definiteness() only chooses between answers planeTensilePart gives too:
+    // where it finds sigma negative definite (with its margin) l1 < 0 and sigma_zz < 0, so the closed
+    // form is zero; where positive definite l2 > 0 and sigma_zz > 0, so it is s but for the sign of a
+    // zero x-z or y-z entry (StressSplit.TensilePartInPlaneIsExact).
+    if (zIsPrincipal(s)) return planeTensilePart(s);
+    return tensilePart(sigma);
 }
 
 StressSplit splitStress(const Mat3& sigma) {

@@ -44,6 +44,11 @@ void principalFrame(const Mat3& sigma, Vec3& values, Mat3& vectors);
 /// sigma+ of Eq. 9 (zero for a compressive sigma, sigma itself for an all-tensile one).
 Mat3 tensilePart(const Mat3& sigma);
 
+/// tensilePart(sigma) to the bit in its x-y block and its z-z entry, cheaper for a plane stress
+/// (z principal: no definiteness test); its x-z and y-z entries, zero there, may differ from
+/// tensilePart's in the sign of the zero. For callers that keep the 1D or 2D block only.
+Mat3 tensilePartInPlane(const Mat3& sigma);
+
 /// Eqs. 9-10: sigma+ and sigma- = sigma - sigma+ (the sum reconstructs sigma to rounding).
 StressSplit splitStress(const Mat3& sigma);
 

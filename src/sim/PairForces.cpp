@@ -283,6 +283,7 @@ void Simulation<D>::pairPass1() {
     }
     pass1Balance_.update();
     exchangeShares(P_.drhodt, P_.gradv, P_.divv, P_.xsph, P_.touchesRock, P_.interfaceSigmaOverRho2);
+    yieldValid_ = false;  // grad v is new
 }
 
 /// Pass 2 of particle a (Eqs. 20-23, 28-29; the header comment): its acceleration, internal energy

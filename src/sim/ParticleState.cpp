@@ -73,7 +73,18 @@ struct GasStateUpdate {
 template <int D>
 SolidContext Simulation<D>::solidContext(int material) const {
     const FlawTable* f = flaws_[material].numParticles() > 0 ? &flaws_[material] : nullptr;
-    return SolidContext{spec_.materials[material], f, spec_.numerics};
+    return SolidContext{spec_.materials[material], f, spec_.numerics, yieldValid_ ? yield_.data() : nullptr};
+}
+
+template <int D>
+void Simulation<D>::refreshYieldSurfaces() {
+    if (yieldValid_ || !hasSolid_) return;
+    yield_.resize(P_.size());
+    for (const auto& r : ranges_) {
+        const Material& m = spec_.materials[r.material];
+        if (m.isSolid()) solidYieldSurfaces<D>(P_, *m.solid, yield_.data(), r.begin, r.end);
+    }
+    yieldValid_ = true;
 }
 
 template <int D>
@@ -86,6 +97,7 @@ void Simulation<D>::updateState() {
     // OpenMP region below (the fuzz build uses clang)
     const auto own = ownShare();
     const std::size_t own0 = own.first, own1 = own.second;
+    refreshYieldSurfaces();
     for (const auto& range : ranges_) {
         MaterialRange r = range;
         r.begin = std::clamp(r.begin, own0, own1);
@@ -134,6 +146,7 @@ void Simulation<D>::localRates() {
         }
     }
     if (!hasSolid_) return;
+    refreshYieldSurfaces();
     for (const auto& r : ranges_) {
         const Material& m = spec_.materials[r.material];
         if (m.isSolid()) solidRates<D>(P_, solidContext(r.material), r.begin, r.end);
@@ -142,6 +155,7 @@ void Simulation<D>::localRates() {
 
 template <int D>
 void Simulation<D>::applySolidCorrections(SolidStage stage) {
+    refreshYieldSurfaces();
     for (const auto& r : ranges_) {
         const Material& m = spec_.materials[r.material];
         if (m.isSolid()) solidCorrections<D>(P_, solidContext(r.material), stage, r.begin, r.end);
@@ -152,7 +166,8 @@ void Simulation<D>::applySolidCorrections(SolidStage stage) {
     template void Simulation<D>::updateState();              \
     template SolidContext Simulation<D>::solidContext(int) const; \
     template void Simulation<D>::localRates();               \
-    template void Simulation<D>::applySolidCorrections(SolidStage);
+    template void Simulation<D>::applySolidCorrections(SolidStage); \
+    template void Simulation<D>::refreshYieldSurfaces();
 BLASTSPH_INSTANTIATE(1)
 BLASTSPH_INSTANTIATE(2)
 BLASTSPH_INSTANTIATE(3)

@@ -40,6 +40,7 @@ void Simulation<D>::restore(Particles<D> particles, std::vector<FlawTable> flaws
     steps_ = steps;
     hasOpenJoints_ = P_.cutByOpenJoints();
     rebuildRanges();
+    yieldValid_ = false;  // of the particles replaced
     markEscaped();  // so that outputs written before the first step know the escaped particles
 }
 
@@ -69,6 +70,7 @@ void Simulation<D>::reorderByCell() {
     });
     P_.reorder(order);
     rebuildRanges();
+    yieldValid_ = false;  // in the old order
 }
 
 template <int D>
@@ -144,6 +146,7 @@ void Simulation<D>::checkInitialState() {
     reorderAllowed_ = true;
     dt_ = stableTimeStep();
     if (hasSolid_) P_.gradv = std::move(gradv);
+    yieldValid_ = false;  // of the grad v just replaced
     checkState();
 }
 

@@ -168,6 +168,12 @@ private:
     LoadBalance gasBalance_, pass1Balance_, pass2Balance_, correctionBalance_;
     bool hasOpenJoints_ = false;  ///< rock cut into bodies by joints with an aperture
     SolidContext solidContext(int material) const;
+    /// Per particle, its Drucker-Prager surface from its grad v (solidYieldSurfaces), valid while
+    /// yieldValid_: grad v changes only in pass 1, so one evaluation serves the state updates, the
+    /// solid rates and the return mappings until the next (and the storage reordering).
+    std::vector<DruckerPrager> yield_;
+    bool yieldValid_ = false;
+    void refreshYieldSurfaces();  ///< when not yieldValid_
 
     std::vector<MaterialRange> ranges_;
     std::vector<std::uint8_t> isSolidMaterial_;  ///< per material: rock (for the pair loops)

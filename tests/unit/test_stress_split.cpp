@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <random>
 
@@ -301,4 +302,80 @@ TEST(StressSplit, MaxPrincipalStressBelowAgreesWithTheFlawCountNearItsThreshold)
     EXPECT_GT(answered[1], 0) << "about the margin: some must be answered";
     std::printf("StressSplit near the flaw threshold: 'below' for %d / %d / %d of %d (ulps / margin / clearly)\n",
                 answered[0], answered[1], answered[2], n / 3);
+}
+
+namespace {
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Plane stresses (z principal) that reach every branch of the closed forms and of the
+// definiteness test: random ones over nine decades, definite ones, ones with a zero, equal or
+// nearly equal in-plane values, sigma_zz equal to an in-plane value, signed zeros off the plane
+// and in the block, and a non-symmetric input (the functions symmetrise it).
+Mat3 planeStress(std::mt19937_64& g, int it) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double scale = std::pow(10.0, 3.0 + 9.0 * (0.5 + 0.5 * u(g)));
+    const double th = 3.2 * u(g), c = std::cos(th), sn = std::sin(th);
+    double l1 = scale * u(g), l2 = scale * u(g), lz = scale * u(g);
+    switch (it % 8) {
+        case 1: l1 = std::abs(l1), l2 = std::abs(l2), lz = std::abs(lz); break;      // tensile
+        case 2: l1 = -std::abs(l1), l2 = -std::abs(l2), lz = -std::abs(lz); break;   // compressive
+        case 3: l2 = 0.0; break;
+        case 4: l2 = l1 * (1.0 + 1e-13 * u(g)); break;
+        case 5: lz = l1; break;
+        case 6: l1 = l2 = lz = 0.0; break;
+        default: break;
+    }
+    Mat3 s = Mat3::Zero();
+    s(0, 0) = c * c * l1 + sn * sn * l2;
+    s(1, 1) = sn * sn * l1 + c * c * l2;
+    s(0, 1) = s(1, 0) = c * sn * (l1 - l2);
+    s(2, 2) = lz;
+    if (it % 5 == 0) s(0, 2) = s(2, 1) = -0.0;
+    if (it % 7 == 0) s(1, 0) += 1e-3 * scale * u(g);
+    if (it % 11 == 0) s(0, 1) = s(1, 0) = 0.0;
+    return s;
+}
+
+}  // namespace
+
+// maxPrincipalStress of a plane stress skips planeFrame's sort: the same value to the bit.
+TEST(StressSplit, MaxPrincipalStressPlaneIsExact) {
+    std::mt19937_64 g(23);
+    for (int it = 0; it < 200000; ++it) {
+        const Mat3 s = planeStress(g, it);
+        ASSERT_TRUE(sameBits(maxPrincipalStress(s), principalStresses(s)(0))) << "iteration " << it << "\n" << s;
+    }
+    Mat3 bad = Mat3::Zero();
+    bad(1, 1) = std::nan("");
+    EXPECT_TRUE(std::isnan(maxPrincipalStress(bad)));
+    bad(1, 1) = 0.0, bad(2, 2) = std::nan("");
+    EXPECT_TRUE(sameBits(maxPrincipalStress(bad), principalStresses(bad)(0)));
+}
+
+// tensilePartInPlane: tensilePart to the bit in the x-y block and z-z, for plane stresses (the
+// closed form without the definiteness test) and for others (tensilePart itself).
+TEST(StressSplit, TensilePartInPlaneIsExact) {
+    std::mt19937_64 g(29);
+    int definite = 0;
+    for (int it = 0; it < 200000; ++it) {
+        const Mat3 s = planeStress(g, it);
+        const Mat3 ref = tensilePart(s), fast = tensilePartInPlane(s);
+        if (ref.isZero(0.0) || ref == 0.5 * (s + s.transpose())) ++definite;
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j)
+                ASSERT_TRUE(sameBits(fast(i, j), ref(i, j))) << "(" << i << ", " << j << ") at iteration " << it << "\n" << s;
+        ASSERT_TRUE(sameBits(fast(2, 2), ref(2, 2))) << "iteration " << it << "\n" << s;
+        EXPECT_EQ(fast(0, 2), 0.0);
+        EXPECT_EQ(fast(1, 2), 0.0);
+    }
+    EXPECT_GT(definite, 40000);  // the definite answers were reached
+    std::mt19937_64 h(31);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int it = 0; it < 2000; ++it) {  // 3D stresses: tensilePart's own path
+        const Mat3 s = rotatedDiagonal(rotation(h), 1e8 * Vec3(u(h), u(h), u(h)));
+        const Mat3 ref = tensilePart(s), fast = tensilePartInPlane(s);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) ASSERT_TRUE(sameBits(fast(i, j), ref(i, j)));
+    }
 }
