@@ -66,10 +66,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <sstream>
+#include <tuple>
 
 #include "VerifyUtil.hpp"
+#include "sim/Run.hpp"
 
 using namespace blastsph;
 
@@ -527,4 +532,96 @@ TEST(Interface, RockNextToProductsKeepsAPositiveInternalEnergy) {
     });
     EXPECT_LT(account, 0.0) << "the account must hold the rest of the gas-rock pair work";
     EXPECT_LT(std::abs(total - e0), 0.01 * e0);
+}
+
+// (F) summary.json's conservation figures (sim/Run.cpp): a run of the Riemann problem's case
+// (gas_rock_1d.toml: the dense gas at 0.5 GPa against the rock, to 3 us, where the gas-rock pairs
+// have put a sizeable amount in the interface-work account) through runCase. The file's start and
+// end records must be those of Simulation::conserved() of the same case stepped in process
+// alike, each total_energy = kinetic + internal + interface_work, and
+//   relative_energy_drift   = (total(end) - total(start)) / |total(start)|,
+//   relative_momentum_error = |p(end) - p(start)| / max(momentum_scale(start), momentum_scale(end)),
+//   relative_mass_error     = (mass(end) - mass(start)) / mass(start),
+// from the file's own figures to 1e-12 (a drift that left the interface work out passed every
+// other test).
+namespace {
+
+/// The number that follows "key": in `text`, at or after `from`.
+double jsonNumber(const std::string& text, const std::string& key, std::size_t from = 0) {
+    const std::string quoted = "\"" + key + "\":";
+    const std::size_t k = text.find(quoted, from);
+    if (k == std::string::npos) {
+        ADD_FAILURE() << "no " << quoted << " in\n" << text;
+        return std::nan("");
+    }
+    return std::stod(text.substr(k + quoted.size()));
+}
+
+/// The start or end record of summary.json.
+Conserved summaryRecord(const std::string& text, const std::string& which) {
+    const std::size_t at = text.find("\"" + which + "\": {");
+    EXPECT_NE(at, std::string::npos) << which << " record missing from\n" << text;
+    Conserved c;
+    c.mass = jsonNumber(text, "mass", at);
+    c.momentumScale = jsonNumber(text, "momentum_scale", at);
+    c.kinetic = jsonNumber(text, "kinetic_energy", at);
+    c.internal = jsonNumber(text, "internal_energy", at);
+    c.interfaceWork = jsonNumber(text, "interface_work", at);
+    const std::size_t m = text.find("\"momentum\": [", at);
+    std::string list = text.substr(m + 13, text.find(']', m) - m - 13);
+    std::replace(list.begin(), list.end(), ',', ' ');
+    std::istringstream in(list);
+    in >> c.momentum[0] >> c.momentum[1] >> c.momentum[2];
+    EXPECT_FALSE(in.fail()) << "momentum of " << which << ": [" << list << "]";
+    EXPECT_NEAR(jsonNumber(text, "total_energy", at), c.kinetic + c.internal + c.interfaceWork,
+                1e-12 * std::abs(c.total())) << which << ": total_energy is not kinetic + internal + interface_work";
+    return c;
+}
+
+}  // namespace
+
+TEST(Interface, SummaryConservationFiguresIncludeTheInterfaceWork) {
+    CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/gas_rock_1d.toml");
+    spec.endTime = 3e-6;
+    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "interface_summary";
+    std::filesystem::remove_all(dir);
+    RunOptions opt;
+    opt.outDir = dir;
+    opt.quiet = true;
+    const RunResult res = runCase(spec, opt);
+    ASSERT_TRUE(res.completed) << res.message;
+    std::ifstream f(dir / "summary.json");
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const Conserved s = summaryRecord(text, "start"), e = summaryRecord(text, "end");
+    EXPECT_EQ(jsonNumber(text, "steps"), static_cast<double>(res.steps));
+
+    // the same case in process, stepped as the run steps it (to end_time, its only output time)
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.checkInitialState();
+    sim.initialise();
+    const Conserved s0 = sim.conserved();
+    while (sim.steps() < res.steps) sim.step(spec.endTime - sim.time());
+    const Conserved e0 = sim.conserved();
+    for (const auto& [file, mine, what] : {std::tuple{s, s0, "start"}, std::tuple{e, e0, "end"}}) {
+        const double E = std::abs(mine.total());
+        EXPECT_NEAR(file.mass, mine.mass, 1e-12 * mine.mass) << what;
+        EXPECT_NEAR(file.kinetic, mine.kinetic, 1e-12 * E) << what;
+        EXPECT_NEAR(file.internal, mine.internal, 1e-12 * E) << what;
+        EXPECT_NEAR(file.interfaceWork, mine.interfaceWork, 1e-12 * E) << what;
+        EXPECT_NEAR(file.momentumScale, mine.momentumScale, 1e-12 * mine.momentumScale) << what;
+        for (int d = 0; d < 3; ++d)
+            EXPECT_NEAR(file.momentum[d], mine.momentum[d], 1e-12 * mine.momentumScale) << what << " momentum " << d;
+    }
+    // the account matters here: without it the drift would be off by far more than the tolerance
+    ASSERT_GT(std::abs(e.interfaceWork), 1e-6 * std::abs(s.total())) << "no interface work to check";
+    const double drift = (e.total() - s.total()) / std::abs(s.total());
+    EXPECT_NEAR(jsonNumber(text, "relative_energy_drift"), drift, 1e-12)
+        << "summary's energy drift; (kinetic + internal) alone would give "
+        << (e.kinetic + e.internal - s.kinetic - s.internal) / std::abs(s.kinetic + s.internal) << "\n" << text;
+    EXPECT_NEAR(drift, (e0.total() - s0.total()) / std::abs(s0.total()), 1e-12) << "against Simulation::conserved()";
+    const double pscale = std::max(s.momentumScale, e.momentumScale);
+    ASSERT_GT(pscale, 0.0);
+    // round-off sized figures (momentum is conserved to round-off, mass exactly): to the last bits
+    EXPECT_DOUBLE_EQ(jsonNumber(text, "relative_momentum_error"), (e.momentum - s.momentum).norm() / pscale);
+    EXPECT_DOUBLE_EQ(jsonNumber(text, "relative_mass_error"), (e.mass - s.mass) / s.mass);
 }
