@@ -255,6 +255,14 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
                                        "neighbours, above {} it has thousands)", kMinHFactor, kMaxHFactor, kMinHFactor, kMaxHFactor));
     r.shape = readShape(t.table("shape"), c.dim);
     if (t.has("density")) r.density = t.positive("density");
+    const Material& regionMaterial = c.materials[r.material];
+    if (r.density && regionMaterial.isSolid() && regionMaterial.solid->damage &&
+        *r.density < (1.0 - SolidModel::kSeparationStrain) * regionMaterial.rho0)
+        t.fail("density", fmt::format("{:g} kg/m^3 is more than {:g}% below the rho0 of rock '{}' ({:g} kg/m^3): a solid's density "
+                                      "is a pre-strain of its material (its EOS keeps the material's rho0), and rock stretched that far "
+                                      "has separated and fails fully at the first step (docs/design.md \"Separation\"); "
+                                      "for a lighter rock give the material its own rho0",
+                                      *r.density, 100 * SolidModel::kSeparationStrain, regionMaterial.name, regionMaterial.rho0));
     if (t.has("pressure")) r.pressure = t.nonNegative("pressure", 0.0);
     if (t.has("energy")) r.energy = t.nonNegative("energy", 0.0);
     if (r.pressure && r.energy) t.fail("energy", "give either 'pressure' or 'energy', not both");

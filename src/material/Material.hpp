@@ -39,6 +39,9 @@ struct SolidModel {
     bool damageCap = true;               ///< D <= n_act/n_tot (Benz & Asphaug), else D <= 1 only
     int minFlaws = 1;                    ///< flaws are assigned until each particle has this many
     std::uint64_t seed = 1;
+    /// With damage on, rock whose density falls more than this fraction below rho0 has separated and
+    /// fails fully (docs/design.md "Separation").
+    static constexpr double kSeparationStrain = 0.01;
     /// Eq. 32's c = sqrt((K_b + 4G/3)/rho), K_b the bulk modulus of the EOS (K when linear).
     double pWaveSpeed(double rho, double bulkModulus) const { return std::sqrt((bulkModulus + 4.0 * G / 3.0) / rho); }
     double pWaveSpeed(double rho) const { return pWaveSpeed(rho, K); }  ///< of the linear EOS

@@ -11,8 +11,6 @@ namespace blastsph {
 
 namespace {
 
-constexpr double kSeparationStrain = 0.01;  ///< volumetric tensile strain at which rock has separated
-
 template <int D>
 double smoothingLength(const Particles<D>& P, std::size_t a, double hMaxFactor) {
     double ratio = P.rho0[a] / P.rho[a];
@@ -160,7 +158,7 @@ void solidCorrections(Particles<D>& P, const SolidContext& ctx, SolidStage stage
             double Dnew = std::max(P.damage[a], std::min(root * root * root, cap));
             // Volumetric failure: rock stretched by more than 1% in volume has separated (far past
             // any tensile strength); it fails fully so that expanded fragments carry no tension.
-            if (P.rho[a] < (1.0 - kSeparationStrain) * eos.rho0) Dnew = 1.0;
+            if (P.rho[a] < (1.0 - SolidModel::kSeparationStrain) * eos.rho0) Dnew = 1.0;
             P.damage[a] = std::min(Dnew, 1.0);
             P.damageRoot[a] = std::cbrt(P.damage[a]);
         }

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <variant>
 
@@ -264,6 +265,54 @@ TEST_F(CaseReaderTest, BurnIntervalIsNbOrReactionZone) {
     const std::string both = kTnt + "\n[burn]\nreaction_zone = 6e-4\nn_b = 4\n";
     const InputError e = refused("both.toml", both, "n_b = 4", "burn.n_b");
     EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
+}
+
+// The burn interval every explosive particle gets from setupParticles (physics.md section 2,
+// Eq. 1-2; docs/design.md "Detonators", README [burn]): Delta t_b = n_b dx / (D_CJ sqrt(d)) on a
+// lattice of spacing dx in d = 1, 2, 3 dimensions (n_b = 4 by default), and w / D_CJ whatever d
+// when the case gives reaction_zone = w. Exact to round-off.
+TEST_F(CaseReaderTest, SetupGivesTheBurnIntervalOfEq2OrTheReactionZone) {
+    const double dx = 5e-4;
+    for (int d = 1; d <= 3; ++d) {
+        const std::string hi = d == 1 ? "0.002" : d == 2 ? "[0.002, 0.0015]" : "[0.002, 0.0015, 0.001]";
+        const std::string lo = d == 1 ? "0.0" : d == 2 ? "[0.0, 0.0]" : "[0.0, 0.0, 0.0]";
+        const std::string head = fmt::format(R"([case]
+name = "burn_interval"
+dimension = {0}
+end_time = 1e-6
+
+[[material]]
+name = "tnt"
+file = "data/explosives/tnt.toml"
+
+[[region]]
+material = "tnt"
+spacing = {1}
+shape = {{ type = "{2}", min = {3}, max = {4} }}
+
+[[detonator]]
+position = {3}
+)", d, dx, d == 1 ? "segment" : "box", lo, hi);
+        for (const std::string burn : {"", "\n[burn]\nn_b = 6\n", "\n[burn]\nreaction_zone = 6e-4\n"}) {
+            const CaseSpec c = readCase(write("burn_interval.toml", head + burn));
+            const double Dcj = std::get<Jwl>(c.materials[0].eos).Dcj;
+            EXPECT_EQ(Dcj, 6930.0);  // physics.md section 2, TNT
+            const double nb = burn.find("n_b = 6") != std::string::npos ? 6.0 : 4.0;
+            const double expected = burn.find("reaction_zone") != std::string::npos
+                                        ? 6e-4 / Dcj
+                                        : nb * dx / (Dcj * std::sqrt(static_cast<double>(d)));
+            std::vector<double> intervals;
+            if (d == 1) intervals = setupParticles<1>(c).burnInterval;
+            if (d == 2) intervals = setupParticles<2>(c).burnInterval;
+            if (d == 3) intervals = setupParticles<3>(c).burnInterval;
+            const std::size_t count[] = {4, 4 * 3, 4 * 3 * 2};  // the lattice of the box
+            ASSERT_EQ(intervals.size(), count[d - 1]);
+            std::size_t differ = 0;  // particles other than within 4 ulp
+            for (double dtb : intervals) differ += std::abs(dtb - expected) > 4 * std::numeric_limits<double>::epsilon() * expected;
+            EXPECT_DOUBLE_EQ(intervals[0], expected) << "dimension " << d << ", [burn] '" << burn << "'";
+            EXPECT_EQ(differ, 0u) << "dimension " << d << ", [burn] '" << burn << "'";
+        }
+    }
 }
 
 // A data file is looked up next to the case, then in the current directory, then in the source

@@ -148,9 +148,16 @@ const BadCase kCases[] = {
      "[[material]]", "material[0]"},
     {"InitialRatesNotFinite",
      "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
-     "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\n"
+     "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\ndamage = false\n\n[[region]]\nmaterial = \"granite\"\n"
      "spacing = 0.02\ndensity = 1e-290\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
      "[[material]]", "material[0]"},
+    // A damaging rock region set up more than 1% below its material's rho0 starts separated
+    // (docs/design.md "Separation") and would be fully damaged at the first step.
+    {"SeparatedRockRegion",
+     "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-6\n\n[[material]]\nname = \"granite\"\ntype = \"rock\"\n"
+     "rho0 = 2261.0\nE = 17.83e9\nnu = 0.271\nsigma_c = 106e6\nsigma_t = 5e6\n\n[[region]]\nmaterial = \"granite\"\n"
+     "spacing = 0.02\ndensity = 2200.0\nshape = { type = \"segment\", min = 0.0, max = 1.0 }\n",
+     "density = 2200.0", "region[0].density"},
     {"InitialStateNotFinite",
      "[case]\nname = \"bad\"\ndimension = 1\nend_time = 1e-3\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\n"
      "gamma = 1.4\nrho0 = 1e-320\n\n" GAS_REGION,

@@ -34,6 +34,11 @@
 //  - compression is carried by damaged rock: a bar failed in tension and then compressed has, once
 //    all principal stresses are compressive, the stress of the same bar run without damage
 //    (1e-9 relative per particle), and its damage does not change in compression.
+// Grady-Kipp through a whole Simulation<1> (damage on, plasticity off, h_factor = 1.5): isolated
+// particles (no neighbours) held at a steady hydrostatic tension that activates exactly k of their
+// n_tot flaws (read from the solver's flaw table, 0 < k < n_tot): D saturates at exactly k/n_tot
+// (1 with damage_cap = false), and before that D^(1/3) = k 0.4 c_l t/h (1e-10) with c_l the
+// longitudinal wave speed and h the current smoothing length (physics.md section 4).
 //
 // Findings at the time of writing:
 //  - apex: at first SolidStress.cpp (solidCorrections) passed a copy of the EOS pressure to
@@ -60,7 +65,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
+#include <stdexcept>
 
 #include "VerifyUtil.hpp"
 #include "material/DruckerPrager.hpp"
@@ -586,4 +593,151 @@ TEST(RockStrength, CompressionIsCarriedByDamagedRock) {
     EXPECT_LE(worst, 1e-9);
     EXPECT_TRUE(monotone);
     EXPECT_EQ(changed, 0.0);
+}
+
+// --- Grady-Kipp through a whole Simulation ---------------------------------------------------
+
+namespace {
+
+/// Rock particles of a 1D Simulation (plasticity off, damage on, h_factor = 1.5 so that h and
+/// the spacing differ), moved 10 spacings apart so that none has a neighbour: each keeps the
+/// uniform hydrostatic tension it is given (no pair forces, grad v = 0), so its n_act is constant
+/// in the whole step loop (state update, rates, kick-drift-kick, end-of-step corrections). Particle
+/// i is stretched so that sigma1/E = -p/E lies half-way (geometrically) between the activation
+/// strains of its flaws k_i and k_i + 1: n_act = k_i, with 0 < k_i < n_tot.
+struct IsolatedTension {
+    static constexpr std::size_t kParticles = 4;
+    static constexpr double kDx = 1e-3, kHFactor = 1.5;
+    CaseSpec spec;
+    std::unique_ptr<Simulation<1>> sim;
+    std::vector<int> nAct, nTot;  ///< by particle id
+    double maxDt = 0;             ///< step bound: >= 40 steps before the slowest particle saturates
+
+    explicit IsolatedTension(bool damageCap) : spec(rockCase()) {
+        SolidModel& s = *spec.materials[0].solid;
+        s.plasticity = false;
+        s.damage = true;
+        s.damageCap = damageCap;
+        s.minFlaws = 8;
+        RegionSpec& r = spec.regions[0];
+        r.spacing = kDx;
+        r.hFactor = kHFactor;
+        r.shape.lo = Vec3::Zero();
+        r.shape.hi = Vec3::Zero();
+        r.shape.hi[0] = kParticles * kDx;
+        Particles<1> P0 = setupParticles<1>(spec);
+        if (P0.size() != kParticles) throw std::runtime_error("unexpected particle count");
+        for (std::size_t a = 0; a < P0.size(); ++a) P0.x[a][0] = 10.0 * kDx * static_cast<double>(P0.id[a]);
+        sim = std::make_unique<Simulation<1>>(spec, std::move(P0));
+        const FlawTable& flaws = sim->flaws()[0];
+        const SolidEos& eos = std::get<SolidEos>(spec.materials[0].eos);
+        Particles<1>& P = sim->particles();
+        nAct.assign(P.size(), 0);
+        nTot.assign(P.size(), 0);
+        double slowest = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const std::size_t slot = static_cast<std::size_t>(P.flawSlot[a]);
+            const auto eps = flaws.activationStrains(slot);
+            const int n = flaws.flawCount(slot);
+            const int choices[kParticles] = {1, 2, n / 2, n - 1};
+            const int k = choices[P.id[a]];
+            const double target = std::sqrt(eps[k - 1] * eps[k]);
+            // density with -p(rho, e)/E = target, by bisection (tension: rho < rho0)
+            double lo = 0.995 * eos.rho0, hi = eos.rho0;
+            for (int it = 0; it < 200; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                (-eos.pressure(mid, P.e[a]) / s.E > target ? lo : hi) = mid;
+            }
+            P.rho[a] = 0.5 * (lo + hi);
+            nAct[P.id[a]] = k;
+            nTot[P.id[a]] = n;
+            const double cl = s.pWaveSpeed(P.rho[a], eos.bulkModulus(P.rho[a], P.e[a]));
+            slowest = std::max(slowest, std::cbrt(damageCap ? static_cast<double>(k) / n : 1.0) /
+                                            (k * 0.4 * cl / (kHFactor * kDx)));
+        }
+        maxDt = slowest / 40;
+        sim->initialise();
+    }
+    /// R_s = h of particle a from its density, h = h0 rho0/rho in 1D (physics.md section 4 and
+    /// the smoothing-length update), not P.h.
+    double expectedH(std::size_t a) const {
+        const Particles<1>& P = sim->particles();
+        return kHFactor * kDx * P.rho0[a] / P.rho[a];
+    }
+};
+
+}  // namespace
+
+// physics.md section 4, "tensile damage": D is capped at n_act/n_tot (Benz & Asphaug 1995), and
+// with damage_cap = false only at 1. Isolated particles under steady tension with n_act = 1, 2,
+// n_tot/2 and n_tot - 1 of their n_tot flaws active, run through Simulation::step well past the
+// time their D would reach the cap: D = n_act/n_tot exactly (the cap is applied as a min), and 1
+// with the cap off.
+TEST(RockStrength, DamageSaturatesAtActiveFlawFractionInSimulation) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (bool cap : {true, false}) {
+        IsolatedTension T(cap);
+        Simulation<1>& sim = *T.sim;
+        const Particles<1>& P = sim.particles();
+        const FlawTable& flaws = sim.flaws()[0];
+        const SolidModel& s = *T.spec.materials[0].solid;
+        const SolidEos& eos = std::get<SolidEos>(T.spec.materials[0].eos);
+        for (std::size_t a = 0; a < P.size(); ++a)  // the tension activates exactly n_act flaws
+            ASSERT_EQ(flaws.activeFlaws(static_cast<std::size_t>(P.flawSlot[a]), -eos.pressure(P.rho[a], P.e[a]) / s.E),
+                      T.nAct[P.id[a]]) << "particle " << P.id[a];
+        while (sim.time() < 3 * 40 * T.maxDt) sim.step(T.maxDt);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const std::int64_t id = P.id[a];
+            const double expected = cap ? static_cast<double>(T.nAct[id]) / T.nTot[id] : 1.0;
+            std::printf("RockStrength damage cap %s: particle %lld, n_act %d of n_tot %d: D %.17g (expected %.17g) "
+                        "after %ld steps\n",
+                        cap ? "on" : "off", static_cast<long long>(id), T.nAct[id], T.nTot[id], P.damage[a], expected,
+                        sim.steps());
+            EXPECT_EQ(P.damage[a], expected) << "damage_cap " << cap << ", particle " << id << ": n_act " << T.nAct[id]
+                                             << " of " << T.nTot[id];
+        }
+    }
+    std::printf("RockStrength damage cap: %.2f s\n", seconds(t0));
+}
+
+// physics.md section 4, "tensile damage": d(D^(1/3))/dt = n_act c_g/R_s, c_g = 0.4 c_l, R_s = h
+// (the particle's current smoothing length, here 1.5 x the spacing x rho0/rho), c_l the
+// longitudinal wave speed sqrt((K_b + 4G/3)/rho). With n_act constant, the leapfrog integrates
+// D^(1/3) exactly: D^(1/3)(t) = n_act 0.4 c_l t / h at every step before the cap (1e-10
+// relative), and the rate the solver stores, ddamageRootdt, is that slope (1e-12).
+TEST(RockStrength, DamageRootGrowsLinearlyAtCrackSpeedOverHInSimulation) {
+    const auto t0 = std::chrono::steady_clock::now();
+    IsolatedTension T(true);
+    Simulation<1>& sim = *T.sim;
+    const Particles<1>& P = sim.particles();
+    const SolidModel& s = *T.spec.materials[0].solid;
+    const SolidEos& eos = std::get<SolidEos>(T.spec.materials[0].eos);
+    std::vector<int> checked(P.size(), 0);
+    double worst = 0, worstRate = 0;
+    for (int step = 0; step < 200; ++step) {
+        sim.step(T.maxDt);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const std::int64_t id = P.id[a];
+            const double cl = std::sqrt((eos.bulkModulus(P.rho[a], P.e[a]) + 4.0 * s.G / 3.0) / P.rho[a]);
+            ASSERT_NEAR(P.c[a] / cl, 1.0, 1e-14) << "c of a rock particle is its longitudinal wave speed";
+            const double slope = T.nAct[id] * 0.4 * cl / T.expectedH(a);
+            if (P.damage[a] >= static_cast<double>(T.nAct[id]) / T.nTot[id]) continue;  // capped
+            ++checked[id];
+            const double rel = std::abs(std::cbrt(P.damage[a]) / (slope * sim.time()) - 1.0);
+            const double relRate = std::abs(P.ddamageRootdt[a] / slope - 1.0);
+            worst = std::max(worst, rel);
+            worstRate = std::max(worstRate, relRate);
+            EXPECT_LE(rel, 1e-10) << "particle " << id << " at t = " << sim.time() << ": D^(1/3) "
+                                  << std::cbrt(P.damage[a]) << ", n_act 0.4 c_l t/h " << slope * sim.time();
+            EXPECT_LE(relRate, 1e-12) << "particle " << id << ": d(D^(1/3))/dt " << P.ddamageRootdt[a]
+                                      << ", n_act 0.4 c_l/h " << slope;
+        }
+    }
+    for (std::size_t id = 0; id < P.size(); ++id) {
+        std::printf("RockStrength damage growth: particle %zu (n_act %d, h/spacing %.6f): %d steps before the cap\n", id,
+                    T.nAct[id], T.expectedH(sim.indexOf(static_cast<std::int64_t>(id))) / T.kDx, checked[id]);
+        EXPECT_GE(checked[id], 5) << "too few steps before the cap to see the slope, particle " << id;
+    }
+    std::printf("RockStrength damage growth: max relative error of D^(1/3)(t) %.2e, of the rate %.2e; %.2f s\n", worst,
+                worstRate, seconds(t0));
 }
