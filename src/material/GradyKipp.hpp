@@ -119,15 +119,19 @@ inline double damageRate(int nAct, double cl, double Rs, CrackGrowth law = Crack
     return n * crackSpeedFraction * cl / Rs;
 }
 
+/// The largest damage that n_act active flaws of a particle's n_tot allow (Benz & Asphaug 1995):
+/// min(1, n_act/n_tot), so a particle fails fully only when all its flaws are active (1 without flaws).
+inline double activeFlawCap(int nAct, int nTot) { return nTot > 0 ? std::min(1.0, static_cast<double>(nAct) / nTot) : 1.0; }
+
 /// Advance the damage D over dt (s): D^(1/3) grows by damageRate dt, the result is capped at
 /// min(1, n_act/n_tot) and never below the old D (monotone). Returns the new D. (The particle
-/// code, src/physics/SolidStress.cpp, integrates D^(1/3) in the leapfrog and applies the same
-/// cap, or 1 with SolidModel::damageCap off.)
+/// code, src/physics/SolidStress.cpp, integrates D^(1/3) in the leapfrog and applies activeFlawCap,
+/// or 1 with SolidModel::damageCap off.)
 inline double advanceDamage(double D, int nAct, int nTot, double cl, double Rs, double dt,
                             CrackGrowth law = CrackGrowth::Linear,
                             double crackSpeedFraction = kCrackSpeedFraction) {
     if (nAct <= 0 || nTot <= 0 || !(dt > 0.0)) return D;
-    const double cap = std::min(1.0, static_cast<double>(nAct) / nTot);
+    const double cap = activeFlawCap(nAct, nTot);
     if (D >= cap) return D;
     const double cbrtD = std::cbrt(std::max(D, 0.0)) + damageRate(nAct, cl, Rs, law, crackSpeedFraction) * dt;
     const double Dnew = std::min(cbrtD * cbrtD * cbrtD, cap);

@@ -55,7 +55,7 @@ double apexPressure(const Particles<D>& P, const SolidContext& ctx, std::size_t 
 /// Largest damage the active flaws allow: n_act/n_tot (Benz & Asphaug 1995), or 1 with the cap off.
 double damageCap(const SolidModel& s, int nAct, int nTot) {
     if (nAct <= 0) return 0.0;
-    return s.damageCap ? std::min(1.0, static_cast<double>(nAct) / nTot) : 1.0;
+    return s.damageCap ? activeFlawCap(nAct, nTot) : 1.0;
 }
 
 /// Undamaged stress -p I + S from the current density and deviator.
