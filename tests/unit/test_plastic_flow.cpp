@@ -1,3 +1,6 @@
+// Rock states of the step loop: steady plastic flow (below), and at the end of the file the rock's
+// time step (Eq. 32's p-wave speed), separation (docs/design.md) and the smoothing length h0 (rho0/rho)^(1/d).
+//
 // Rock in steady plastic flow: the rates of the leapfrog (sim/Simulation.cpp kickDrift) are
 // evaluated at a predicted stress that is returned to the Drucker-Prager surface (physics.md
 // section 4, "return mapping after the elastic update"; docs/design.md "Leapfrog", "Plasticity").
@@ -139,4 +142,139 @@ TEST(PlasticFlow, CheckingTheInitialStateLeavesTheRunUnchanged) {
         moved += A.v[a][0] != 0.0 && A.v[a][0] != -10.0;
     }
     EXPECT_GT(moved, 0) << "the regions did not interact";
+}
+
+// Rock at rest at rho0 (no stress, no motion, so neither the density-change nor the acceleration
+// bound applies): the time step is Eq. 30 with Eq. 32's limit, dt = xi min h / c with the p-wave
+// speed c = sqrt((K + 4G/3)/rho0), K = E/(3(1 - 2 nu)), G = E/(2(1 + nu)) (physics.md), by hand.
+TEST(PlasticFlow, RockTimeStepIsEq32WithThePWaveSpeed) {
+    const CaseSpec spec = rockCase("rock_time_step_bar", 1, "shape = { type = \"segment\", min = 0.0, max = 0.05 }");
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.initialise();
+    const double E = 17.83e9, nu = 0.271, rho0 = 2261.0;
+    const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
+    const double cp = std::sqrt((K + 4.0 * G / 3.0) / rho0);  // 3.14 km/s; sqrt(K/rho0) is 2.40 km/s
+    const Particles<1>& Q = sim.particles();
+    double hMin = 1e300;
+    for (std::size_t a = 0; a < Q.size(); ++a) hMin = std::min(hMin, Q.h[a]);
+    ASSERT_NEAR(hMin, 1.2e-3, 1e-12) << "h0 = 1.2 spacing";
+    EXPECT_NEAR(sim.dt(), 0.3 * hMin / cp, 1e-9 * sim.dt()) << sim.timeStepLimiter();
+}
+
+// Separation (docs/design.md "Separation"; physics.md leaves it to the code): with damage on, a rock
+// particle whose density is more than 1% below rho0 is fully damaged (D = 1) at the end of its
+// step. A bar at rest thinned 1.5% below rho0 in its middle third and 0.5% elsewhere: after one
+// step the middle third has D = 1 and the rest, which has not separated, D < 1 (its Grady-Kipp
+// growth in one step is far below 1).
+TEST(PlasticFlow, RockMoreThanOnePercentBelowRho0SeparatesWithFullDamage) {
+    const std::string file = ::testing::TempDir() + "/separation_bar.toml";
+    std::ofstream(file) << R"([case]
+dimension = 1
+end_time = 1e-5
+
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+damage = true
+
+[[region]]
+material = "rock"
+spacing = 1e-3
+shape = { type = "segment", min = 0.0, max = 0.09 }
+)";
+    const CaseSpec spec = readCase(file);
+    Particles<1> P = setupParticles<1>(spec);
+    const double rho0 = 2261.0;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const bool middle = P.x[a][0] > 0.03 && P.x[a][0] < 0.06;
+        P.rho[a] = (middle ? 0.985 : 0.995) * rho0;
+    }
+    Simulation<1> sim(spec, std::move(P));
+    sim.initialise();
+    sim.step(1.0);
+    const Particles<1>& Q = sim.particles();
+    int separated = 0, intact = 0;
+    for (std::size_t a = 0; a < Q.size(); ++a) {
+        const bool middle = Q.x[a][0] > 0.031 && Q.x[a][0] < 0.059;
+        const bool outer = Q.x[a][0] < 0.029 || Q.x[a][0] > 0.061;
+        if (middle) {
+            ASSERT_LT(Q.rho[a], 0.99 * rho0) << "particle " << Q.id[a];
+            EXPECT_EQ(Q.damage[a], 1.0) << "particle " << Q.id[a] << " at rho/rho0 = " << Q.rho[a] / rho0;
+            ++separated;
+        } else if (outer) {
+            ASSERT_GT(Q.rho[a], 0.99 * rho0) << "particle " << Q.id[a];
+            EXPECT_LT(Q.damage[a], 0.5) << "particle " << Q.id[a] << " at rho/rho0 = " << Q.rho[a] / rho0;
+            ++intact;
+        }
+    }
+    EXPECT_GT(separated, 20);
+    EXPECT_GT(intact, 50);
+}
+
+// physics.md section 1: h_a = h0_a (rho0_a/rho_a)^(1/d). A gas block and a rock block, compressed
+// (gas to 1.3 rho0, rock to 1.02 rho0, so that the cap h_max_factor h0 does not apply), in 2D and
+// 3D: after initialise every particle's h is h0 (rho0/rho)^(1/d), h0 = 1.2 spacing, by hand.
+TEST(PlasticFlow, SmoothingLengthIsH0TimesTheDensityRatioToTheOneOverD) {
+    for (const int dim : {2, 3}) {
+        const std::string file = ::testing::TempDir() + "/smoothing_length_" + std::to_string(dim) + "d.toml";
+        const std::string z0 = dim == 3 ? ", 0.0" : "", z1 = dim == 3 ? ", 0.006" : "";
+        std::ofstream(file) << "[case]\ndimension = " << dim << R"(
+end_time = 1e-5
+
+[[material]]
+name = "gas"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.0
+
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+damage = false
+
+[[region]]
+material = "gas"
+spacing = 1e-3
+pressure = 1e5
+shape = { type = "box", min = [0.0, 0.0)" << z0 << "], max = [0.006, 0.006" << z1 << R"(] }
+
+[[region]]
+material = "rock"
+spacing = 1e-3
+shape = { type = "box", min = [0.0065, 0.0)" << z0 << "], max = [0.0125, 0.006" << z1 << "] }\n";
+        const CaseSpec spec = readCase(file);
+        auto check = [&]<int D>(Particles<D> P) {
+            std::vector<double> expected(P.size());
+            for (std::size_t a = 0; a < P.size(); ++a) {
+                const bool rock = spec.materials[P.material[a]].isSolid();
+                const double rho0 = rock ? 2261.0 : 1.0, compression = rock ? 1.02 : 1.3;
+                ASSERT_NEAR(P.rho[a], rho0, 1e-9 * rho0);
+                P.rho[a] = compression * rho0;
+                expected[a] = 1.2e-3 * std::pow(1.0 / compression, 1.0 / D);
+            }
+            Simulation<D> sim(spec, std::move(P));
+            sim.initialise();
+            const auto& Q = sim.particles();
+            int rock = 0;
+            for (std::size_t a = 0; a < Q.size(); ++a) {
+                rock += spec.materials[Q.material[a]].isSolid();
+                EXPECT_NEAR(Q.h[a], expected[a], 1e-12 * expected[a])
+                    << D << "D, particle " << Q.id[a] << " (" << spec.materials[Q.material[a]].name << ")";
+            }
+            EXPECT_GT(rock, 30);
+            EXPECT_GT(static_cast<int>(Q.size()) - rock, 30);
+        };
+        if (dim == 2) check(setupParticles<2>(spec));
+        else check(setupParticles<3>(spec));
+    }
 }

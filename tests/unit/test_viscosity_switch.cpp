@@ -172,6 +172,72 @@ TEST(Viscosity, GasAccelerationIncludesMonaghanPi) {
     EXPECT_GT(withPi, 20) << "the viscosity must matter in this test";
 }
 
+namespace {
+
+/// The wavy gas column with, when `withRock`, a rock block beyond its right end (x in [1.005, 1.1] m):
+/// a case with solids, whose pair sums take the two-pass loops of PairForces.cpp instead of the
+/// gas-only loop of GasPairForces.cpp.
+CaseSpec gasColumnBesideRock(const std::string& name, bool withRock) {
+    if (!withRock) return test::gasColumn(name, "");
+    return test::gasColumn(name, R"(
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+damage = false
+
+[[region]]
+material = "rock"
+spacing = 0.01
+shape = { type = "segment", min = 1.005, max = 1.1 }
+)");
+}
+
+}  // namespace
+
+// The gas energy equation (Eq. 21 with the Pi_ab of Eqs. 22-23): de_a/dt = 1/2 sum_b m_b
+// (p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab) v_ab . grad_a W_ab, viscous heating included, summed here by
+// hand on the wavy column, for the gas-only pair loop and for gas particles of a case with rock
+// (those with gas neighbours only, x < 0.9 m).
+TEST(Viscosity, GasEnergyRateIncludesViscousHeating) {
+    for (const bool withRock : {false, true}) {
+        const CaseSpec spec = gasColumnBesideRock(withRock ? "viscous_heating_rock" : "viscous_heating", withRock);
+        Particles<1> P0 = wavy(spec);
+        for (std::size_t a = 0; a < P0.size(); ++a)
+            if (P0.x[a][0] > 1.0) P0.rho[a] = 2261.0, P0.v[a][0] = 0.0;  // the rock, at rest and unstressed
+        Simulation<1> sim(spec, std::move(P0));
+        sim.initialise();
+        const auto& P = sim.particles();
+        int heated = 0, checked = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            if (P.x[a][0] > 0.9) continue;
+            ++checked;
+            double dedt = 0, viscous = 0, scale = 0;
+            for (std::size_t b = 0; b < P.size(); ++b) {
+                const double xab = P.x[a][0] - P.x[b][0], r = std::abs(xab), hab = 0.5 * (P.h[a] + P.h[b]);
+                if (b == a || r >= 2 * hab) continue;
+                const double vab = P.v[a][0] - P.v[b][0];
+                const double Pi = piByHand(vab * xab, r, P.h[a], P.h[b], P.alpha[a], P.alpha[b], P.c[a], P.c[b],
+                                           P.rho[a], P.rho[b]);
+                const double vGradW = vab * xab / r * kernelDerivative1D(r, hab);
+                const double pressure = P.p[a] / (P.rho[a] * P.rho[a]) + P.p[b] / (P.rho[b] * P.rho[b]);
+                dedt += 0.5 * P.mass[b] * (pressure + Pi) * vGradW;
+                viscous += 0.5 * P.mass[b] * Pi * vGradW;
+                scale += 0.5 * P.mass[b] * (std::abs(pressure) + Pi) * std::abs(vGradW);
+            }
+            heated += std::abs(viscous) > 0.05 * std::abs(dedt);
+            EXPECT_NEAR(P.dedt[a], dedt, 1e-12 * scale)
+                << (withRock ? "with rock: " : "gas only: ") << "particle " << P.id[a] << " at x = " << P.x[a][0];
+        }
+        EXPECT_GT(checked, 80);
+        EXPECT_GT(heated, 20) << "the viscous heating must matter in this test";
+    }
+}
+
 // The drift of kickDrift: x^(n+1) = x^n + dt (v^(n+1/2) + eps_x XSPH_a), v^(n+1/2) = v^n + dt/2 dv/dt^n,
 // XSPH_a = sum_b (m_b/rhobar_ab)(v_b - v_a) W_ab (physics.md: positions move with the XSPH velocity,
 // eps_x = 0.5 by default), the sum of the state at t^n computed here; every particle of the wavy column

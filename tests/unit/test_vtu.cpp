@@ -4,6 +4,10 @@
 #include "io/AtomicFile.hpp"
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
+#include "sim/Outputs.hpp"
+#include "sim/Setup.hpp"
+#include "sim/Simulation.hpp"
+#include "GasColumn.hpp"
 
 #include <gtest/gtest.h>
 
@@ -360,4 +364,58 @@ TEST_F(VtuTest, ReaderRejectsACutEndAndAWrongPointCount) {
 TEST_F(VtuTest, ReaderSaysADirectoryIsOne) {
     fs::create_directories(dir_ / "snap.vtu");
     expectReadError(dir_ / "snap.vtu", "is a directory");
+}
+
+// The snapshot's stress fields (README "Outputs": the Cauchy stress, tension positive): for gas
+// sigma = -p I (physics.md: sigma_ij = -p delta_ij + S_ij, S = 0 for fluids), so a gas at p > 0 is
+// in compression, every principal stress -p; for rock its stress P.stress. A gas column (p = 1 Pa)
+// beside a rock block compressed 0.5% (p > 0 by its linear EOS).
+TEST(ParticleFields, StressIsMinusPressureForGasAndTheRockStressForRock) {
+    const CaseSpec spec = test::gasColumn("vtu_stress_fields", R"(
+[[material]]
+name = "rock"
+type = "rock"
+rho0 = 2261.0
+E = 17.83e9
+nu = 0.271
+sigma_c = 106e6
+sigma_t = 5e6
+damage = false
+
+[[region]]
+material = "rock"
+spacing = 0.01
+density = 2272.3
+shape = { type = "segment", min = 1.005, max = 1.1 }
+)");
+    Simulation<1> sim(spec, setupParticles<1>(spec));
+    sim.initialise();
+    const auto& P = sim.particles();
+    const std::vector<VtuField> fields = particleFields(sim);
+    auto field = [&](const std::string& name) -> const VtuField& {
+        const auto it = std::find_if(fields.begin(), fields.end(), [&](const VtuField& f) { return f.name == name; });
+        EXPECT_NE(it, fields.end()) << name;
+        return *it;
+    };
+    const VtuField& stress = field("stress");
+    const VtuField& principal = field("principal_stress");
+    ASSERT_EQ(stress.components, 9);
+    ASSERT_EQ(principal.components, 3);
+    int gas = 0, rock = 0;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const bool isRock = spec.materials[P.material[a]].isSolid();
+        const double p = P.p[a];
+        ASSERT_GT(p, 0.0) << "particle " << P.id[a];
+        (isRock ? rock : gas)++;
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                const double expected = isRock ? P.stress[a](i, j) : (i == j ? -p : 0.0);
+                EXPECT_EQ(stress.data[9 * a + 3 * i + j], expected) << "particle " << P.id[a] << " (" << i << j << ")";
+            }
+            if (!isRock) EXPECT_EQ(principal.data[3 * a + i], -p) << "particle " << P.id[a];
+        }
+        if (isRock) EXPECT_LT(stress.data[9 * a], 0.0) << "compressed rock: sigma_xx < 0";
+    }
+    EXPECT_GT(gas, 90);
+    EXPECT_GT(rock, 5);
 }
