@@ -17,6 +17,7 @@
 #include <fstream>
 #include <string>
 
+#include "PaperRock.hpp"
 #include "io/CaseSpec.hpp"
 #include "material/DruckerPrager.hpp"
 #include "sim/Setup.hpp"
@@ -34,15 +35,7 @@ CaseSpec rockCase(const std::string& name, int dimension, const std::string& reg
     std::ofstream(file) << "[case]\ndimension = " << dimension << R"(
 end_time = 1e-5
 
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-rate_dependent = )" << (rateDependent ? "true" : "false") << R"(
+)" << blastsph::test::kPaperRockTable << R"(rate_dependent = )" << (rateDependent ? "true" : "false") << R"(
 damage = false
 
 [[region]]
@@ -172,15 +165,7 @@ TEST(PlasticFlow, RockMoreThanOnePercentBelowRho0SeparatesWithFullDamage) {
 dimension = 1
 end_time = 1e-5
 
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-damage = true
+)" << blastsph::test::kPaperRockTable << R"(damage = true
 
 [[region]]
 material = "rock"
@@ -232,15 +217,7 @@ type = "ideal_gas"
 gamma = 1.4
 rho0 = 1.0
 
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-damage = false
+)" << blastsph::test::kPaperRockTable << R"(damage = false
 
 [[region]]
 material = "gas"

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "GasColumn.hpp"
+#include "PaperRock.hpp"
 #include "io/CaseSpec.hpp"
 #include "sim/PairTerms.hpp"
 #include "sim/Setup.hpp"
@@ -180,15 +181,7 @@ namespace {
 CaseSpec gasColumnBesideRock(const std::string& name, bool withRock) {
     if (!withRock) return test::gasColumn(name, "");
     return test::gasColumn(name, R"(
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-damage = false
+)" + std::string(blastsph::test::kPaperRockTable) + R"(damage = false
 
 [[region]]
 material = "rock"

@@ -8,6 +8,7 @@
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 #include "GasColumn.hpp"
+#include "PaperRock.hpp"
 
 #include <gtest/gtest.h>
 
@@ -372,15 +373,7 @@ TEST_F(VtuTest, ReaderSaysADirectoryIsOne) {
 // beside a rock block compressed 0.5% (p > 0 by its linear EOS).
 TEST(ParticleFields, StressIsMinusPressureForGasAndTheRockStressForRock) {
     const CaseSpec spec = test::gasColumn("vtu_stress_fields", R"(
-[[material]]
-name = "rock"
-type = "rock"
-rho0 = 2261.0
-E = 17.83e9
-nu = 0.271
-sigma_c = 106e6
-sigma_t = 5e6
-damage = false
+)" + std::string(blastsph::test::kPaperRockTable) + R"(damage = false
 
 [[region]]
 material = "rock"
