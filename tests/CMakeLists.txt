@@ -25,6 +25,7 @@ set(BLASTSPH_UNIT_TESTS
   test_jaumann
   test_solid_eos
   test_directory_lock
+  test_interface_stress
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

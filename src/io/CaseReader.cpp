@@ -347,6 +347,10 @@ static void readNumerics(const TomlTable& t, NumericsSpec& n) {
     if (iface != "density_product" && iface != "paper")
         t.fail("interface_form", "must be \"density_product\" or \"paper\" (Eq. 28 as printed)");
     n.interfaceProductForm = iface == "density_product";
+    const std::string stress = t.string("interface_stress", "paper");
+    if (stress != "paper" && stress != "mirrored")
+        t.fail("interface_stress", "must be \"paper\" (Eqs. 26-27) or \"mirrored\" (2 sigma_gas - sigma^ off the diagonal too)");
+    n.interfaceStressMirrored = stress == "mirrored";
     const std::string work = t.string("interface_energy", "own_pressure");
     if (work != "own_pressure" && work != "even")
         t.fail("interface_energy", "must be \"own_pressure\" (the gas gets the work of its own pressure) or \"even\" (Eq. 21)");

@@ -101,6 +101,7 @@ struct NumericsSpec {
     long artificialStressN = 4;       ///< exponent n of f_ab^n (Eq. 28-29), an integer
     bool artificialStress = true;
     bool interfaceProductForm = true; ///< gas-rock pairs: (sigma_a + sigma~_b)/(rho_a rho_b) (else Eq. 28 as printed)
+    bool interfaceStressMirrored = false; ///< gas-rock pairs: sigma~ = 2 sigma_gas - sigma^ in every component (else Eqs. 26-27: sigma^ off the diagonal)
     bool solidRatesFromSolids = true; ///< a solid's drho/dt and grad v from its solid neighbours only (else from all)
     bool interfaceOwnPressureWork = true; ///< gas-rock pairs: the gas gets the work of its own pressure, the rock the viscous work, the rest the interface-work account (else the even split of Eq. 21)
     bool gradientCorrection = false;  ///< kernel-gradient correction L_a (GradientCorrection.cpp)

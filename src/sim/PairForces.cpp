@@ -16,7 +16,8 @@
 //          rock's strain rate (docs/design.md). "all_neighbours" sums over every neighbour.
 //          gas next to rock: Shepard-interpolated rock stress sigma^_b                (Eq. 25)
 //  interface: sigma~ = 2 sigma_gas - sigma^ on the diagonal, sigma^ off it           (Eqs. 26-27, as
-//          corrected in physics.md section 6)
+//          corrected in physics.md section 6; numerics.interface_stress = "mirrored": -sigma^ off
+//          it, physics/InterfaceStress.hpp)
 //  pass 2: dv_a/dt = sum_b m_b T_ab grad_a W_ab,  de_a/dt = 1/2 sum_b m_b (v_b - v_a).(T_ab grad_a W_ab)
 //          T_ab = sigma_a/rho_a^2 + sigma_b/rho_b^2 - Pi_ab I + (R_a + R_b) f_ab^n  (Eqs. 20-23, 28-29)
 //          For a gas-rock pair each side uses sigma~ for the gas particle, so that the pair force is
@@ -53,6 +54,7 @@
 
 #include "sim/Simulation.hpp"
 #include "physics/ArtificialStress.hpp"
+#include "physics/InterfaceStress.hpp"
 #include "sim/NeighbourBlock.hpp"
 #include "sim/PairTerms.hpp"
 #include "sim/RockPairTerms.hpp"
@@ -164,9 +166,10 @@ inline void addRockForces(const Parts& P, std::size_t a, const ForceSettings& s,
     dedt = sumDedt;
 }
 
-/// The settings of pass 1 (numerics.continuity and numerics.solid_rates).
+/// The settings of pass 1 (numerics.continuity, numerics.solid_rates, numerics.interface_stress).
 struct KinematicSettings {
     bool volumeForm, solidEq19, bounded, solidOwnRates;  // "volume"; "volume_gas"; "volume_bounded"
+    bool mirroredInterface;                              // numerics.interface_stress = "mirrored"
 };
 
 /// Whether pass 1 does pass 2's work for rock among rock (kinematicSums). Measured in 2D (the
@@ -250,9 +253,7 @@ BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const std::ve
         P.touchesRock[a] = rockWeight > 0;
         if (rockWeight > 0) {
             // Eqs. 25-27: interface stress of the dummy gas particle
-            const Mat3 sigmaHat = rockSum / rockWeight;
-            Mat3 sigmaTilde = sigmaHat;
-            for (int k = 0; k < 3; ++k) sigmaTilde(k, k) = 2.0 * (-P.p[a]) - sigmaHat(k, k);
+            const Mat3 sigmaTilde = interfaceStress(rockSum / rockWeight, P.p[a], s.mirroredInterface);
             P.interfaceSigmaOverRho2[a] = sigmaTilde.template topLeftCorner<D, D>() / (rhoa * rhoa);
         }
     }
@@ -264,7 +265,8 @@ template <int D>
 void Simulation<D>::pairPass1() {
     const auto& nu = spec_.numerics;
     const KinematicSettings settings{nu.volumeContinuity, nu.volumeContinuityGasOnly,
-                                     nu.volumeContinuity && nu.volumeContinuityBounded, nu.solidRatesFromSolids};
+                                     nu.volumeContinuity && nu.volumeContinuityBounded, nu.solidRatesFromSolids,
+                                     nu.interfaceStressMirrored};
     const Tensor* L = correction_.empty() ? nullptr : correction_.data();
     const ForceSettings forces = forceSettings(nu);
     passTwoDone_.resize(P_.size());

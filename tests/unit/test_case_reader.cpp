@@ -237,6 +237,17 @@ TEST_F(CaseReaderTest, ContinuityForms) {
     EXPECT_THROW(read("summation"), InputError);
 }
 
+TEST_F(CaseReaderTest, InterfaceStressRules) {
+    auto read = [&](const std::string& rule) {
+        return readCase(write("iface.toml", kTnt + "\n[numerics]\ninterface_stress = \"" + rule + "\"\n")).numerics;
+    };
+    EXPECT_FALSE(readCase(write("iface_default.toml", kTnt)).numerics.interfaceStressMirrored);
+    EXPECT_FALSE(read("paper").interfaceStressMirrored);
+    EXPECT_TRUE(read("mirrored").interfaceStressMirrored);
+    refused("iface_bad.toml", kTnt + "\n[numerics]\ninterface_stress = \"mirror\"\n", "interface_stress",
+            "numerics.interface_stress");
+}
+
 TEST_F(CaseReaderTest, MaxDensityRatioAboveOne) {
     auto read = [&](const std::string& value) {
         const std::string text = kTnt + "\n[numerics]\nmax_density_ratio = " + value + "\n";

@@ -47,6 +47,7 @@
 //     smallest gas-rock gap is reported only: at this contrast the contact particles overlap by
 //     about a quarter of a spacing with either split (with the gas taking half of the pair's
 //     viscous work they did not, but that variant blew up the paper-resolution blast).
+// (E), (F): below, with their tests. (G), 2D: the interface stress rule's isotropy (below).
 // Both (A) targets: the rock plateau and the gas plateau (between the rarefaction tail and the
 // contact) each within 10 % of p*. The case uses continuity = "volume" as the rock-blast cases do
 // (with Eq. 19 the light gas next to rock blows up: docs/design.md).
@@ -625,3 +626,44 @@ TEST(Interface, SummaryConservationFiguresIncludeTheInterfaceWork) {
     EXPECT_DOUBLE_EQ(jsonNumber(text, "relative_momentum_error"), (e.momentum - s.momentum).norm() / pscale);
     EXPECT_DOUBLE_EQ(jsonNumber(text, "relative_mass_error"), (e.mass - s.mass) / s.mass);
 }
+
+// (G) The interface stress rule in 2D: the paper's charged hole in elastic rock (no plasticity, no
+// damage; tests/verification/cases/elastic_hole_box.toml, the paper's spacing, to 10 us). With
+// Eqs. 26-27 the traction on the hole wall depends on the wall's direction to the axes
+// (test_interface_stress): where the wall is oblique the dummy gas particle keeps the rock's shear,
+// and the products push out four fingers along the axes. With numerics.interface_stress =
+// "mirrored" the traction is the gas pressure whatever the direction, and the cavity must stay
+// round: its largest radius (the gas particle farthest from the centre) within 10 degrees of the
+// axes and within 10 degrees of the diagonals agree to 5% (measured: 1.012 mirrored, 1.65 with the
+// paper's rule, whose ratio is printed).
+namespace {
+
+double cavityAxesOverDiagonals(bool mirrored) {
+    CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/elastic_hole_box.toml");
+    spec.numerics.interfaceStressMirrored = mirrored;
+    double ratio = 0;
+    verify::runTo<2>(spec, {10e-6}, [&](const Simulation<2>& sim) {
+        const auto& P = sim.particles();
+        double axes = 0, diagonals = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            if (spec.materials[P.material[a]].isSolid() || sim.escaped(a)) continue;
+            const double r = P.x[a].norm();
+            const double deg = std::fmod(std::atan2(P.x[a].y(), P.x[a].x()) * 180 / M_PI + 360, 90.0);
+            if (deg < 10 || deg > 80) axes = std::max(axes, r);
+            if (std::abs(deg - 45) < 10) diagonals = std::max(diagonals, r);
+        }
+        ratio = axes / diagonals;
+        std::printf("Interface (G), interface_stress = \"%s\": cavity radius at 10 us along the axes %.2f mm, along "
+                    "the diagonals %.2f mm, ratio %.3f\n", mirrored ? "mirrored" : "paper", axes * 1e3, diagonals * 1e3,
+                    ratio);
+    });
+    return ratio;
+}
+
+}  // namespace
+
+TEST(Interface, MirroredInterfaceStressKeepsTheCavityRoundInElasticRock) {
+    EXPECT_LT(std::abs(cavityAxesOverDiagonals(true) - 1.0), 0.05);
+}
+
+TEST(Interface, PaperInterfaceStressCavityReported) { cavityAxesOverDiagonals(false); }

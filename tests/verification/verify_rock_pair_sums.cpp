@@ -199,6 +199,7 @@ InterfaceState<D> interfaceState(const Simulation<D>& sim, const std::vector<boo
     st.rockNbrs.assign(n, 0);
     st.hat.assign(n, Mat3::Zero());
     st.tilde.assign(n, Mat3::Zero());
+    const bool mirrored = sim.spec().numerics.interfaceStressMirrored;  // the shear mirrored too
     for (std::size_t a = 0; a < n; ++a) {
         const bool rock = solid[P.material[a]];
         st.sigma[a] = rock ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
@@ -224,7 +225,8 @@ InterfaceState<D> interfaceState(const Simulation<D>& sim, const std::vector<boo
         if (!st.rockNbrs[g]) continue;
         st.hat[g] = sum / weight;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) st.tilde[g](i, j) = i == j ? 2.0 * st.sigma[g](i, i) - st.hat[g](i, i) : st.hat[g](i, j);
+            for (int j = 0; j < 3; ++j) st.tilde[g](i, j) = i == j ? 2.0 * st.sigma[g](i, i) - st.hat[g](i, i)
+                                            : (mirrored ? -st.hat[g](i, j) : st.hat[g](i, j));
     }
     return st;
 }
@@ -427,4 +429,12 @@ TEST(RockPairSums, InterfaceReducedRockBlast2D) {
 }
 
 TEST(RockPairSums, InterfaceSmallBlock3D) { expectInterfaceSums<3>(smallBlock3D(), 3e-6, "3D rock blast"); }
+
+// numerics.interface_stress = "mirrored": sigma~ = 2 sigma_gas - sigma^ off the diagonal too.
+TEST(RockPairSums, InterfaceMirroredReducedRockBlast2D) {
+    CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/rock_small_short.toml");
+    spec.materials[0].solid->damage = false;
+    spec.numerics.interfaceStressMirrored = true;
+    expectInterfaceSums<2>(spec, 4e-6, "2D rock blast without damage, mirrored interface stress");
+}
 
