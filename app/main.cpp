@@ -183,13 +183,14 @@ static int runCommandLine(int argc, char** argv) {
     auto* frag = app.add_subcommand("fragments", "fragment analysis of a snapshot, or of every snapshot of a run: sizes, "
                                                  "crushed zone, cracks");
     std::string snapshot;
-    double threshold = 0.9;
+    double threshold = FragmentOptions{}.damageThreshold;
     frag->add_option("case", caseFile, "the case file of the run")->required()->check(nonEmpty);
     frag->add_option("snapshot", snapshot, "snapshot .vtu written by the run, or the run's folder (or its snapshots/) "
                                            "for the history of every snapshot")->required()->check(nonEmpty);
     frag->add_option("-o,--output", outDir, "output directory (default: next to the snapshot, <name>_fragments; for "
                                             "a run, the run's folder)")->check(nonEmpty);
-    frag->add_option("--threshold", threshold, "damage below which rock is intact, in (0, 1] (default 0.9)")
+    frag->add_option("--threshold", threshold,
+                     fmt::format("damage below which rock is intact, in (0, 1] (default {})", threshold))
         ->check(within(0.0, 1.0, true, "a number in (0, 1]"));
     frag->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(threadCount, "1-1024");
 

@@ -53,11 +53,16 @@ done
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
+# The fuzzers' scratch files (a case file, a checkpoint) go to a temporary folder of their own,
+# removed on exit.
+SCRATCH="$(mktemp -d "${TMPDIR:-/tmp}/blastsph_fuzz.XXXXXX")"
+trap 'rm -rf "$SCRATCH"' EXIT
+
 STATUS=0
 run() {  # run <fuzzer> <corpus name>
   local name="$1" corpus="$2" rc=0
   echo "fuzz.sh: running $name for ${SECS}s (log: $BUILD/logs/$name.log)"
-  "$BIN/$name" -max_total_time="$SECS" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  TMPDIR="$SCRATCH" "$BIN/$name" -max_total_time="$SECS" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$BUILD/artifacts/$name-" \
     "$BUILD/corpus/$corpus" "$SEEDS/$corpus" >"$BUILD/logs/$name.log" 2>&1 || rc=$?
   grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss_mb)' "$BUILD/logs/$name.log" || true

@@ -19,6 +19,16 @@ namespace blastsph {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// The Cauchy stress particle a acts with (tension positive): a solid's stress, -p I for gas.
+template <int D>
+Mat3 actingStress(const Particles<D>& P, const std::vector<Material>& mats, std::size_t a) {
+    return mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
+}
+
+}  // namespace
+
 template <int D>
 std::vector<VtuField> particleFields(const Simulation<D>& sim) {
     const auto& P = sim.particles();
@@ -52,7 +62,7 @@ std::vector<VtuField> particleFields(const Simulation<D>& sim) {
     VtuField principal{"principal_stress", 3, std::vector<double>(3 * n)};
     const auto& mats = sim.spec().materials;
     for (std::size_t a = 0; a < n; ++a) {
-        const Mat3 s = mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
+        const Mat3 s = actingStress(P, mats, a);
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) stress.data[9 * a + 3 * i + j] = s(i, j);
         const Vec3 ps = principalStresses(s);
@@ -133,7 +143,7 @@ void Outputs<D>::sampleGauges(const Simulation<D>& sim, bool endTime) {
             x = embed<D>(P.x[a]);
             v = embed<D>(P.v[a]);
             rho = P.rho[a]; p = P.p[a]; Y = P.burnFraction[a]; dmg = P.damage[a];
-            s = mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity());
+            s = actingStress(P, mats, a);
         } else {
             // Shepard-normalised SPH interpolation at the fixed point, over the particles still in the
             // calculation (an escaped one's volume m/rho at the density cut-off would swamp it).
@@ -148,7 +158,7 @@ void Outputs<D>::sampleGauges(const Simulation<D>& sim, bool endTime) {
                 w += wa;
                 v += wa * embed<D>(P.v[a]);
                 rho += wa * P.rho[a]; p += wa * P.p[a]; Y += wa * P.burnFraction[a]; dmg += wa * P.damage[a];
-                s += wa * (mats[P.material[a]].isSolid() ? P.stress[a] : Mat3(-P.p[a] * Mat3::Identity()));
+                s += wa * actingStress(P, mats, a);
             }
             if (w > 0) { v /= w; rho /= w; p /= w; Y /= w; dmg /= w; s /= w; }
         }

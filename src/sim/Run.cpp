@@ -502,7 +502,8 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             if (!opt.quiet) fmt::print(stderr, "blastsph: the run completed before it saw the STOP file; removed it\n");
         }
         if (damagingRock && res.completed) {
-            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holes, opt.outDir / "fragments", 0.9, sim.time());
+            const std::string s = writeFragmentAnalysis<D>(sim.particles(), spec, holes, opt.outDir / "fragments",
+                                                           FragmentOptions{}.damageThreshold, sim.time());
             if (!opt.quiet) fmt::print(stderr, "{}", s);
         }
     } catch (const BlowUpError& e) {

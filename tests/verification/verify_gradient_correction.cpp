@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "VerifyUtil.hpp"
 #include "analysis/ExactDetonation.hpp"
 #include "core/Error.hpp"
@@ -30,7 +32,11 @@ namespace fs = std::filesystem;
 namespace {
 
 CaseSpec caseFromText(const std::string& name, const std::string& text) {
-    const fs::path dir = fs::temp_directory_path() / "blastsph_verify_gradient_correction";
+    const fs::path dir = fs::temp_directory_path() / ("blastsph_verify_gradient_correction_" + std::to_string(::getpid()));
+    struct Removed {  // the case names its material files by absolute path: read, then gone
+        fs::path d;
+        ~Removed() { std::error_code ec; fs::remove_all(d, ec); }
+    } removed{dir};
     fs::create_directories(dir);
     const fs::path file = dir / (name + ".toml");
     std::ofstream(file) << text;
