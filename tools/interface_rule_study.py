@@ -13,12 +13,17 @@ and prints, for each:
     (t < 15 us) at each, and how far apart the directions are (largest over smallest);
   * e3d_ela (only when --only names it, 2 x 2-3 min): cases/rock_blast_3d.toml at 0.5 mm in a
     24 mm cube, elastic, to 10 us: the cavity's radii in the charge's mid-plane.
+For blast_dmg it also prints the damage zone's extent on the axes and diagonals at each snapshot
+(zone_extent: in 5-degree sectors about the four axes and the four diagonals, going out from
+6 mm in 0.5 mm rings, the first ring whose rock has a mean damage below 0.5 after one above it); `--zone RUN_DIR` prints the same for
+every snapshot of any 2D run (the paper's blast to 340 us, say) and exits.
 A run that stops (blow-up: exit 3) is reported with its summary's message.
 
 With --plot PNG it draws box_ela at 10 us, both rules (gas particles red over the rock's pressure).
 
 Usage: /usr/bin/python3 tools/interface_rule_study.py --exe build/blastsph [--out out/interface_rule]
        [--threads 2] [--only box_ela,blast_ela,blast_dmg,e3d_ela] [--plot PNG] [--reuse]
+       /usr/bin/python3 tools/interface_rule_study.py --zone RUN_DIR
 """
 from __future__ import annotations
 
@@ -109,6 +114,40 @@ def cavity_radii(vtu: Path, dim: int = 2) -> tuple[float, float]:
     return float(r[(deg < 10) | (deg > 80)].max()), float(r[np.abs(deg - 45) < 10].max())
 
 
+def zone_extent(vtu: Path) -> tuple[float, float]:
+    """Where the rock's damage zone ends on the axes and on the diagonals (see the module doc)."""
+    import meshio
+    import numpy as np
+    m = meshio.read(str(vtu))
+    x = m.points
+    rock = m.point_data["material"].ravel() == 0
+    damage = m.point_data["damage"].ravel()
+    r = np.hypot(x[:, 0], x[:, 1])
+    deg = np.degrees(np.arctan2(x[:, 1], x[:, 0])) % 90
+    ends = []
+    for centre in (0.0, 45.0):
+        sector = rock & (np.abs(((deg - centre + 45) % 90) - 45) < 5)
+        end, inside = float("nan"), False
+        for lo in np.arange(6e-3, 50e-3, 0.5e-3):
+            ring = sector & (r >= lo) & (r < lo + 0.5e-3)
+            if not ring.any():
+                continue
+            if damage[ring].mean() >= 0.5:
+                inside = True
+            elif inside:
+                end = float(lo)
+                break
+        ends.append(end)
+    return ends[0], ends[1]
+
+
+def print_zones(run_dir: Path, label: str) -> None:
+    for snap in sorted((run_dir / "snapshots").glob("snap_*.vtu"))[1:]:
+        axes, diag = zone_extent(snap)
+        print(f"{label} | {snap.name}: damage zone ends {axes * 1e3:.1f} mm on the axes, {diag * 1e3:.1f} mm on the "
+              f"diagonals")
+
+
 def first_wave_peak(path: Path, before: float = 15e-6) -> float:
     """Largest radial compression (-sigma_rr, Pa) at a gauge before `before`."""
     rows = [r for r in csv.DictReader(path.open()) if float(r["t"]) < before]
@@ -134,6 +173,8 @@ def report(name: str, rule: str, out: Path, summary: dict) -> None:
             peaks = [first_wave_peak(out / "gauges" / f"{g}_{deg:g}.csv") / 1e9 for deg in ANGLES]
             cells.append(f"{g}: " + " / ".join(f"{p:.2f}" for p in peaks) + f" ({max(peaks) / min(peaks) - 1:+.0%})")
         print(f"{head} | first-wave -sigma_rr (GPa) at 0 / 22.5 / 45 deg: " + "  ".join(cells))
+        if name == "blast_dmg":
+            print_zones(out, head)
 
 
 def plot(out: Path, png: Path) -> None:
@@ -170,7 +211,11 @@ def main() -> None:
     ap.add_argument("--only", default=",".join(DEFAULT))
     ap.add_argument("--plot")
     ap.add_argument("--reuse", action="store_true")
+    ap.add_argument("--zone", help="print the damage zone's extent for every snapshot of this run folder, and exit")
     a = ap.parse_args()
+    if a.zone:
+        print_zones(Path(a.zone), a.zone)
+        return
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     for name in a.only.split(","):
