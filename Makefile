@@ -58,6 +58,12 @@ paper: build
 	$(BIN) run cases/rock_blast_2d_cube_root.toml -o out/rock_blast_2d_cube_root
 	$(PY) tools/plot.py rock_2d out/rock_blast_2d_cube_root cases/rock_blast_2d_cube_root.toml --exe $(BIN)
 	$(BIN) fragments cases/rock_blast_2d_cube_root.toml out/rock_blast_2d_cube_root
+	$(BIN) run cases/rock_blast_2d_mirrored.toml -o out/rock_blast_2d_mirrored
+	$(BIN) fragments cases/rock_blast_2d_mirrored.toml out/rock_blast_2d_mirrored
+	$(PY) tools/interface_rule_study.py --zone out/rock_blast_2d
+	$(PY) tools/interface_rule_study.py --zone out/rock_blast_2d_mirrored
+	mkdir -p out/interface_rule
+	$(PY) tools/interface_rule_study.py --exe $(BIN) --out out/interface_rule --plot out/interface_rule/interface_stress_rule.png > out/interface_rule/table.txt && cat out/interface_rule/table.txt
 
 bench: build
 	$(PY) tools/bench.py --exe $(BIN) --case cases/tnt_slab_2d.toml --end-time 2e-6 --repeat 3 --out out/bench_slab.json --record docs/benchmarks.md

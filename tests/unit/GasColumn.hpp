@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "CaseFile.hpp"
 #include "io/CaseSpec.hpp"
 
 namespace blastsph::test {
@@ -31,7 +32,7 @@ shape = { type = "segment", min = 0.0, max = 1.0 }
 
 [numerics]
 )" << numerics;
-    return readCase(file);
+    return readCaseAndRemove(file);
 }
 
 }  // namespace blastsph::test

@@ -108,6 +108,7 @@ TEST(DensityCutoff, FixedGaugesIgnoreEscapedParticles) {
     spec.gauges.push_back(g);  // the simulation reads this spec by reference
     const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "density_cutoff_out";
     std::filesystem::remove_all(dir);
+    const test::RemovedAtScopeEnd removed{dir};
     Outputs<1> out(dir, sim);
     out.sampleGauges(sim);
     out.flushGauges();
@@ -158,7 +159,7 @@ h_factor = 1.5
 pressure = 1e5
 shape = { type = "segment", min = 0.5, max = 1.0 }
 )";
-    CaseSpec spec = readCase(file);
+    CaseSpec spec = blastsph::test::readCaseAndRemove(file);
     const std::vector<double> at = {0.2, 0.487, 0.5, 0.503, 0.5125, 0.8};
     for (std::size_t k = 0; k < at.size(); ++k) {
         GaugeSpec g;
@@ -178,6 +179,7 @@ shape = { type = "segment", min = 0.5, max = 1.0 }
     auto read = [&](const std::string& tag) {
         const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("fixed_gauge_jump_" + tag);
         std::filesystem::remove_all(dir);
+        const test::RemovedAtScopeEnd removed{dir};
         Outputs<1> out(dir, sim);
         out.sampleGauges(sim);
         out.flushGauges();

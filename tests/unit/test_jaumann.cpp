@@ -20,6 +20,7 @@
 #include <string>
 
 #include "io/CaseSpec.hpp"
+#include "CaseFile.hpp"
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 
@@ -54,7 +55,7 @@ artificial_stress = false
 xsph_epsilon = 0.0
 gradient_correction = true
 )";
-    return readCase(file);
+    return blastsph::test::readCaseAndRemove(file);
 }
 
 /// Spins the block of side `side` about its centre in the plane of axes i and j (i -> j) with

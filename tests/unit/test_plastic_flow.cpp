@@ -17,6 +17,7 @@
 #include <fstream>
 #include <string>
 
+#include "CaseFile.hpp"
 #include "PaperRock.hpp"
 #include "io/CaseSpec.hpp"
 #include "material/DruckerPrager.hpp"
@@ -42,7 +43,7 @@ damage = false
 material = "rock"
 spacing = 1e-3
 )" << region << "\n" << numerics;
-    return readCase(file);
+    return blastsph::test::readCaseAndRemove(file);
 }
 
 CaseSpec shearBlock() {
@@ -172,7 +173,7 @@ material = "rock"
 spacing = 1e-3
 shape = { type = "segment", min = 0.0, max = 0.09 }
 )";
-    const CaseSpec spec = readCase(file);
+    const CaseSpec spec = blastsph::test::readCaseAndRemove(file);
     Particles<1> P = setupParticles<1>(spec);
     const double rho0 = 2261.0;
     for (std::size_t a = 0; a < P.size(); ++a) {
@@ -229,7 +230,7 @@ shape = { type = "box", min = [0.0, 0.0)" << z0 << "], max = [0.006, 0.006" << z
 material = "rock"
 spacing = 1e-3
 shape = { type = "box", min = [0.0065, 0.0)" << z0 << "], max = [0.0125, 0.006" << z1 << "] }\n";
-        const CaseSpec spec = readCase(file);
+        const CaseSpec spec = blastsph::test::readCaseAndRemove(file);
         auto check = [&]<int D>(Particles<D> P) {
             std::vector<double> expected(P.size());
             for (std::size_t a = 0; a < P.size(); ++a) {

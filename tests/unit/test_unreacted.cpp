@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "io/CaseSpec.hpp"
+#include "CaseFile.hpp"
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 
@@ -65,7 +66,7 @@ TEST(UnreactedExplosive, BulkModulusReadFromTheCase) {
                     "[[detonator]]\nposition = 0.0\n",
                  BLASTSPH_SOURCE_DIR);
     std::fclose(f);
-    const CaseSpec spec = readCase(file);
+    const CaseSpec spec = blastsph::test::readCaseAndRemove(file);
     EXPECT_EQ(std::get<Jwl>(spec.materials[0].eos).Ku, 9.3e9);
 }
 

@@ -74,6 +74,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "../unit/CaseFile.hpp"
 #include "VerifyUtil.hpp"
 #include "sim/Run.hpp"
 
@@ -586,6 +587,7 @@ TEST(Interface, SummaryConservationFiguresIncludeTheInterfaceWork) {
     spec.endTime = 3e-6;
     const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "interface_summary";
     std::filesystem::remove_all(dir);
+    const test::RemovedAtScopeEnd removed{dir};
     RunOptions opt;
     opt.outDir = dir;
     opt.quiet = true;

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "io/CaseSpec.hpp"
+#include "../unit/CaseFile.hpp"
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 
@@ -60,7 +61,7 @@ h_factor = 2.0
 velocity = {}
 shape = {{ type = "segment", min = 0.0, max = 0.05 }}
 )", eos, kUp, -kUp);
-    return readCase(file);
+    return blastsph::test::readCaseAndRemove(file);
 }
 
 struct Jump {
