@@ -47,7 +47,8 @@
 //     smallest gas-rock gap is reported only: at this contrast the contact particles overlap by
 //     about a quarter of a spacing with either split (with the gas taking half of the pair's
 //     viscous work they did not, but that variant blew up the paper-resolution blast).
-// (E), (F): below, with their tests. (G), 2D: the interface stress rule's isotropy (below).
+// (E), (F): below, with their tests. (G), 2D: the interface stress rule's isotropy; (H) the
+// interface-work account with each rule (below).
 // Both (A) targets: the rock plateau and the gas plateau (between the rarefaction tail and the
 // contact) each within 10 % of p*. The case uses continuity = "volume" as the rock-blast cases do
 // (with Eq. 19 the light gas next to rock blows up: docs/design.md).
@@ -669,3 +670,23 @@ TEST(Interface, MirroredInterfaceStressKeepsTheCavityRoundInElasticRock) {
 }
 
 TEST(Interface, PaperInterfaceStressCavityReported) { cavityAxesOverDiagonals(false); }
+
+// (H) The interface-work account with each rule (docs/design.md, "Energy of a gas-rock pair"): the
+// reduced blast hole (cases/rock_blast_2d_small.toml) to 8 us. With the mirrored rule the mean
+// traction across the interface is the gas pressure itself, and less of the pair work is left
+// over: measured -15.7 against -39.8 kJ/m (and -12.0 against -49.8 kJ/m in the paper's blast at
+// 340 us). Asserted: the mirrored account is negative and under half the paper rule's.
+TEST(Interface, MirroredInterfaceStressLeavesLessInTheInterfaceAccount) {
+    double account[2] = {0, 0};
+    for (const bool mirrored : {false, true}) {
+        CaseSpec spec = verify::loadCase("rock_blast_2d_small.toml");
+        spec.endTime = 8e-6;
+        spec.numerics.interfaceStressMirrored = mirrored;
+        verify::runTo<2>(spec, {8e-6}, [&](const Simulation<2>& sim) { account[mirrored] = sim.conserved().interfaceWork; });
+    }
+    std::printf("Interface (H): interface-work account at 8 us, paper's rule %.4g J/m, mirrored %.4g J/m\n", account[0],
+                account[1]);
+    EXPECT_LT(account[0], 0.0);
+    EXPECT_LT(account[1], 0.0);
+    EXPECT_LT(std::abs(account[1]), 0.5 * std::abs(account[0]));
+}
