@@ -93,6 +93,23 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
                                   "\"volume_bounded\" (docs/design.md, \"Continuity equation\")",
                                   spec.file.string(), nu.gradientCorrectionLine,
                                   nu.volumeContinuityGasOnly ? "volume_gas" : "volume"));
+    // Elastic rock (no plasticity, no damage) next to an explosive with the paper's interface
+    // stress: the push on an oblique hole wall grows with the rock's stress difference (docs/design.md,
+    // "The interface stress depends on the axes"). In 1D every wall is normal to the axis.
+    if (spec.dim > 1 && !nu.interfaceStressMirrored && std::any_of(spec.regions.begin(), spec.regions.end(), explosive))
+        for (std::size_t k = 0; k < spec.materials.size(); ++k) {
+            const auto& solid = spec.materials[k].solid;
+            const auto uses = [&](const RegionSpec& r) { return static_cast<std::size_t>(r.material) == k; };
+            if (!solid || solid->plasticity || solid->damage || std::none_of(spec.regions.begin(), spec.regions.end(), uses))
+                continue;
+            out.push_back(fmt::format(
+                "{}:{}: key 'material[{}]': rock '{}' is elastic (plasticity and damage off) beside an explosive, and "
+                "with the paper's interface stress (Eqs. 26-27) the products push harder on a hole wall oblique to the "
+                "axes: in the paper's blast with elastic rock they pushed four fingers out along the axes and the run "
+                "blew up at 19.5 us; set interface_stress = \"mirrored\" in [numerics] (docs/design.md, \"The "
+                "interface stress depends on the axes\")",
+                spec.file.string(), k < spec.materialLines.size() ? spec.materialLines[k] : 0, k, spec.materials[k].name));
+        }
     if (!spec.gauges.empty() && spec.output.gaugeEvery >= spec.endTime)
         out.push_back(fmt::format("{}:{}: key 'output.gauge_every': {:g} s is not below end_time ({:g} s): the gauges "
                                   "record t = 0 and end_time only", spec.file.string(), spec.output.gaugeEveryLine,

@@ -925,6 +925,48 @@ TEST_F(CaseReaderTest, GradientCorrectionWithTheVolumeFormWarns) {
     EXPECT_TRUE(warnings("continuity = \"volume\"\n").first.empty());
 }
 
+TEST_F(CaseReaderTest, ElasticRockBesideAnExplosiveWarnsWithThePapersInterfaceStress) {
+    // docs/design.md, "The interface stress depends on the axes": elastic rock and Eqs. 26-27 blew
+    // the paper's blast up; with plasticity or damage, or the mirrored rule, no warning.
+    const std::string text = std::string(R"([case]
+dimension = 2
+end_time = 1e-6
+
+[[material]]
+name = "rock"
+file = "data/rocks/paper_rock.toml"
+)") + "ROCK_KEYS" + R"(
+[[material]]
+name = "emulsion"
+file = "data/explosives/emulsion.toml"
+
+[[region]]
+material = "rock"
+spacing = 1e-3
+shape = { type = "box", min = [-0.01, -0.01], max = [0.01, 0.01] }
+
+[[region]]
+material = "emulsion"
+spacing = 1e-3
+shape = { type = "disc", center = [0.0, 0.0], radius = 0.003 }
+
+[[detonator]]
+position = [0.0, 0.0]
+)";
+    auto warnings = [&](const std::string& rockKeys, const std::string& numerics) {
+        const std::string t = replaced(text, "ROCK_KEYS", rockKeys) + numerics;
+        return caseWarnings(readCase(write("elastic_rock.toml", t)));
+    };
+    const std::vector<std::string> w = warnings("plasticity = false\ndamage = false\n", "");
+    ASSERT_EQ(w.size(), 1u);
+    const fs::path f = dir_ / "elastic_rock.toml";
+    EXPECT_NE(w[0].find(f.string() + ":5: key 'material[0]': rock 'rock' is elastic"), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("interface_stress = \"mirrored\""), std::string::npos) << w[0];
+    EXPECT_TRUE(warnings("plasticity = false\ndamage = false\n", "\n[numerics]\ninterface_stress = \"mirrored\"\n").empty());
+    EXPECT_TRUE(warnings("damage = false\n", "").empty());
+    EXPECT_TRUE(warnings("plasticity = false\n", "").empty());
+}
+
 TEST_F(CaseReaderTest, AnyDetonatorIn1DWarnsBelowHFactor2) {
     // In 1D every front is a plane one on the lattice: the paper's 1D case at h = 1.2 dx collapses
     // its time step (docs/validation.md), and a point detonator there used to pass silently.
