@@ -7,10 +7,11 @@ and prints, for each:
   * box_ela: tests/verification/cases/elastic_hole_box.toml (the paper's hole and spacing in a
     30 mm block of elastic rock, to 10 us): the cavity's largest radius (the farthest gas
     particle) within 10 degrees of the axes and of the diagonals, at 6 and 10 us;
-  * blast_ela, blast_dmg: cases/rock_blast_2d.toml (the paper's blast) to 20 us, its rock elastic
-    (no plasticity, no damage) or as shipped (damaging), with gauges at 7, 10, 24 and 40 mm from
-    the centre at 0, 22.5 and 45 degrees: the peak radial compression of the first wave
-    (t < 15 us) at each, and how far apart the directions are (largest over smallest);
+  * blast_ela, blast_dmg, blast_noplast: cases/rock_blast_2d.toml (the paper's blast) to 20 us,
+    its rock elastic (no plasticity, no damage), as shipped (damaging), or damaging without
+    plasticity, with gauges at 7, 10, 24 and 40 mm from the centre at 0, 22.5 and 45 degrees: the
+    peak radial compression of the first wave (t < 15 us) at each, and how far apart the
+    directions are (largest over smallest); for blast_noplast also the cavity's radii;
   * e3d_ela (only when --only names it, 2 x 2-3 min): cases/rock_blast_3d.toml at 0.5 mm in a
     24 mm cube, elastic, to 10 us: the cavity's radii in the charge's mid-plane.
 For blast_dmg it also prints the damage zone's extent on the axes and diagonals at each snapshot
@@ -40,7 +41,7 @@ ROOT = Path(__file__).resolve().parent.parent
 RULES = ("paper", "mirrored")
 GAUGES = ((0.007, "g7"), (0.010, "g10"), (0.024, "g24"), (0.040, "g40"))
 ANGLES = (0.0, 22.5, 45.0)
-DEFAULT = ("box_ela", "blast_ela", "blast_dmg")
+DEFAULT = ("box_ela", "blast_ela", "blast_dmg", "blast_noplast")
 
 
 def absolute_data(text: str, case_dir: Path) -> str:
@@ -48,9 +49,9 @@ def absolute_data(text: str, case_dir: Path) -> str:
     return re.sub(r'file = "([^"]+)"', lambda m: f'file = "{(case_dir / m.group(1)).resolve()}"', text)
 
 
-def elastic(text: str) -> str:
+def elastic(text: str, keys: str = "damage = false\nplasticity = false") -> str:
     rock = re.search(r'file = "[^"]*paper_rock\.toml"', text).group(0)
-    return text.replace(rock, rock + "\ndamage = false\nplasticity = false", 1)
+    return text.replace(rock, rock + "\n" + keys, 1)
 
 
 def with_rule(text: str, rule: str) -> str:
@@ -62,7 +63,7 @@ def variant_text(name: str, rule: str) -> str:
         src = ROOT / "tests/verification/cases/elastic_hole_box.toml"
         text = absolute_data(src.read_text(), src.parent)
         text = text.replace("[numerics]\n", "[output]\ntimes = [6e-6]\n\n[numerics]\n", 1)
-    elif name in ("blast_ela", "blast_dmg"):
+    elif name in ("blast_ela", "blast_dmg", "blast_noplast"):
         src = ROOT / "cases/rock_blast_2d.toml"
         text = absolute_data(src.read_text(), ROOT)
         text = text.split("[[gauge]]")[0]
@@ -70,6 +71,8 @@ def variant_text(name: str, rule: str) -> str:
         text = re.sub(r"times = \[[^\]]*\]", "times = [10e-6]", text)
         if name == "blast_ela":
             text = elastic(text)
+        if name == "blast_noplast":
+            text = elastic(text, "plasticity = false")
         for r, g in GAUGES:
             for deg in ANGLES:
                 c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
@@ -175,6 +178,11 @@ def report(name: str, rule: str, out: Path, summary: dict) -> None:
         print(f"{head} | first-wave -sigma_rr (GPa) at 0 / 22.5 / 45 deg: " + "  ".join(cells))
         if name == "blast_dmg":
             print_zones(out, head)
+        if name == "blast_noplast":
+            for snap in snaps[1:]:
+                axes, diag = cavity_radii(snap)
+                print(f"{head} | {snap.name}: cavity radius along the axes {axes * 1e3:.2f} mm, diagonals "
+                      f"{diag * 1e3:.2f} mm")
 
 
 def plot(out: Path, png: Path) -> None:

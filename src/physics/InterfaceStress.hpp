@@ -3,11 +3,13 @@
 // gas particle (Eq. 25), sigma_g = -p I the gas stress; tension positive, Pa.
 //   "paper" (Eqs. 26-27):  sigma~_ii = 2 sigma_g,ii - sigma^_ii,  sigma~_ij = sigma^_ij (i != j)
 //   "mirrored":            sigma~ = 2 sigma_g - sigma^ in every component
-// The mean of sigma^ and sigma~, the traction the rock feels across the interface, is -p on the
+// The mean of sigma^ and sigma~, the stress the rock feels across the interface, is -p on the
 // diagonal either way; its off-diagonal part is sigma^_ij with the paper's rule and zero mirrored.
-// So the paper's traction depends on how the interface lies to the coordinate axes (a rock stress
-// with shear in the x-y frame: a hole wall at 45 degrees), the mirrored one does not: it is
-// -p n for every wall normal n (docs/design.md, "Gas-rock interface").
+// So the paper's traction on a wall of normal n is -p n only where sigma^ has no shear in the x-y
+// frame; for the wall of a pressurised hole (radial -p, hoop +p) at angle theta to the x axis it is
+// -p (1 + sin^2 2 theta) along n (-2p at 45 degrees) plus -p sin 2theta cos 2theta along the wall.
+// The mirrored traction is -p n for every wall, and the rule does not depend on the axes
+// (docs/design.md, "The interface stress depends on the axes").
 #pragma once
 #include "core/Dim.hpp"
 

@@ -169,7 +169,7 @@ inline void addRockForces(const Parts& P, std::size_t a, const ForceSettings& s,
 /// The settings of pass 1 (numerics.continuity, numerics.solid_rates, numerics.interface_stress).
 struct KinematicSettings {
     bool volumeForm, solidEq19, bounded, solidOwnRates;  // "volume"; "volume_gas"; "volume_bounded"
-    bool mirroredInterface;                              // numerics.interface_stress = "mirrored"
+    bool interfaceStressMirrored;                        // numerics.interface_stress = "mirrored"
 };
 
 /// Whether pass 1 does pass 2's work for rock among rock (kinematicSums). Measured in 2D (the
@@ -253,7 +253,7 @@ BLASTSPH_X86_CLONES void kinematicSums(Parts& P, const Grid& grid, const std::ve
         P.touchesRock[a] = rockWeight > 0;
         if (rockWeight > 0) {
             // Eqs. 25-27: interface stress of the dummy gas particle
-            const Mat3 sigmaTilde = interfaceStress(rockSum / rockWeight, P.p[a], s.mirroredInterface);
+            const Mat3 sigmaTilde = interfaceStress(rockSum / rockWeight, P.p[a], s.interfaceStressMirrored);
             P.interfaceSigmaOverRho2[a] = sigmaTilde.template topLeftCorner<D, D>() / (rhoa * rhoa);
         }
     }

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-#include "CaseFile.hpp"
+#include "../support/CaseFile.hpp"
 #include "io/CaseSpec.hpp"
 
 namespace blastsph::test {

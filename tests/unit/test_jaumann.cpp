@@ -20,7 +20,7 @@
 #include <string>
 
 #include "io/CaseSpec.hpp"
-#include "CaseFile.hpp"
+#include "../support/CaseFile.hpp"
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 

@@ -17,7 +17,7 @@
 #include <fstream>
 #include <string>
 
-#include "CaseFile.hpp"
+#include "../support/CaseFile.hpp"
 #include "PaperRock.hpp"
 #include "io/CaseSpec.hpp"
 #include "material/DruckerPrager.hpp"

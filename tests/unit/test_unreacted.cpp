@@ -8,7 +8,7 @@
 #include <variant>
 
 #include "io/CaseSpec.hpp"
-#include "CaseFile.hpp"
+#include "../support/CaseFile.hpp"
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 

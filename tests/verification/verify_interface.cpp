@@ -75,7 +75,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "../unit/CaseFile.hpp"
+#include "../support/CaseFile.hpp"
 #include "VerifyUtil.hpp"
 #include "sim/Run.hpp"
 
@@ -633,12 +633,13 @@ TEST(Interface, SummaryConservationFiguresIncludeTheInterfaceWork) {
 // (G) The interface stress rule in 2D: the paper's charged hole in elastic rock (no plasticity, no
 // damage; tests/verification/cases/elastic_hole_box.toml, the paper's spacing, to 10 us). With
 // Eqs. 26-27 the traction on the hole wall depends on the wall's direction to the axes
-// (test_interface_stress): where the wall is oblique the dummy gas particle keeps the rock's shear,
-// and the products push out four fingers along the axes. With numerics.interface_stress =
+// (test_interface_stress): where the wall is oblique the dummy gas particle keeps the rock's shear.
+// Observed (the mechanism is not derived): the products push out four fingers along the axes, the
+// square lattice's rows (on a hexagonal lattice they do not form). With numerics.interface_stress =
 // "mirrored" the traction is the gas pressure whatever the direction, and the cavity must stay
 // round: its largest radius (the gas particle farthest from the centre) within 10 degrees of the
 // axes and within 10 degrees of the diagonals agree to 5% (measured: 1.012 mirrored, 1.65 with the
-// paper's rule, whose ratio is printed).
+// paper's rule; for that one the test asserts the fingers, above 1.3).
 namespace {
 
 double cavityAxesOverDiagonals(bool mirrored) {
@@ -669,7 +670,9 @@ TEST(Interface, MirroredInterfaceStressKeepsTheCavityRoundInElasticRock) {
     EXPECT_LT(std::abs(cavityAxesOverDiagonals(true) - 1.0), 0.05);
 }
 
-TEST(Interface, PaperInterfaceStressCavityReported) { cavityAxesOverDiagonals(false); }
+// The paper's rule: the fingers that docs/design.md reports (ratio 1.65), so that a change which
+// removes them shows up here and the documents are brought up to date.
+TEST(Interface, PaperInterfaceStressPushesFingersAlongTheAxes) { EXPECT_GT(cavityAxesOverDiagonals(false), 1.3); }
 
 // (H) The interface-work account with each rule (docs/design.md, "Energy of a gas-rock pair"): the
 // reduced blast hole (cases/rock_blast_2d_small.toml) to 8 us. With the mirrored rule the mean

@@ -146,7 +146,8 @@ void expectPairSums(CaseSpec spec, double time, const char* what) {
 //   sigma_a  = the rock's (damaged) stress, -p_a I for gas (p >= 0);
 //   sigma^_g = sum_r (m_r/rho_r) sigma_r W_gr / sum_r (m_r/rho_r) W_gr over the rock neighbours r of
 //              a gas particle g (Shepard, Eq. 25; the full 3 x 3 stress);
-//   sigma~_g = 2 sigma_g - sigma^_g on the diagonal, sigma^_g off it (Eqs. 26-27 as corrected);
+//   sigma~_g = 2 sigma_g - sigma^_g on the diagonal, sigma^_g off it (Eqs. 26-27 as corrected;
+//              -sigma^_g off it with numerics.interface_stress = "mirrored");
 //   T_ab     = (sigma*_a + sigma*_b)/(rho_a rho_b) for a gas-rock pair, sigma* = sigma~ for the gas
 //              side (interface_form = "density_product"); sigma_a/rho_a^2 + sigma_b/rho_b^2 for the
 //              others; + (R_a + R_b) f_ab^n for every pair with rock in it, rock-rock and rock-gas
@@ -344,7 +345,7 @@ void expectInterfaceSums(CaseSpec spec, double time, const char* what) {
     ASSERT_GT(which[0].size(), 20u);
     ASSERT_GT(which[1].size(), 20u);
     const char* side[2] = {"gas next to rock", "rock next to gas"};
-    int byR[2] = {0, 0}, byMirror = 0;
+    int byR[2] = {0, 0}, byMirror = 0, byShear = 0;
     double worstAll = 0;
     for (int k = 0; k < 2; ++k) {
         Worst acc{"dv/dt"}, dedt{"de/dt"}, gradv{"grad v"}, drho{"drho/dt"}, xsph{"XSPH"}, sigma{"sigma~/rho^2"};
@@ -379,6 +380,12 @@ void expectInterfaceSums(CaseSpec spec, double time, const char* what) {
                 double d = 0;
                 for (int i = 0; i < D; ++i) d = std::max(d, std::abs(st.tilde[a](i, i) - st.sigma[a](i, i)));
                 byMirror += d / (P.rho[a] * P.rho[a]) > 1e-6 * sigma.scale;
+                // and so does its shear, sigma^'s off-diagonal part (kept or mirrored: the rules differ)
+                double shear = 0;
+                for (int i = 0; i < D; ++i)
+                    for (int j = 0; j < D; ++j)
+                        if (i != j) shear = std::max(shear, std::abs(st.hat[a](i, j)));
+                byShear += shear / (P.rho[a] * P.rho[a]) > 1e-6 * sigma.scale;
             }
         }
         for (const Worst* w : {&acc, &dedt, &gradv, &drho, &xsph, &sigma}) {
@@ -393,12 +400,14 @@ void expectInterfaceSums(CaseSpec spec, double time, const char* what) {
     }
     std::printf("%s at %.3g us: %zu gas particles next to rock (touchesRock: %d), %zu rock particles next to gas; "
                 "the gas-rock pairs' artificial stress moves the acceleration of %d gas and %d rock particles; "
-                "sigma~'s mirror moves the diagonal of %d; largest relative difference %.2e\n",
-                what, time * 1e6, which[0].size(), gasTouching, which[1].size(), byR[0], byR[1], byMirror, worstAll);
+                "sigma~'s mirror moves the diagonal of %d, and sigma^ has shear at %d; largest relative difference %.2e\n",
+                what, time * 1e6, which[0].size(), gasTouching, which[1].size(), byR[0], byR[1], byMirror, byShear,
+                worstAll);
     // the state must exercise the terms, or a mistake in them could not fail the test
     EXPECT_GE(byR[0], 5);
     EXPECT_GE(byR[1], 5);
     EXPECT_GT(byMirror, 10);
+    if (D > 1) EXPECT_GT(byShear, 10);
 }
 
 /// The small 3D block with a charge.

@@ -19,7 +19,7 @@
 #include <string>
 
 #include "io/CaseSpec.hpp"
-#include "../unit/CaseFile.hpp"
+#include "../support/CaseFile.hpp"
 #include "sim/Setup.hpp"
 #include "sim/Simulation.hpp"
 
