@@ -86,6 +86,11 @@ if(BLASTSPH_DEBIAN_PYTHON)
   # make bench's --record: the row goes into docs/benchmarks.md's log table, nothing else changes
   add_test(NAME bench_record COMMAND ${BLASTSPH_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_bench_record.py)
   set_tests_properties(bench_record PROPERTIES LABELS unit TIMEOUT 60)
+  # tools/interface_rule_study.py, whose numbers docs/validation.md quotes: its elastic box with
+  # both interface stress rules, and its damage-zone readout (needs python3-meshio)
+  add_test(NAME interface_rule_study
+           COMMAND ${BLASTSPH_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_interface_rule_study.py $<TARGET_FILE:blastsph>)
+  set_tests_properties(interface_rule_study PROPERTIES LABELS verification TIMEOUT 300)
 endif()
 
 # Distributed runs (docs/design.md "Several machines"): `mpiexec -np 2|3 blastsph run` writes the
