@@ -439,7 +439,14 @@ TEST(RockPairSums, InterfaceReducedRockBlast2D) {
 
 TEST(RockPairSums, InterfaceSmallBlock3D) { expectInterfaceSums<3>(smallBlock3D(), 3e-6, "3D rock blast"); }
 
-// numerics.interface_stress = "mirrored": sigma~ = 2 sigma_gas - sigma^ off the diagonal too.
+// numerics.interface_stress = "mirrored": sigma~ = 2 sigma_gas - sigma^ off the diagonal too, in 2D
+// and 3D.
+TEST(RockPairSums, InterfaceMirroredSmallBlock3D) {
+    CaseSpec spec = smallBlock3D();
+    spec.numerics.interfaceStressMirrored = true;
+    expectInterfaceSums<3>(spec, 3e-6, "3D rock blast, mirrored interface stress");
+}
+
 TEST(RockPairSums, InterfaceMirroredReducedRockBlast2D) {
     CaseSpec spec = readCase(std::string(BLASTSPH_SOURCE_DIR) + "/tests/verification/cases/rock_small_short.toml");
     spec.materials[0].solid->damage = false;
