@@ -24,6 +24,12 @@ double litHFactor(const CaseSpec& spec, const Vec3& position) {
     return smallest;
 }
 
+/// Whether some region of the case is made of material k.
+bool materialUsed(const CaseSpec& spec, std::size_t k) {
+    return std::any_of(spec.regions.begin(), spec.regions.end(),
+                       [&](const RegionSpec& r) { return static_cast<std::size_t>(r.material) == k; });
+}
+
 }  // namespace
 
 std::vector<std::string> caseWarnings(const CaseSpec& spec) {
@@ -48,8 +54,7 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
                 hFactor));
     }
     for (std::size_t k = 0; k < spec.materials.size(); ++k) {
-        const auto uses = [&](const RegionSpec& r) { return static_cast<std::size_t>(r.material) == k; };
-        if (std::none_of(spec.regions.begin(), spec.regions.end(), uses))
+        if (!materialUsed(spec, k))
             out.push_back(fmt::format("{}:{}: key 'material[{}]': no [[region]] uses material '{}': it is not in the run",
                                       spec.file.string(), k < spec.materialLines.size() ? spec.materialLines[k] : 0, k,
                                       spec.materials[k].name));
@@ -99,9 +104,7 @@ std::vector<std::string> caseWarnings(const CaseSpec& spec) {
     if (spec.dim > 1 && !nu.interfaceStressMirrored && std::any_of(spec.regions.begin(), spec.regions.end(), explosive))
         for (std::size_t k = 0; k < spec.materials.size(); ++k) {
             const auto& solid = spec.materials[k].solid;
-            const auto uses = [&](const RegionSpec& r) { return static_cast<std::size_t>(r.material) == k; };
-            if (!solid || solid->plasticity || solid->damage || std::none_of(spec.regions.begin(), spec.regions.end(), uses))
-                continue;
+            if (!solid || solid->plasticity || solid->damage || !materialUsed(spec, k)) continue;
             out.push_back(fmt::format(
                 "{}:{}: key 'material[{}]': rock '{}' is elastic (plasticity and damage off) beside an explosive, and "
                 "with the paper's interface stress (Eqs. 26-27) the products push harder on a hole wall oblique to the "
