@@ -1,6 +1,8 @@
-// Atomic file output (see AtomicFile.hpp): temporary file + fsync + rename (POSIX).
+// Atomic file output (see AtomicFile.hpp): temporary file + fsync + rename (POSIX); for several
+// files one syncfs (Linux) before the renames.
 #include "io/AtomicFile.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -32,18 +34,26 @@ int writeAll(int fd, std::string_view content) {
     return 0;
 }
 
-}  // namespace
-
-void writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
+// The temporary that `path` is written to before the rename.
+std::filesystem::path temporaryOf(const std::filesystem::path& path) {
     std::filesystem::path tmp = path;
     tmp += ".tmp." + std::to_string(::getpid());
+    return tmp;
+}
 
+// Writes the parts, one after the other, to the temporary of `path` and closes it, flushed to disk
+// first when `flush`; returns the temporary. On failure removes it and throws naming the temporary
+// (cannot create) or `path`.
+std::filesystem::path writeTemporary(const std::filesystem::path& path, const std::vector<std::string_view>& parts,
+                                     bool flush) {
+    const std::filesystem::path tmp = temporaryOf(path);
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) fail("cannot create file", tmp, errno);
 
-    int err = writeAll(fd, content);
+    int err = 0;
+    for (std::size_t i = 0; i < parts.size() && err == 0; ++i) err = writeAll(fd, parts[i]);
     const char* what = "cannot write file";
-    if (err == 0 && ::fsync(fd) != 0) {
+    if (err == 0 && flush && ::fsync(fd) != 0) {
         err = errno;
         what = "cannot flush file";
     }
@@ -51,22 +61,77 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
         err = errno;
         what = "cannot close file";
     }
-    if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) {
-        err = errno;
-        what = "cannot rename temporary file onto";
-    }
     if (err != 0) {
         ::unlink(tmp.c_str());
         fail(what, path, err);
     }
+    return tmp;
+}
 
-    // Make the rename itself durable; failure here does not affect the file's content.
-    const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
-    const int dfd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+// Renames the temporary of `path` onto it; removes the temporary and throws naming `path` on failure.
+void renameOnto(const std::filesystem::path& tmp, const std::filesystem::path& path) {
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail("cannot rename temporary file onto", path, err);
+    }
+}
+
+std::filesystem::path folderOf(const std::filesystem::path& path) {
+    return path.has_parent_path() ? path.parent_path() : ".";
+}
+
+// Makes the renames in `folder` durable; failure here does not affect the files' content.
+void syncFolder(const std::filesystem::path& folder) {
+    const int dfd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd >= 0) {
         ::fsync(dfd);
         ::close(dfd);
     }
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
+    renameOnto(writeTemporary(path, {content}, true), path);
+    syncFolder(folderOf(path));
+}
+
+void writeFilesAtomically(const std::vector<AtomicWrite>& files) {
+    std::vector<std::filesystem::path> tmps, folders;
+    auto removeTemporaries = [&](std::size_t from) {
+        for (std::size_t i = from; i < tmps.size(); ++i) ::unlink(tmps[i].c_str());
+    };
+    try {
+        for (const auto& f : files) {
+            tmps.push_back(temporaryOf(f.path));
+            writeTemporary(f.path, f.parts, false);
+            const std::filesystem::path folder = folderOf(f.path);
+            if (std::find(folders.begin(), folders.end(), folder) == folders.end()) folders.push_back(folder);
+        }
+    } catch (...) {
+        removeTemporaries(0);
+        throw;
+    }
+    // one flush to disk per file system holding a folder, before any file is replaced
+    for (std::size_t k = 0; k < folders.size(); ++k) {
+        const int dfd = ::open(folders[k].c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        const int err = dfd < 0 ? errno : ::syncfs(dfd) != 0 ? errno : 0;
+        if (dfd >= 0) ::close(dfd);
+        if (err != 0) {
+            removeTemporaries(0);
+            fail("cannot flush the files in", folders[k], err);
+        }
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        try {
+            renameOnto(tmps[i], files[i].path);
+        } catch (...) {
+            removeTemporaries(i + 1);
+            throw;
+        }
+    }
+    for (const auto& folder : folders) syncFolder(folder);
 }
 
 void ensureWritableDirectory(const std::filesystem::path& dir) {

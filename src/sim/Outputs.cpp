@@ -453,9 +453,11 @@ void Outputs<D>::importState(const CheckpointState& s, double t) {
 
 template <int D>
 void Outputs<D>::flushGauges() const {
+    std::vector<AtomicWrite> files;
+    files.reserve(gauges_.size());
     for (const auto& g : gauges_)
-        writeFileAtomically(dir_ / "gauges" / (g.spec.name + ".csv"),
-                            std::string(kGaugeHeader) + "\n" + g.rows);
+        files.push_back({dir_ / "gauges" / (g.spec.name + ".csv"), {kGaugeHeader, "\n", g.rows}});
+    writeFilesAtomically(files);
 }
 
 template class Outputs<1>;

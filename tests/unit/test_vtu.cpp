@@ -213,6 +213,40 @@ TEST_F(VtuTest, AtomicWriteReplacesContent) {
     EXPECT_TRUE(noTemporaries(dir_));
 }
 
+TEST_F(VtuTest, AtomicWriteOfSeveralFilesReplacesEachContent) {
+    const fs::path a = dir_ / "a.csv", b = dir_ / "sub" / "b.csv";
+    fs::create_directory(dir_ / "sub");
+    writeFileAtomically(a, "old a, longer than the new\n");
+    writeFilesAtomically({{a, {"head", "\n", "rows\n"}}, {b, {"b only\n"}}});
+    EXPECT_EQ(readFile(a), "head\nrows\n");
+    EXPECT_EQ(readFile(b), "b only\n");
+    writeFilesAtomically({{a, {}}, {b, {"", "again\n"}}});
+    EXPECT_EQ(readFile(a), "");
+    EXPECT_EQ(readFile(b), "again\n");
+    writeFilesAtomically({});
+    EXPECT_TRUE(noTemporaries(dir_));
+    EXPECT_TRUE(noTemporaries(dir_ / "sub"));
+}
+
+TEST_F(VtuTest, AtomicWriteOfSeveralFilesChangesNoneWhenOneCannotBeWritten) {
+    const fs::path a = dir_ / "a.csv", c = dir_ / "c.csv";
+    writeFileAtomically(a, "old a\n");
+    writeFileAtomically(c, "old c\n");
+    const fs::path regular = dir_ / "somefile";
+    writeText(regular, "x");
+    const fs::path bad = regular / "b.csv";  // under a file: no permission makes it writable (tests may run as root)
+    try {
+        writeFilesAtomically({{a, {"new a\n"}}, {bad, {"b\n"}}, {c, {"new c\n"}}});
+        FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    }
+    // nothing was renamed before every temporary was written: both keep their old content
+    EXPECT_EQ(readFile(a), "old a\n");
+    EXPECT_EQ(readFile(c), "old c\n");
+    EXPECT_TRUE(noTemporaries(dir_));
+}
+
 TEST_F(VtuTest, UnwritableLocationThrows) {
     // Tests may run as root, so use paths that no permission can make writable.
     const fs::path regular = dir_ / "somefile";
