@@ -40,14 +40,19 @@ const toml::node* TomlTable::node(std::string_view key) const {
 // Close enough to be a misspelling: one edit for keys of 3 or 4 letters, two for keys of 5 or more
 // ("min" and "max" are two apart and both legitimate). Keys of one or two letters (the JWL set's
 // A, B, E, the rock's E and nu) are each one edit from every other: only a difference of case
-// ("e" for "E") counts there.
+// ("e" for "E") or one character added or dropped at the end ("Ee" or "E0" for "E", "nuu" for
+// "nu") counts there.
 static bool looksLikeMisspelling(std::string_view a, std::string_view b) {
     if (a == b) return false;
     const std::size_t shorter = std::min(a.size(), b.size());
-    if (shorter < 3)
-        return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-                   return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-               });
+    if (shorter < 3) {
+        const auto sameLetter = [](char x, char y) {
+            return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+        };
+        const std::size_t longer = std::max(a.size(), b.size());
+        return (longer == shorter || longer == shorter + 1) &&
+               std::equal(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(shorter), b.begin(), sameLetter);
+    }
     return editDistance(a, b) <= (shorter >= 5 ? 2u : 1u);
 }
 

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -744,6 +745,19 @@ sigma_t = 5e6
     const InputError lower = expectInputError([&] { readCase(g); });
     expectNames(lower, g, lineOf(rock, "A = "), "material[1].E");
     EXPECT_NE(std::string(lower.what()).find("is 'e' on this line a misspelling of it?"), std::string::npos) << lower.what();
+    // one character added or dropped at the end of a short key is a misspelling too: the error
+    // names the line of the typo, not the material's header
+    const std::string elastic = replaced(rock, "A = ", "E = ");
+    for (const auto& [from, to, key] : std::vector<std::array<std::string, 3>>{
+             {"E = ", "Ee = ", "material[1].E"}, {"E = ", "E0 = ", "material[1].E"}, {"nu = ", "nuu = ", "material[1].nu"},
+             {"nu = ", "n = ", "material[1].nu"}}) {
+        const fs::path h = write("short_typo.toml", replaced(elastic, from, to));
+        const InputError typo = expectInputError([&] { readCase(h); });
+        expectNames(typo, h, lineOf(elastic, from), key);
+        const std::string given = to.substr(0, to.find(' '));
+        EXPECT_NE(std::string(typo.what()).find("is '" + given + "' on this line a misspelling of it?"), std::string::npos)
+            << typo.what();
+    }
 }
 
 TEST_F(CaseReaderTest, UnknownKeySuggestsTheKnownOne) {
