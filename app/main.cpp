@@ -209,19 +209,21 @@ static int runCommandLine(int argc, char** argv) {
             suggestOptions(app, argc, argv);
         return 2;
     }
+    // a usage error (exit 2) before the case is read: a malformed option is reported whatever the case
+    RunOptions opt;
+    if (*run && !checkpointEvery.empty() && !parseCheckpointInterval(checkpointEvery, opt)) {
+        fmt::print(stderr, "blastsph: error: --checkpoint-every '{}': expected positive simulated seconds (5e-6) "
+                   "or wall-clock minutes (10min)\n", checkpointEvery);
+        return 2;
+    }
     try {
         const CaseSpec spec = readCase(caseFile);
         if (*run) {
-            RunOptions opt;
             opt.outDir = outDir.empty() ? std::filesystem::path("out") / spec.name : std::filesystem::path(outDir);
             opt.threads = threads;
             opt.quiet = quiet;
             opt.restart = restart;
-            if (!checkpointEvery.empty() && !parseCheckpointInterval(checkpointEvery, opt)) {
-                fmt::print(stderr, "blastsph: error: --checkpoint-every '{}': expected positive simulated seconds (5e-6) "
-                           "or wall-clock minutes (10min)\n", checkpointEvery);
-                return 2;
-            }
+            opt.program = argv[0];
             ranARun = true;
             const RunResult r = runCase(spec, opt);
             if (r.stopped) return 4;

@@ -17,6 +17,7 @@ struct RunOptions {
     double checkpointEvery = 0;         ///< simulated seconds between checkpoints (0: off)
     double checkpointWallMinutes = 0;   ///< wall-clock minutes between checkpoints (0: off)
     std::filesystem::path restart;      ///< continue from this checkpoint
+    std::string program = "blastsph";   ///< how the executable was invoked (argv[0]): the resume command's
 };
 
 struct RunResult {

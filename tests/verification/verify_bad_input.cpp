@@ -516,7 +516,9 @@ TEST(BadInputCliUsage, UsageErrorsExitWithCode2) {
                                     "exact " + f + " --time 1e-4 -n 1", "fragments " + f + " x.vtu --threshold 2",
                                     "fragments " + f + " x.vtu --threshold nan", "fragments " + f + " x.vtu --threshold 0",
                                     std::string("run ''"), std::string("check ''"), std::string("exact '' --time 1e-4"),
-                                    std::string("fragments '' x.vtu"), "fragments " + f + " ''"}) {
+                                    std::string("fragments '' x.vtu"), "fragments " + f + " ''",
+                                    // a malformed option is a usage error even when the case cannot be read
+                                    "run " + quote((dir / "missing.toml").string()) + " --checkpoint-every 10m"}) {
         const CliResult r = runCli(dir, args);
         std::cout << "[Usage '" << args << "'] exit " << r.exitCode << ", stderr: " << r.err;
         EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;

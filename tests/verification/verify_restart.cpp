@@ -78,7 +78,8 @@ void stopAndRestartIsBitwiseIdentical(const std::string& caseFile) {
     ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + a.string() + " -q --threads 1"), 0);
     fs::create_directories(b);
     std::ofstream(b / "STOP") << "stop\n";  // stops at the first check (step 20)
-    ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1"), 4);
+    const fs::path log = a.parent_path() / (a.filename().string() + "_stop.log");
+    ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1 2> " + log.string()), 4);
     ASSERT_FALSE(fs::exists(b / "STOP")) << "the STOP file is consumed";
     const std::string stopped = slurp(b / "summary.json");  // says why and where (it used to be empty)
     EXPECT_NE(stopped.find("\"message\": \"stopped by a STOP file at t = "), std::string::npos) << stopped;
@@ -86,7 +87,18 @@ void stopAndRestartIsBitwiseIdentical(const std::string& caseFile) {
     fs::path ckpt;
     for (const auto& e : fs::directory_iterator(b / "checkpoints")) ckpt = e.path();
     ASSERT_FALSE(ckpt.empty());
-    ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1 --restart " + ckpt.string()), 0);
+    // the resume command the run printed, pasted as it is: it names the executable as it was invoked
+    // (a bare `blastsph` is not on the PATH of a user who runs build/blastsph)
+    const std::string printed = slurp(log);
+    fs::remove(log);
+    const std::string marker = "blastsph: resume with: ";
+    const std::size_t at = printed.find(marker);
+    ASSERT_NE(at, std::string::npos) << printed;
+    const std::size_t from = at + marker.size();
+    const std::string resume = printed.substr(from, printed.find('\n', from) - from);
+    EXPECT_EQ(resume.rfind(exe + " run ", 0), 0u) << resume;
+    EXPECT_NE(resume.find(" --restart " + ckpt.string()), std::string::npos) << resume;
+    ASSERT_EQ(sh(resume + " -q"), 0) << resume;
     fs::remove_all(b / "checkpoints");
     fs::remove(b / "snapshots" / "stopped_state.vtu");
     if (fs::exists(b / "profiles" / "stopped_state.csv")) fs::remove(b / "profiles" / "stopped_state.csv");
