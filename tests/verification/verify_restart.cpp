@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
 #include "io/Vtu.hpp"
@@ -51,11 +52,30 @@ std::string withoutWallClock(const std::string& json) {
     return out;
 }
 
+std::vector<fs::path>& handedOut() {
+    static std::vector<fs::path> folders;
+    return folders;
+}
+
+/// An empty folder name in the temporary folder for this test program.
 fs::path fresh(const std::string& name) {
     const fs::path d = fs::temp_directory_path() / ("blastsph_restart_" + name + "_" + std::to_string(getpid()));
     fs::remove_all(d);
+    handedOut().push_back(d);
     return d;
 }
+
+/// Every folder fresh() handed out is removed when the test program ends, also after a failed
+/// test (an ASSERT returns before the test's own remove_all).
+class RemoveFreshFolders : public ::testing::Environment {
+  public:
+    void TearDown() override {
+        std::error_code ec;
+        for (const fs::path& d : handedOut()) fs::remove_all(d, ec);
+    }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveFreshFolders =
+    ::testing::AddGlobalTestEnvironment(new RemoveFreshFolders);
 
 void expectSameOutputs(const fs::path& a, const fs::path& b) {
     int files = 0;
@@ -78,7 +98,7 @@ void stopAndRestartIsBitwiseIdentical(const std::string& caseFile) {
     ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + a.string() + " -q --threads 1"), 0);
     fs::create_directories(b);
     std::ofstream(b / "STOP") << "stop\n";  // stops at the first check (step 20)
-    const fs::path log = a.parent_path() / (a.filename().string() + "_stop.log");
+    const fs::path log = fresh("stop_log");  // a file: removed at the end like the folders
     ASSERT_EQ(sh(exe + " run " + cases + caseFile + " -o " + b.string() + " -q --threads 1 2> " + log.string()), 4);
     ASSERT_FALSE(fs::exists(b / "STOP")) << "the STOP file is consumed";
     const std::string stopped = slurp(b / "summary.json");  // says why and where (it used to be empty)
