@@ -324,6 +324,15 @@ static std::string resumeCommand(const CaseSpec& spec, const RunOptions& opt, co
     return cmd;
 }
 
+std::string energyDriftWarning(double relativeDrift) {
+    if (std::abs(relativeDrift) <= kEnergyDriftWarning) return "";  // NaN warns
+    return fmt::format("the total energy changed by {:+.3g}% over the run (relative_energy_drift in summary.json; the "
+                       "paper's rock blast drifts by 1.25%): do not trust these results. The time step is probably too "
+                       "long for this case (bodies closing across a gap faster than their sound speed, which no term "
+                       "of Eqs. 30-32 sees, say): run it again with a smaller [numerics] cfl",
+                       100 * relativeDrift);
+}
+
 template <int D>
 static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     using clock = std::chrono::steady_clock;
@@ -552,6 +561,10 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
     j.add("end", conservedJson(end));
     const double de = start.total() != 0 ? (end.total() - start.total()) / std::abs(start.total()) : 0.0;
     j.add("relative_energy_drift", de);
+    if (const std::string w = energyDriftWarning(de); !w.empty() && res.completed) {
+        j.add("warning", w);
+        fmt::print(stderr, "blastsph: warning: {}\n", w);
+    }
     const double pscale = std::max(end.momentumScale, start.momentumScale);
     j.add("relative_momentum_error", pscale > 0 ? (end.momentum - start.momentum).norm() / pscale : 0.0);
     j.add("relative_mass_error", (end.mass - start.mass) / start.mass);

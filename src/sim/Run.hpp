@@ -29,6 +29,14 @@ struct RunResult {
     double wallSeconds = 0;
 };
 
+/// A completed run whose total energy (interface work included) moved by more than this fraction
+/// is reported, in a warning and in summary.json's "warning" (the paper's rock blast drifts by
+/// 1.25%; a time step far too long for a case, by tens of percent or more).
+inline constexpr double kEnergyDriftWarning = 0.05;
+
+/// The warning for a run's relative energy drift, "" within kEnergyDriftWarning (NaN warns).
+std::string energyDriftWarning(double relativeDrift);
+
 /// Run a validated case. Creates outDir (checked writable before anything runs).
 RunResult runCase(const CaseSpec& spec, const RunOptions& options);
 

@@ -1260,11 +1260,17 @@ TEST_F(CaseReaderTest, UnknownMaterialTypeBeforeItsKeys) {
     refused("plasma.toml", text, "plasma", "material[0].type");
 }
 
+// Below 0.8 the kernel summed over the lattice is more than 5% off 1 (at 0.5 no particle reaches
+// another: a review's blast at 0.5 completed with nothing moving, one at 0.55 blew up).
 TEST_F(CaseReaderTest, SmoothingLengthFactorOutOfRange) {
-    for (const char* bad : {"0.01", "0.49", "10.5", "1e6"}) {
+    for (const char* bad : {"0.01", "0.49", "0.5", "0.79", "10.5", "1e6"}) {
         const std::string text = replaced(kGasHead + kGasRegion, "spacing = 0.01\n", fmt::format("spacing = 0.01\nh_factor = {}\n", bad));
         refused("hfactor.toml", text, "h_factor", "region[0].h_factor");
     }
+    for (const char* good : {"0.8", "1.0", "10.0"})
+        EXPECT_NO_THROW(readCase(write("hfactor.toml", replaced(kGasHead + kGasRegion, "spacing = 0.01\n",
+                                                               fmt::format("spacing = 0.01\nh_factor = {}\n", good)))))
+            << good;
 }
 
 // A spacing far too small for its shape: an error when the case is read (it used to exhaust the

@@ -4,7 +4,8 @@
 //    wall-clock figures), in 1D with burn and in 2D with damage;
 //  - SIGINT stops a run cleanly (exit code 4) with a checkpoint;
 //  - a run killed with SIGKILL at several moments leaves every file it wrote complete and readable;
-//  - a corrupted checkpoint is refused with a clear error.
+//  - a corrupted checkpoint is refused with a clear error;
+//  - a run that completes with a large energy error says so (summary.json and stderr).
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -912,4 +913,48 @@ TEST(Restart, AnUnreadableSnapshotCollectionIsRefusedBeforeAnyOutput) {
     EXPECT_EQ(files, before.size()) << "a refused restart wrote into " << out;
     for (const auto& [path, bytes] : before) EXPECT_TRUE(slurp(path) == bytes) << "a refused restart changed " << path;
     fs::remove_all(d);
+}
+
+// A completed run whose total energy moved by far more than a resolved run's says so: a review's
+// 1D gas slab flying at 1e4 m/s across a 1 mm gap at cold gas (c = 370 m/s) completed with its
+// energy up 376% and no word; the same case at cfl = 0.05 drifts by 1e-4 and gets no warning.
+TEST(Summary, ALargeEnergyDriftIsReported) {
+    const fs::path d = fresh("energy_drift");
+    fs::create_directories(d);
+    const std::string text = R"([case]
+name = "flyer_across_a_gap"
+dimension = 1
+end_time = 4e-6
+
+[[material]]
+name = "gas"
+type = "ideal_gas"
+gamma = 1.4
+rho0 = 1.0
+
+[[region]]
+material = "gas"
+spacing = 1e-3
+velocity = 1e4
+pressure = 1e5
+shape = { type = "segment", min = 0.0, max = 0.01 }
+
+[[region]]
+material = "gas"
+spacing = 1e-3
+pressure = 1e5
+shape = { type = "segment", min = 0.011, max = 0.05 }
+
+[output]
+vtu = false
+)";
+    for (const auto& [cfl, warned] : std::vector<std::pair<std::string, bool>>{{"", true}, {"0.05", false}}) {
+        const fs::path c = d / ("case" + cfl + ".toml"), out = d / ("out" + cfl), err = d / "err.txt";
+        std::ofstream(c) << text << (cfl.empty() ? "" : "\n[numerics]\ncfl = " + cfl + "\n");
+        ASSERT_EQ(sh(exe + " run " + c.string() + " -o " + out.string() + " -q --threads 1 2> " + err.string()), 0) << cfl;
+        const std::string summary = slurp(out / "summary.json"), log = slurp(err);
+        EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << summary;
+        EXPECT_EQ(summary.find("\"warning\": \"the total energy changed by") != std::string::npos, warned) << summary;
+        EXPECT_EQ(log.find("blastsph: warning: the total energy changed by") != std::string::npos, warned) << log;
+    }
 }
