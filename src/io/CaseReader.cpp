@@ -423,6 +423,10 @@ CaseSpec readCase(const fs::path& file) {
         c.dim = static_cast<int>(t.integer("dimension", 0));
         if (c.dim < 1 || c.dim > 3) t.fail("dimension", "must be 1, 2 or 3");
         c.endTime = t.positive("end_time");
+        // output times closer than 1e-15 s are one (the step loop's rounding): a shorter run would be
+        // merged into its start and take no step (a review's 1e-15 s reported end_time 0)
+        if (c.endTime < kMinEndTime)
+            t.fail("end_time", fmt::format("{:g} s is below {:g} s, shorter than any time step", c.endTime, kMinEndTime));
         t.finish();
     }
     for (const auto& t : top.tables("material")) {
@@ -503,6 +507,8 @@ CaseSpec readCase(const fs::path& file) {
     {
         auto t = *top.optionalTable("output");
         c.output.times = t.numbers("times", {});
+        if (static_cast<double>(c.output.times.size()) > kMaxSnapshots)
+            t.fail("times", fmt::format("lists {} output times, more than {:g}", c.output.times.size(), kMaxSnapshots));
         for (double x : c.output.times)
             if (x < 0 || x > c.endTime) t.fail("times", fmt::format("output time {} lies outside [0, end_time]", x));
         c.output.every = t.nonNegative("every", 0.0);

@@ -57,7 +57,8 @@ inline constexpr int kMaxOpenJoints = 30;  ///< joints with an aperture in one c
 inline constexpr double kMinHFactor = 0.8;
 inline constexpr double kMaxHFactor = 10.0;
 inline constexpr double kMaxLatticePoints = 1e8;  ///< in one region's bounding box (memory: ~1 KB a particle)
-inline constexpr double kMaxSnapshots = 1e5;      ///< from [output] every
+inline constexpr double kMinEndTime = 1e-12;      ///< s: output times within 1e-15 s are one
+inline constexpr double kMaxSnapshots = 1e4;      ///< from [output] every, and in [output] times (each rewrites the PVD whole)
 
 struct JointSpec {
     Vec3 point = Vec3::Zero();

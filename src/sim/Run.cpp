@@ -645,6 +645,14 @@ static std::string checkDim(const CaseSpec& spec) {
     else if (!(estSteps <= maxSteps))
         s += fmt::format("warning: numerics.max_steps ({}) is within that range: the run may stop there (exit 3)\n",
                          spec.numerics.maxSteps);
+    // Every output time ends a step (the step loop lands on it): more of them than steps lengthen
+    // the run, and each snapshot rewrites the series and every gauge's file whole.
+    const std::size_t snapshots = snapshotTimes(spec).size();
+    s += fmt::format("snapshots: {} (0, end_time, [output] times and every){}\n", snapshots,
+                     spec.output.vtu ? "" : "; VTU off, the gauges' files are written at each");
+    if (static_cast<double>(snapshots) > spec.endTime / dtRelaxed)
+        s += fmt::format("warning: that is more than the estimated steps: each output time ends a step, so the run takes "
+                         "at least {} steps; give fewer output times or a longer [output] every\n", snapshots);
     // Memory: this process's peak after the set-up and the first rates (the particles, neighbour
     // lists, flaws), measured, plus the largest of what a run adds at times: a snapshot is built
     // whole in memory (the fields' copies and their base64 text), and damaging rock's closing
@@ -653,12 +661,20 @@ static std::string checkDim(const CaseSpec& spec) {
     const double setUpBytes = peakResidentBytes();
     constexpr double kSnapshotBytes = 800, kFragmentBytes = 750;  // per particle
     const double extra = std::max(spec.output.vtu ? kSnapshotBytes : 0.0, hasDamagingRock(spec) ? kFragmentBytes : 0.0);
-    const double peak = setUpBytes + extra * static_cast<double>(n);
+    // The gauges' rows are held until the end, one a step (the lower count: the time step once the
+    // switch has relaxed) or one per gauge_every interval; a row's length as measured on the shipped
+    // cases (73, 185 and 258 characters in 1D, 2D and 3D: more columns are non-zero).
+    const double gaugeRowBytes = D == 1 ? 100 : D == 2 ? 200 : 270;
+    const double relaxedSteps = spec.endTime / dtRelaxed;
+    const double gaugeRows = spec.output.gaugeEvery > 0 ? std::min(relaxedSteps, spec.endTime / spec.output.gaugeEvery) : relaxedSteps;
+    const double gaugeBytes = gaugeRowBytes * static_cast<double>(spec.gauges.size()) * std::ceil(gaugeRows);
+    const double peak = setUpBytes + extra * static_cast<double>(n) + gaugeBytes;
     s += fmt::format("memory: {:.1f} MB at set-up (measured: this process's peak), about {:.1f} MB at the run's peak "
-                     "({}; {:.0f} bytes per particle beyond the {:.1f} MB the program held before the set-up)\n",
+                     "({}{}; {:.0f} bytes per particle beyond the {:.1f} MB the program held before the set-up)\n",
                      setUpBytes / 1e6, peak / 1e6,
                      extra == 0 ? "no snapshots, no fragment analysis"
                      : extra == kSnapshotBytes ? "writing a snapshot" : "the closing fragment analysis",
+                     gaugeBytes >= 1e5 ? fmt::format(", with {:.1f} MB of gauge rows", gaugeBytes / 1e6) : std::string(),
                      (peak - baseBytes) / std::max<double>(1.0, n), baseBytes / 1e6);
     return s;
 }

@@ -766,6 +766,13 @@ TEST_F(CaseReaderTest, UnknownKeySuggestsTheKnownOne) {
     EXPECT_NE(std::string(e.what()).find("did you mean 'xsph_epsilon'"), std::string::npos) << e.what();
 }
 
+// An end time within the step loop's rounding of 0 would take no step and report end_time 0.
+TEST_F(CaseReaderTest, EndTimeTooShort) {
+    for (const char* bad : {"1e-15", "9e-13"})
+        refused("short.toml", replaced(kTnt, "end_time = 1e-6", fmt::format("end_time = {}", bad)), "end_time", "case.end_time");
+    EXPECT_NO_THROW(readCase(write("short_ok.toml", replaced(kTnt, "end_time = 1e-6", "end_time = 1e-12"))));
+}
+
 TEST_F(CaseReaderTest, MissingEndTime) {
     const std::string text = "[case]\ndimension = 1\n\n[[material]]\nname = \"air\"\ntype = \"ideal_gas\"\ngamma = 1.4\nrho0 = 1.0\n";
     refused("missing_end.toml", text, "[case]", "case.end_time");
@@ -1299,6 +1306,14 @@ TEST_F(CaseReaderTest, SnapshotIntervalTooSmall) {
         refused("every.toml", text, "every", "output.every");
     }
     EXPECT_NO_THROW(readCase(write("every_ok.toml", kGasHead + kGasRegion + "\n[output]\nevery = 1e-5\n")));
+    EXPECT_NO_THROW(readCase(write("every_ok.toml", kGasHead + kGasRegion + "\n[output]\nevery = 1e-7\n")));  // 1e4
+    refused("every.toml", kGasHead + kGasRegion + "\n[output]\nevery = 0.9e-7\n", "every", "output.every");
+    // a list as long is refused too (a review's 300,000 times took 300,001 steps)
+    std::string many = "\n[output]\ntimes = [";
+    for (int i = 1; i <= 10001; ++i) many += fmt::format("{}{:g}", i > 1 ? ", " : "", i * 1e-8);
+    refused("times.toml", kGasHead + kGasRegion + many + "]\n", "times", "output.times");
+    many.replace(many.rfind(", "), std::string::npos, "]\n");  // 10,000
+    EXPECT_NO_THROW(readCase(write("times_ok.toml", kGasHead + kGasRegion + many)));
 }
 
 // Valid but without effect: a warning naming the key (as `run` and `check` print them).
@@ -1527,6 +1542,27 @@ TEST_F(CaseReaderTest, GaugeFarFromItsParticleWarns) {
               std::string::npos) << warnings[0];
     EXPECT_NE(warnings[0].find("20 mm away"), std::string::npos) << warnings[0];
     EXPECT_NE(checkCase(c).find("warning: " + warnings[0]), std::string::npos);
+}
+
+// `check` counts the snapshots and warns when they outnumber the estimated steps (each output time
+// ends a step: a review's case with 1e5 of them took 1e5 steps where check said 150), and its
+// memory estimate holds the gauges' rows (a review's 50 gauges sampled every step: 59.6 MB run
+// against 8.3 MB estimated).
+TEST_F(CaseReaderTest, CheckCountsSnapshotsAndGaugeRows) {
+    const std::string quiet = checkCase(readCase(write("few.toml", kTnt + "\n[output]\nevery = 5e-7\n")));
+    EXPECT_NE(quiet.find("snapshots: 3 (0, end_time, [output] times and every)"), std::string::npos) << quiet;
+    EXPECT_EQ(quiet.find("more than the estimated steps"), std::string::npos) << quiet;
+    EXPECT_EQ(quiet.find("of gauge rows"), std::string::npos) << quiet;
+    const std::string dense = checkCase(readCase(write("dense.toml", kTnt + "\n[output]\nevery = 1e-10\n")));
+    EXPECT_NE(dense.find("snapshots: 10001"), std::string::npos) << dense;
+    EXPECT_NE(dense.find("warning: that is more than the estimated steps: each output time ends a step, so the run takes "
+                         "at least 10001 steps"), std::string::npos) << dense;
+    std::string gauges = kTnt;
+    for (int k = 0; k < 200; ++k) gauges += fmt::format("\n[[gauge]]\nname = \"g{}\"\nposition = 0.01\n", k);
+    const std::string held = checkCase(readCase(write("gauges.toml", gauges)));
+    const std::size_t at = held.find(" MB of gauge rows");
+    ASSERT_NE(at, std::string::npos) << held;
+    EXPECT_GT(std::stod(held.substr(held.rfind(' ', at - 1) + 1)), 0.1) << held;
 }
 
 // The exact detonation is that of one detonator at the charge's left end: another is an error.
