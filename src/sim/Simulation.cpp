@@ -166,16 +166,24 @@ void Simulation<D>::checkState() const {
     if (auto bad = findBlowUp(); !bad.empty())
         throw materialError(firstInvalidParticle(), "the initial state is not valid: " + bad);
     const std::size_t n = P_.size();
+    const auto badRate = [&](std::size_t a) {
+        return !std::isfinite(P_.drhodt[a]) || !std::isfinite(P_.divv[a]) || !P_.dvdt[a].allFinite() ||
+               !std::isfinite(P_.dedt[a]);
+    };
     std::size_t firstBadRate = n;
 #pragma omp parallel for schedule(static) reduction(min : firstBadRate)
     for (std::size_t a = 0; a < n; ++a)
-        if (!std::isfinite(P_.drhodt[a]) || !std::isfinite(P_.divv[a]) || !P_.dvdt[a].allFinite() ||
-            !std::isfinite(P_.dedt[a]))
-            firstBadRate = std::min(firstBadRate, a);
-    if (firstBadRate < n)
-        throw materialError(firstBadRate, "the initial rates are not finite: " +
-                                              describe(firstBadRate, "a NaN or infinite rate") +
-                                              ": the material's or region's density, energy or moduli are out of range");
+        if (badRate(a)) firstBadRate = std::min(firstBadRate, a);
+    if (firstBadRate < n) {
+        // The rates of a particle's neighbours are as bad as its own: name the one of largest pressure
+        // among them, whatever the storage order (a review's check named the rock beside a gas at
+        // 1e308 Pa, and its run the gas).
+        std::size_t worst = firstBadRate;
+        for (std::size_t a = firstBadRate + 1; a < n; ++a)
+            if (badRate(a) && std::abs(P_.p[a]) > std::abs(P_.p[worst])) worst = a;
+        throw materialError(worst, "the initial rates are not finite: " + describe(worst, "a NaN or infinite rate") +
+                                       ": the material's or region's density, energy or moduli are out of range");
+    }
     if (!(dt_ > 0) || !std::isfinite(dt_))
         throw materialError(limitingParticle(),
                             fmt::format("the initial time step is {:.3e} s, {}: the material's parameters (rho0, its "

@@ -235,6 +235,54 @@ TEST(BadInputCliCheck, AnInitialStateErrorAlsoNamesTheRegion) {
     fs::remove_all(dir);
 }
 
+// A gas at 1.7e308 Pa beside rock: the rock's rates are as infinite as the gas's. `check` and `run`
+// both blame the gas (a review's check named the rock, first in its storage order, and its run
+// the gas).
+TEST(BadInputCliCheck, AnInfiniteRateNamesTheMaterialThatCausedIt) {
+    const fs::path dir = freshDir("bad_input_blame");
+    const fs::path file = dir / "bad.toml";
+    const std::string text = R"([case]
+name = "gas_beside_rock"
+dimension = 1
+end_time = 5e-6
+
+[[material]]
+name = "rock"
+file = "data/rocks/paper_rock.toml"
+
+[[material]]
+name = "gas"
+type = "ideal_gas"
+gamma = 3.0
+rho0 = 2000.0
+
+[[region]]
+material = "gas"
+spacing = 0.5e-3
+pressure = 1.7e308
+shape = { type = "segment", min = -0.02, max = 0.0 }
+
+[[region]]
+material = "rock"
+spacing = 0.5e-3
+shape = { type = "segment", min = 0.0, max = 0.04 }
+
+[numerics]
+continuity = "volume"
+)";
+    std::ofstream(file, std::ios::binary) << text;
+    for (const std::string& command : {"check " + quote(file.string()),
+                                       "run " + quote(file.string()) + " -o " + quote((dir / "out").string())}) {
+        const CliResult r = runCli(dir, command);
+        EXPECT_EQ(r.exitCode, 1) << command << ": " << r.err;
+        EXPECT_NE(r.err.find(fmt::format("{}:{}: key 'material[1]': the initial rates are not finite", file.string(),
+                                         lineOf(text, "name = \"gas\"") - 1)), std::string::npos) << command << ": " << r.err;
+        EXPECT_NE(r.err.find("(material 'gas')"), std::string::npos) << command << ": " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    fs::remove_all(dir);
+}
+
 TEST(BadInputCliCheck, MissingCaseFile) {
     const fs::path dir = freshDir("bad_input_missing");
     const fs::path outDir = dir / "out";
