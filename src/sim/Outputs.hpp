@@ -29,6 +29,8 @@ public:
     const std::filesystem::path& dir() const { return dir_; }
     /// The number of the next snapshot (snap_NNNN).
     int nextSnapshotIndex() const { return snapshotIndex_; }
+    /// The snapshots of the series so far: (time, file relative to the run's folder).
+    const std::vector<std::pair<double, std::string>>& series() const { return pvd_.entries(); }
     /// Bookkeeping for a checkpoint (gauge rows, followed particles, snapshot counter).
     void exportState(CheckpointState& s) const;
     /// Continue after a restart at time t: reload the PVD series (entries after t dropped) and

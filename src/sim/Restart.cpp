@@ -198,8 +198,8 @@ RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const
     }
     checkOutputsState(spec, r.state, name);
     if (r.state.time > endTime * (1 + kTimeRounding))
-        throw std::runtime_error(fmt::format("{}: checkpoint at t = {:.6e} s lies past the case's end_time ({:.6e} s)", name,
-                                             r.state.time, endTime));
+        throw std::runtime_error(fmt::format("{}: checkpoint at t = {} s lies past the case's end_time ({} s)", name,
+                                             r.state.time, endTime));  // every digit: they may differ in the 10th
     return r;
 }
 

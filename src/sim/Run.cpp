@@ -457,6 +457,11 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
                 fmt::print(stderr, "blastsph: removed {} checkpoint{} of later steps from {}: the results after this "
                                    "checkpoint are written again\n",
                            later, later == 1 ? "" : "s", ckptDir.string());
+            // A checkpoint at end_time (a case cut short to it): no step is left, but the end's
+            // snapshot is written all the same, unless the series has it already (a review's restart
+            // wrote none, and into the run's folder removed the later one)
+            const auto& series = out.series();
+            if (next == times.size() && (series.empty() || !atTime(series.back().first, sim.time()))) out.snapshot(sim);
         } else {
             start = sim.conserved();
             out.sampleGauges(sim);

@@ -22,6 +22,9 @@
 #include <system_error>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "io/Checkpoint.hpp"
 #include "io/Vtu.hpp"
 #include "io/VtuReader.hpp"
 #include "sim/Outputs.hpp"
@@ -958,3 +961,44 @@ vtu = false
         EXPECT_EQ(log.find("blastsph: warning: the total energy changed by") != std::string::npos, warned) << log;
     }
 }
+
+// A case cut short to the time of a checkpoint, restarted from it: no step is left, and the end
+// snapshot is written all the same ("0 and end_time are always written"). A review's restart wrote
+// none into a new folder, and into the run's own folder removed the later snapshot and wrote none.
+TEST(Restart, ACheckpointAtTheEndTimeGivesTheEndSnapshot) {
+    const fs::path d = fresh("end_at_checkpoint"), a = d / "a", b = d / "b";
+    const fs::path whole = variantCase(d, {}, "whole.toml");
+    ASSERT_EQ(sh(exe + " run " + whole.string() + " -o " + a.string() + " -q --threads 1 --checkpoint-every 2.5e-6"), 0);
+    std::vector<fs::path> checkpoints;
+    for (const auto& e : fs::directory_iterator(a / "checkpoints")) checkpoints.push_back(e.path());
+    ASSERT_EQ(checkpoints.size(), 1u);
+    blastsph::Particles<1> P;
+    std::vector<blastsph::FlawTable> flaws;
+    blastsph::CheckpointState state;
+    blastsph::readCheckpoint<1>(checkpoints[0], P, flaws, state);
+    ASSERT_GT(state.time, 1e-6);
+    ASSERT_LT(state.time, 3e-6);
+    const fs::path cut = variantCase(d, {{"end_time = 4e-6", fmt::format("end_time = {}", state.time)},
+                                         {"times = [1e-6, 3e-6]", "times = [1e-6]"}}, "cut.toml");
+    for (const fs::path& out : {b, a}) {  // a new folder, then the run's own
+        ASSERT_EQ(sh(exe + " run " + cut.string() + " -o " + out.string() + " -q --threads 1 --restart " +
+                     checkpoints[0].string()), 0) << out;
+        const std::string pvd = slurp(out / "snapshots.pvd");
+        EXPECT_NE(pvd.find(fmt::format("timestep=\"{}\"", state.time)), std::string::npos) << out << "\n" << pvd;
+        std::vector<double> times;
+        for (const auto& e : fs::directory_iterator(out / "snapshots"))
+            if (e.path().extension() == ".vtu") times.push_back(blastsph::readVtu(e.path()).time);
+        std::sort(times.begin(), times.end());
+        ASSERT_FALSE(times.empty()) << out;
+        EXPECT_EQ(times.back(), state.time) << out << ": the end snapshot, and none after it";
+        EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"completed\""), std::string::npos) << out;
+    }
+    // a case ending within rounding of the checkpoint but before it is refused, every digit shown
+    const fs::path before = variantCase(d, {{"end_time = 4e-6", fmt::format("end_time = {}", state.time * (1 - 1e-11))},
+                                            {"times = [1e-6, 3e-6]", "times = [1e-6]"}}, "before.toml");
+    const auto [rc, log] = runLogged(before.string() + " -o " + (d / "c").string() + " -q --restart " +
+                                     checkpoints[0].string(), d / "before.log");
+    EXPECT_EQ(rc, 1) << log;
+    EXPECT_NE(log.find(fmt::format("checkpoint at t = {} s lies past the case's end_time", state.time)), std::string::npos) << log;
+}
+
