@@ -5,22 +5,28 @@
 
 namespace blastsph {
 
+// A point on a round shape's rim is inside (README), also where rounding puts a lattice point on
+// it a hair outside: the squared radius is widened by 1e-9 of itself, 5e-10 of the radius (a
+// review's disc at (0.5, 0.5) mm of radius 5 mm on a 1 mm lattice kept 2 of its 4 rim points on the
+// axes, an asymmetric charge of 79 particles instead of 81).
+static double rimSquared(double radius) { return radius * radius * (1 + 1e-9); }
+
 bool Shape::contains(const Vec3& p) const {
     switch (type) {
         case Type::Segment:
         case Type::Box:
             return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
         case Type::Disc:
-            return (p.head<2>() - center.head<2>()).squaredNorm() <= radius * radius;
+            return (p.head<2>() - center.head<2>()).squaredNorm() <= rimSquared(radius);
         case Type::Sphere:
-            return (p - center).squaredNorm() <= radius * radius;
+            return (p - center).squaredNorm() <= rimSquared(radius);
         case Type::Cylinder: {
             if (lo.head<2>() == hi.head<2>())  // along z: the same arithmetic as before inclined axes
-                return (p.head<2>() - lo.head<2>()).squaredNorm() <= radius * radius && p.z() >= lo.z() &&
+                return (p.head<2>() - lo.head<2>()).squaredNorm() <= rimSquared(radius) && p.z() >= lo.z() &&
                        p.z() <= hi.z();
             const Vec3 d = hi - lo, r = p - lo;
             const double t = r.dot(d) / d.squaredNorm();  // position along the axis, 0 at start, 1 at end
-            return t >= 0.0 && t <= 1.0 && (r - t * d).squaredNorm() <= radius * radius;
+            return t >= 0.0 && t <= 1.0 && (r - t * d).squaredNorm() <= rimSquared(radius);
         }
         case Type::Union:
             for (const auto& c : children)

@@ -1651,6 +1651,22 @@ TEST_F(CaseReaderTest, CylinderWithZMaxNotAboveZMin) {
     }
 }
 
+// A point on a round shape's rim is inside, also where rounding puts it a hair outside: a disc
+// centred on a lattice point with a radius of 5 spacings holds its 12 rim points (on the axes and at
+// (3, 4)-type offsets), 81 particles, symmetric (a review found 79: two of the four axis points lost).
+TEST_F(CaseReaderTest, RoundShapesHoldTheirRimPoints) {
+    const auto count = [&](const std::string& shape, int dim) {
+        const std::string text = gasHead(dim) + "\n[[region]]\nmaterial = \"air\"\nspacing = 1e-3\nshape = " + shape + "\n";
+        const CaseSpec c = readCase(write("rim.toml", text));
+        return dim == 2 ? setupParticles<2>(c).size() : setupParticles<3>(c).size();
+    };
+    EXPECT_EQ(count("{ type = \"disc\", center = [0.5e-3, 0.5e-3], radius = 5e-3 }", 2), 81u);
+    EXPECT_EQ(count("{ type = \"disc\", center = [1.5e-3, -2.5e-3], radius = 5e-3 }", 2), 81u);
+    EXPECT_EQ(count("{ type = \"cylinder\", center = [0.5e-3, 0.5e-3], radius = 5e-3, z_min = 0.0, z_max = 2e-3 }", 3), 162u);
+    // a sphere of radius 3 spacings about a lattice point: 123 points with i^2 + j^2 + k^2 <= 9
+    EXPECT_EQ(count("{ type = \"sphere\", center = [0.5e-3, 0.5e-3, 0.5e-3], radius = 3e-3 }", 3), 123u);
+}
+
 // A cylinder along any axis, from the centre of one end disc to the other's: what it holds and its
 // bounds, against the geometry (a point is inside when its projection on the axis falls between
 // the ends and it lies within the radius of the axis).
