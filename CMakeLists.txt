@@ -57,6 +57,7 @@ set(BLASTSPH_CORE_SOURCES
   src/io/Checkpoint.cpp
   src/sim/Setup.cpp
   src/sim/Charges.cpp
+  src/sim/DeckedLighting.cpp
   src/sim/SetupReport.cpp
   src/sim/Simulation.cpp
   src/sim/ParticleState.cpp

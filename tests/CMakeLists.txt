@@ -26,6 +26,7 @@ set(BLASTSPH_UNIT_TESTS
   test_solid_eos
   test_directory_lock
   test_interface_stress
+  test_decked_lighting
 )
 foreach(t ${BLASTSPH_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

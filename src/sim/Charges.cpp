@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 
@@ -23,14 +24,13 @@ struct CellHash {
 
 }  // namespace
 
-std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<double>& spacing,
-                                  const std::vector<bool>& isExplosive, double linkFactor) {
+void forEachLink(const std::vector<Vec3>& x, const std::vector<double>& spacing, const std::vector<bool>& isMember,
+                 double linkFactor, const std::function<void(std::size_t, std::size_t)>& f) {
     const std::size_t n = x.size();
-    std::vector<int> charge(n, -1);
     double maxSpacing = 0;
     for (std::size_t a = 0; a < n; ++a)
-        if (isExplosive[a]) maxSpacing = std::max(maxSpacing, spacing[a]);
-    if (maxSpacing == 0) return charge;
+        if (isMember[a]) maxSpacing = std::max(maxSpacing, spacing[a]);
+    if (maxSpacing == 0) return;
     // cells of side linkFactor * maxSpacing: every link lies within one cell of its ends
     const double cell = linkFactor * maxSpacing;
     auto cellOf = [&](const Vec3& p) {
@@ -39,10 +39,9 @@ std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<
     };
     std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, CellHash> cells;
     for (std::size_t a = 0; a < n; ++a)
-        if (isExplosive[a]) cells[cellOf(x[a])].push_back(a);
-    UnionFind uf(n);
+        if (isMember[a]) cells[cellOf(x[a])].push_back(a);
     for (std::size_t a = 0; a < n; ++a) {
-        if (!isExplosive[a]) continue;
+        if (!isMember[a]) continue;
         const Eigen::Vector3i c = cellOf(x[a]);
         for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
@@ -52,10 +51,18 @@ std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<
                     for (std::size_t b : it->second) {
                         if (b <= a) continue;
                         const double link = linkFactor * std::max(spacing[a], spacing[b]);
-                        if ((x[a] - x[b]).squaredNorm() <= link * link * (1 + 1e-12)) uf.unite(a, b);
+                        if ((x[a] - x[b]).squaredNorm() <= link * link * (1 + 1e-12)) f(a, b);
                     }
                 }
     }
+}
+
+std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<double>& spacing,
+                                  const std::vector<bool>& isExplosive, double linkFactor) {
+    const std::size_t n = x.size();
+    std::vector<int> charge(n, -1);
+    UnionFind uf(n);
+    forEachLink(x, spacing, isExplosive, linkFactor, [&](std::size_t a, std::size_t b) { uf.unite(a, b); });
     std::vector<int> number(n, -1);
     int next = 0;
     for (std::size_t a = 0; a < n; ++a) {

@@ -6,6 +6,7 @@
 // of an elongated charge.
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "core/BlastHole.hpp"
@@ -22,6 +23,11 @@ namespace blastsph {
 /// Charges are numbered in the order of their first point.
 std::vector<int> explosiveCharges(const std::vector<Vec3>& x, const std::vector<double>& spacing,
                                   const std::vector<bool>& isExplosive, double linkFactor = 1.8);
+
+/// Calls f(a, b) once for each pair a < b of member points that explosiveCharges links (no farther
+/// apart than linkFactor times the larger of their spacings).
+void forEachLink(const std::vector<Vec3>& x, const std::vector<double>& spacing, const std::vector<bool>& isMember,
+                 double linkFactor, const std::function<void(std::size_t, std::size_t)>& f);
 
 /// A charge as a blast hole (core/BlastHole.hpp). In 3D a long charge is a cylindrical hole: its
 /// axis is the unit principal axis of its mass distribution (the eigenvector of the largest

@@ -2,6 +2,7 @@
 
 #include "material/GradyKipp.hpp"
 #include "sim/Charges.hpp"
+#include "sim/DeckedLighting.hpp"
 #include "sim/SetupReport.hpp"
 
 #include <algorithm>
@@ -148,6 +149,41 @@ static void checkParticleMemory(const CaseSpec& spec) {
                                  total, count[k], total * perParticle / 1e9, perParticle, memory / 1e9));
 }
 
+/// The decks of the charges made of several explosives: the connected sets of one explosive's
+/// particles within such a charge, numbered from 0; -1 for every other particle (a charge of one
+/// explosive is lit in straight lines, physics.md's t_b, bitwise as before decks were lit apart).
+template <int D>
+static std::vector<int> decksOfDeckedCharges(const Particles<D>& P, const std::vector<int>& chargeOf,
+                                             const std::vector<bool>& explosive, const std::vector<Vec3>& x) {
+    const int charges = chargeOf.empty() ? 0 : *std::max_element(chargeOf.begin(), chargeOf.end()) + 1;
+    std::vector<int> firstMaterial(static_cast<std::size_t>(std::max(charges, 0)), -1);
+    std::vector<bool> decked(firstMaterial.size(), false);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        if (chargeOf[a] < 0) continue;
+        int& m = firstMaterial[static_cast<std::size_t>(chargeOf[a])];
+        if (m < 0) m = P.material[a];
+        else if (m != P.material[a]) decked[static_cast<std::size_t>(chargeOf[a])] = true;
+    }
+    std::vector<int> deckOf(P.size(), -1);
+    int decks = 0;
+    for (int m = 0; m <= *std::max_element(P.material.begin(), P.material.end()); ++m) {
+        std::vector<bool> ofM(P.size());
+        bool any = false;
+        for (std::size_t a = 0; a < P.size(); ++a)
+            any |= ofM[a] = explosive[a] && P.material[a] == m && decked[static_cast<std::size_t>(chargeOf[a])];
+        if (!any) continue;
+        const std::vector<int> part = explosiveCharges(x, P.spacing, ofM);
+        int most = -1;
+        for (std::size_t a = 0; a < P.size(); ++a)
+            if (part[a] >= 0) {
+                deckOf[a] = decks + part[a];
+                most = std::max(most, part[a]);
+            }
+        decks += most + 1;
+    }
+    return deckOf;
+}
+
 template <int D>
 Particles<D> setupParticles(const CaseSpec& spec) {
     checkParticleMemory<D>(spec);
@@ -249,10 +285,14 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     // charge (the connected explosive particles, sim/Charges.hpp) of the nearest one:
     // t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators of that charge, so separate holes fire
     // at their own times. d_k = |x - x_k| for a point detonator, |(x - x_k) . n_k| for a plane
-    // one; D_CJ is the particle's own explosive's (a decked charge of two explosives).
+    // one. In a charge of several explosives (a decked charge) the straight line lights only the
+    // detonator's own deck; the others are lit by the front's first arrival (sim/DeckedLighting.hpp).
     std::vector<Vec3> x;
     std::vector<bool> explosive;
     const std::vector<int> chargeOf = particleCharges<D>(spec, P, x, explosive);
+    const std::vector<int> deckOf = decksOfDeckedCharges(P, chargeOf, explosive, x);
+    std::vector<LightingSource> sources;
+    std::vector<int> sourceOf(P.size(), -1);
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const auto& d = spec.detonators[k];
         std::size_t nearest = P.size();
@@ -273,13 +313,21 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                                          P.spacing[nearest]));
         const int charge = chargeOf[nearest];
         const bool plane = d.normal.squaredNorm() > 0;
+        sources.push_back(LightingSource{d.position, plane ? Vec3(d.normal) : Vec3::Zero(), d.time, deckOf[nearest]});
         for (std::size_t a = 0; a < P.size(); ++a)
-            if (chargeOf[a] == charge) {
+            if (chargeOf[a] == charge && deckOf[a] == deckOf[nearest]) {  // -1 == -1 in a charge of one explosive
                 const Vec3 r = x[a] - d.position;
                 const double dist = plane ? std::abs(r.dot(d.normal)) : r.norm();
                 const double Dcj = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
+                if (d.time + dist / Dcj < P.burnTime[a]) sourceOf[a] = static_cast<int>(sources.size() - 1);
                 P.burnTime[a] = std::min(P.burnTime[a], d.time + dist / Dcj);
             }
+    }
+    if (std::any_of(deckOf.begin(), deckOf.end(), [](int k) { return k >= 0; })) {
+        std::vector<double> speed(P.size(), 0.0);
+        for (std::size_t a = 0; a < P.size(); ++a)
+            if (deckOf[a] >= 0) speed[a] = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
+        firstArrivalTimes(x, P.spacing, deckOf, speed, sources, sourceOf, P.burnTime);
     }
     // A charge without a detonator would never burn: unreacted explosive without pressure.
     for (std::size_t a = 0; a < P.size(); ++a)

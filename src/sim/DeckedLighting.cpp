@@ -1,0 +1,55 @@
+// First-arrival lighting times of a decked charge (see DeckedLighting.hpp): Dijkstra's algorithm
+// over the charge's lattice links, each particle carrying the source of its time.
+#include "sim/DeckedLighting.hpp"
+
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <utility>
+
+#include "sim/Charges.hpp"
+
+namespace blastsph {
+
+void firstArrivalTimes(const std::vector<Vec3>& x, const std::vector<double>& spacing, const std::vector<int>& deckOf,
+                       const std::vector<double>& speed, std::vector<LightingSource>& sources,
+                       std::vector<int>& sourceOf, std::vector<double>& burnTime, double linkFactor) {
+    const std::size_t n = x.size();
+    std::vector<bool> member(n);
+    for (std::size_t a = 0; a < n; ++a) member[a] = deckOf[a] >= 0;
+    std::vector<std::vector<std::size_t>> links(n);
+    forEachLink(x, spacing, member, linkFactor, [&](std::size_t a, std::size_t b) {
+        links[a].push_back(b);
+        links[b].push_back(a);
+    });
+    using Entry = std::pair<double, std::size_t>;  // (time, particle): the earliest first
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> front;
+    for (std::size_t a = 0; a < n; ++a)
+        if (member[a] && std::isfinite(burnTime[a])) front.emplace(burnTime[a], a);
+    while (!front.empty()) {
+        const auto [t, a] = front.top();
+        front.pop();
+        if (t > burnTime[a]) continue;  // reached earlier since it was queued
+        const int s = sourceOf[a];
+        for (std::size_t b : links[a]) {
+            double tb;
+            int sb = s;
+            if (deckOf[b] == sources[static_cast<std::size_t>(s)].deck) {
+                tb = sources[static_cast<std::size_t>(s)].time + sources[static_cast<std::size_t>(s)].distance(x[b]) / speed[b];
+            } else {  // into another deck: the front goes on from the particle it reaches
+                tb = t + (x[b] - x[a]).norm() * 0.5 * (1.0 / speed[a] + 1.0 / speed[b]);
+                sb = -1;
+            }
+            if (!(tb < burnTime[b])) continue;
+            if (sb < 0) {
+                sources.push_back(LightingSource{x[b], Vec3::Zero(), tb, deckOf[b]});
+                sb = static_cast<int>(sources.size() - 1);
+            }
+            burnTime[b] = tb;
+            sourceOf[b] = sb;
+            front.emplace(tb, b);
+        }
+    }
+}
+
+}  // namespace blastsph
