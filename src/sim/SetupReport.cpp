@@ -77,17 +77,24 @@ void chargeWarnings(const CaseSpec& spec, const Particles<D>& initial, std::vect
         hi[c] = hi[c].cwiseMax(x[a] + margin);
     }
     if (!rock) return;
-    std::vector<bool> touches(charges, false);
+    // the nearest rock particle to each charge's box (widened by 1.5 spacings): 0 where one lies in it
+    std::vector<double> nearestRock(charges, 1e300);
     for (std::size_t a = 0; a < initial.size(); ++a)
         if (spec.materials[initial.material[a]].isSolid())
-            for (int c = 0; c < charges; ++c)
-                touches[c] = touches[c] || ((x[a].array() >= lo[c].array()).all() && (x[a].array() <= hi[c].array()).all());
+            for (int c = 0; c < charges; ++c) {
+                const Vec3 outside = (lo[c] - x[a]).cwiseMax(x[a] - hi[c]).cwiseMax(0.0);
+                nearestRock[c] = std::min(nearestRock[c], outside.norm());
+            }
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
         const std::size_t a = nearestParticle<D>(initial, spec.detonators[k].position);
-        if (chargeOf[a] >= 0 && !touches[static_cast<std::size_t>(chargeOf[a])])
+        if (chargeOf[a] < 0) continue;
+        const double gap = nearestRock[static_cast<std::size_t>(chargeOf[a])];
+        if (gap > 0)
             warnings.push_back(fmt::format("{}:{}: key 'detonator[{}].position': the charge it lights touches no rock "
-                                           "(none within 1.5 spacings of it): a hole beside the block?",
-                                           spec.file.string(), spec.detonators[k].line, k));
+                                           "(none within 1.5 spacings of it; the nearest lies {:.3g} mm beyond): a hole "
+                                           "beside the block, or a decoupled charge (a void or a gas between charge and "
+                                           "wall, which the products cross before they reach the rock)?",
+                                           spec.file.string(), spec.detonators[k].line, k, gap * 1e3));
     }
 }
 

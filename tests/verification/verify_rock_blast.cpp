@@ -54,6 +54,7 @@ TEST(BlastDesign, AChargeTouchingNoRockWarns) {
     ASSERT_EQ(w.size(), 1u);
     EXPECT_NE(w[0].find(fmt::format(":{}: key 'detonator[1].position': the charge it lights touches no rock",
                                     spec.detonators[1].line)), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("mm beyond): a hole beside the block, or a decoupled charge"), std::string::npos) << w[0];
 }
 
 TEST(BlastDesign, JointWeakensTheFlawsOfItsBand) {
