@@ -113,7 +113,7 @@ void writeFilesAtomically(const std::vector<AtomicWrite>& files) {
         removeTemporaries(0);
         throw;
     }
-    // one flush to disk per file system holding a folder, before any file is replaced
+    // one flush to disk (of the file system holding it) per folder, before any file is replaced
     for (std::size_t k = 0; k < folders.size(); ++k) {
         const int dfd = ::open(folders[k].c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
         const int err = dfd < 0 ? errno : ::syncfs(dfd) != 0 ? errno : 0;

@@ -251,7 +251,7 @@ static RegionSpec readRegion(const TomlTable& t, const CaseSpec& c) {
     r.spacing = t.positive("spacing");
     r.hFactor = t.positive("h_factor", 1.2);
     if (r.hFactor < kMinHFactor || r.hFactor > kMaxHFactor)
-        t.fail("h_factor", fmt::format("must lie in [{}, {}] (h0 = h_factor * spacing; below {} the kernel sum over the "
+        t.fail("h_factor", fmt::format("must lie in [{}, {}] (h0 = h_factor * spacing; below {} the kernel sum over a 3D "
                                        "lattice is more than 5% off 1, and at 0.5 a particle reaches no neighbour; above {} "
                                        "it has thousands)", kMinHFactor, kMaxHFactor, kMinHFactor, kMaxHFactor));
     r.shape = readShape(t.table("shape"), c.dim);

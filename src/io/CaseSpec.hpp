@@ -52,7 +52,7 @@ struct GaugeSpec {
 /// open gap: no rock particle is placed within aperture/2 of the plane, so the gap's faces are
 /// free surfaces until they close (docs/design.md, "Joints").
 inline constexpr int kMaxOpenJoints = 30;  ///< joints with an aperture in one case
-/// h0 / spacing: below it the cubic spline summed over a lattice is off from 1 by more than 5% (3D: 3.9% at
+/// h0 / spacing: below it the cubic spline summed over a lattice is off from 1 by more than 5% (3D: 3.8% at
 /// 0.8, 56% at 0.6; 2D 31% at 0.6), and at 0.5 the kernel (radius 2h) reaches no neighbour
 inline constexpr double kMinHFactor = 0.8;
 inline constexpr double kMaxHFactor = 10.0;

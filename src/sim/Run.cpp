@@ -461,7 +461,10 @@ static RunResult runDim(const CaseSpec& spec, const RunOptions& opt) {
             // snapshot is written all the same, unless the series has it already (a review's restart
             // wrote none, and into the run's folder removed the later one)
             const auto& series = out.series();
-            if (next == times.size() && (series.empty() || !atTime(series.back().first, sim.time()))) out.snapshot(sim);
+            if (next == times.size() && (series.empty() || !atTime(series.back().first, sim.time()))) {
+                out.sampleGauges(sim, true);  // end_time always gets a row (none if the checkpoint's step has one)
+                out.snapshot(sim);
+            }
         } else {
             start = sim.conserved();
             out.sampleGauges(sim);

@@ -149,32 +149,36 @@ static void checkParticleMemory(const CaseSpec& spec) {
                                  total, count[k], total * perParticle / 1e9, perParticle, memory / 1e9));
 }
 
-/// The decks of the charges made of several explosives: the connected sets of one explosive's
-/// particles within such a charge, numbered from 0; -1 for every other particle (a charge of one
-/// explosive is lit in straight lines, physics.md's t_b, bitwise as before decks were lit apart).
-template <int D>
-static std::vector<int> decksOfDeckedCharges(const Particles<D>& P, const std::vector<int>& chargeOf,
-                                             const std::vector<bool>& explosive, const std::vector<Vec3>& x) {
-    const int charges = chargeOf.empty() ? 0 : *std::max_element(chargeOf.begin(), chargeOf.end()) + 1;
-    std::vector<int> firstMaterial(static_cast<std::size_t>(std::max(charges, 0)), -1);
-    std::vector<bool> decked(firstMaterial.size(), false);
-    for (std::size_t a = 0; a < P.size(); ++a) {
+/// The decks of the charges made of explosives of several detonation speeds (`speed`: each
+/// explosive particle's D_CJ): the connected sets of particles of one speed within such a charge,
+/// numbered from 0; -1 for every other particle (a charge of one speed, two [[material]] tables of
+/// one explosive among them, is lit in straight lines, physics.md's t_b, bitwise as before decks).
+static std::vector<int> decksOfDeckedCharges(const std::vector<int>& chargeOf, const std::vector<double>& speed,
+                                             const std::vector<Vec3>& x, const std::vector<double>& spacing) {
+    const std::size_t n = chargeOf.size();
+    const int charges = n == 0 ? 0 : *std::max_element(chargeOf.begin(), chargeOf.end()) + 1;
+    std::vector<double> firstSpeed(static_cast<std::size_t>(std::max(charges, 0)), 0.0);
+    std::vector<bool> decked(firstSpeed.size(), false);
+    std::vector<double> speeds;  // those of decked charges, each once
+    for (std::size_t a = 0; a < n; ++a) {
         if (chargeOf[a] < 0) continue;
-        int& m = firstMaterial[static_cast<std::size_t>(chargeOf[a])];
-        if (m < 0) m = P.material[a];
-        else if (m != P.material[a]) decked[static_cast<std::size_t>(chargeOf[a])] = true;
+        const auto c = static_cast<std::size_t>(chargeOf[a]);
+        if (firstSpeed[c] == 0) firstSpeed[c] = speed[a];
+        else if (firstSpeed[c] != speed[a]) decked[c] = true;
     }
-    std::vector<int> deckOf(P.size(), -1);
+    for (std::size_t a = 0; a < n; ++a)
+        if (chargeOf[a] >= 0 && decked[static_cast<std::size_t>(chargeOf[a])] &&
+            std::find(speeds.begin(), speeds.end(), speed[a]) == speeds.end())
+            speeds.push_back(speed[a]);
+    std::vector<int> deckOf(n, -1);
     int decks = 0;
-    for (int m = 0; m <= *std::max_element(P.material.begin(), P.material.end()); ++m) {
-        std::vector<bool> ofM(P.size());
-        bool any = false;
-        for (std::size_t a = 0; a < P.size(); ++a)
-            any |= ofM[a] = explosive[a] && P.material[a] == m && decked[static_cast<std::size_t>(chargeOf[a])];
-        if (!any) continue;
-        const std::vector<int> part = explosiveCharges(x, P.spacing, ofM);
+    for (double v : speeds) {
+        std::vector<bool> ofV(n);
+        for (std::size_t a = 0; a < n; ++a)
+            ofV[a] = chargeOf[a] >= 0 && decked[static_cast<std::size_t>(chargeOf[a])] && speed[a] == v;
+        const std::vector<int> part = explosiveCharges(x, spacing, ofV);
         int most = -1;
-        for (std::size_t a = 0; a < P.size(); ++a)
+        for (std::size_t a = 0; a < n; ++a)
             if (part[a] >= 0) {
                 deckOf[a] = decks + part[a];
                 most = std::max(most, part[a]);
@@ -290,7 +294,10 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     std::vector<Vec3> x;
     std::vector<bool> explosive;
     const std::vector<int> chargeOf = particleCharges<D>(spec, P, x, explosive);
-    const std::vector<int> deckOf = decksOfDeckedCharges(P, chargeOf, explosive, x);
+    std::vector<double> speed(P.size(), 0.0);  // D_CJ of each explosive particle
+    for (std::size_t a = 0; a < P.size(); ++a)
+        if (explosive[a]) speed[a] = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
+    const std::vector<int> deckOf = decksOfDeckedCharges(chargeOf, speed, x, P.spacing);
     std::vector<LightingSource> sources;
     std::vector<int> sourceOf(P.size(), -1);
     for (std::size_t k = 0; k < spec.detonators.size(); ++k) {
@@ -313,22 +320,27 @@ Particles<D> setupParticles(const CaseSpec& spec) {
                                          P.spacing[nearest]));
         const int charge = chargeOf[nearest];
         const bool plane = d.normal.squaredNorm() > 0;
-        sources.push_back(LightingSource{d.position, plane ? Vec3(d.normal) : Vec3::Zero(), d.time, deckOf[nearest]});
-        for (std::size_t a = 0; a < P.size(); ++a)
-            if (chargeOf[a] == charge && deckOf[a] == deckOf[nearest]) {  // -1 == -1 in a charge of one explosive
-                const Vec3 r = x[a] - d.position;
-                const double dist = plane ? std::abs(r.dot(d.normal)) : r.norm();
-                const double Dcj = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
-                if (d.time + dist / Dcj < P.burnTime[a]) sourceOf[a] = static_cast<int>(sources.size() - 1);
-                P.burnTime[a] = std::min(P.burnTime[a], d.time + dist / Dcj);
-            }
+        // the decks it lights in straight lines: a point detonator its own, a plane one every deck it
+        // meets (a particle within half a spacing of the plane); -1, the whole charge, for one explosive
+        std::vector<int> litDecks{deckOf[nearest]};
+        for (std::size_t a = 0; plane && deckOf[nearest] >= 0 && a < P.size(); ++a)
+            if (chargeOf[a] == charge && std::abs((x[a] - d.position).dot(d.normal)) <= 0.5 * P.spacing[a] * (1 + 1e-9) &&
+                std::find(litDecks.begin(), litDecks.end(), deckOf[a]) == litDecks.end())
+                litDecks.push_back(deckOf[a]);
+        for (const int deck : litDecks) {
+            sources.push_back(LightingSource{d.position, plane ? Vec3(d.normal) : Vec3::Zero(), d.time, deck});
+            for (std::size_t a = 0; a < P.size(); ++a)
+                if (chargeOf[a] == charge && deckOf[a] == deck) {
+                    const Vec3 r = x[a] - d.position;
+                    const double dist = plane ? std::abs(r.dot(d.normal)) : r.norm();
+                    const double Dcj = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
+                    if (d.time + dist / Dcj < P.burnTime[a]) sourceOf[a] = static_cast<int>(sources.size() - 1);
+                    P.burnTime[a] = std::min(P.burnTime[a], d.time + dist / Dcj);
+                }
+        }
     }
-    if (std::any_of(deckOf.begin(), deckOf.end(), [](int k) { return k >= 0; })) {
-        std::vector<double> speed(P.size(), 0.0);
-        for (std::size_t a = 0; a < P.size(); ++a)
-            if (deckOf[a] >= 0) speed[a] = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
+    if (std::any_of(deckOf.begin(), deckOf.end(), [](int k) { return k >= 0; }))
         firstArrivalTimes(x, P.spacing, deckOf, speed, sources, sourceOf, P.burnTime);
-    }
     // A charge without a detonator would never burn: unreacted explosive without pressure.
     for (std::size_t a = 0; a < P.size(); ++a)
         if (explosive[a] && !std::isfinite(P.burnTime[a])) {

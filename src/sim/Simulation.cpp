@@ -175,12 +175,14 @@ void Simulation<D>::checkState() const {
     for (std::size_t a = 0; a < n; ++a)
         if (badRate(a)) firstBadRate = std::min(firstBadRate, a);
     if (firstBadRate < n) {
-        // The rates of a particle's neighbours are as bad as its own: name the one of largest pressure
-        // among them, whatever the storage order (a review's check named the rock beside a gas at
-        // 1e308 Pa, and its run the gas).
+        // The rates of a particle's neighbours are as bad as its own: name the one whose own term of
+        // the momentum equation, |p| / rho^2, is the largest among them, whatever the storage order (a
+        // review's check named the rock beside a gas at 1e308 Pa, and its run the gas; by |p| alone
+        // a gas at 1e-290 kg/m^3 beside an ordinary one left the ordinary one blamed).
+        const auto term = [&](std::size_t a) { return std::abs(P_.p[a]) / (P_.rho[a] * P_.rho[a]); };
         std::size_t worst = firstBadRate;
         for (std::size_t a = firstBadRate + 1; a < n; ++a)
-            if (badRate(a) && std::abs(P_.p[a]) > std::abs(P_.p[worst])) worst = a;
+            if (badRate(a) && term(a) > term(worst)) worst = a;
         throw materialError(worst, "the initial rates are not finite: " + describe(worst, "a NaN or infinite rate") +
                                        ": the material's or region's density, energy or moduli are out of range");
     }

@@ -19,6 +19,7 @@
 #include "../support/CaseFile.hpp"
 #include "io/CaseSpec.hpp"
 #include "sim/Setup.hpp"
+#include <Eigen/Core>
 
 using namespace blastsph;
 
@@ -29,7 +30,8 @@ constexpr double kTntD = 6930.0, kEmulsionD = 5500.0;  // data/explosives: D_CJ
 /// A case of two decks of `spacing` in `dim` dimensions: `lower` below y (x in 1D) = 15 mm, `upper`
 /// above it, lit at `detonator`.
 CaseSpec decked(int dim, const std::string& lower, const std::string& upper, const std::string& detonator,
-                const std::string& lowerShape, const std::string& upperShape, double spacing) {
+                const std::string& lowerShape, const std::string& upperShape, double spacing,
+                const std::string& more = "") {
     const std::string text = fmt::format(R"([case]
 name = "decked"
 dimension = {}
@@ -43,6 +45,10 @@ file = "data/explosives/tnt.toml"
 name = "emulsion"
 file = "data/explosives/emulsion.toml"
 
+[[material]]
+name = "booster"
+file = "data/explosives/tnt.toml"
+
 [[region]]
 material = "{}"
 spacing = {}
@@ -55,7 +61,7 @@ shape = {}
 
 [[detonator]]
 position = {}
-)", dim, lower, spacing, lowerShape, upper, spacing, upperShape, detonator);
+{})", dim, lower, spacing, lowerShape, upper, spacing, upperShape, detonator, more);
     const std::string file = ::testing::TempDir() + "decked_lighting.toml";
     std::ofstream(file) << text;
     return test::readCaseAndRemove(file);
@@ -119,10 +125,57 @@ TEST(DeckedLighting, TwoDimensionalDecksRefractAsFermatsPrincipleSays) {
     EXPECT_GT(straightWorst, 0.15e-6);
 }
 
+// One explosive in two [[material]] tables (to tell a booster from its column in the output) is
+// one speed: the straight line, bitwise.
 TEST(DeckedLighting, AChargeOfOneExplosiveKeepsTheStraightLine) {
-    const CaseSpec spec = decked(2, "tnt", "tnt", "[0.0, 0.0]", "{ type = \"box\", min = [-0.01, 0.0], max = [0.01, 0.005] }",
-                                 "{ type = \"box\", min = [-0.01, 0.005], max = [0.01, 0.015] }", 2.5e-4);
+    for (const char* upper : {"tnt", "booster"}) {
+        const CaseSpec spec = decked(2, "tnt", upper, "[0.0, 0.0]", "{ type = \"box\", min = [-0.01, 0.0], max = [0.01, 0.005] }",
+                                     "{ type = \"box\", min = [-0.01, 0.005], max = [0.01, 0.015] }", 2.5e-4);
+        const Particles<2> P = setupParticles<2>(spec);
+        for (std::size_t a = 0; a < P.size(); ++a)
+            EXPECT_EQ(P.burnTime[a], P.x[a].norm() / kTntD) << upper << ": " << P.x[a].transpose();  // bitwise
+    }
+}
+
+// A plane detonator lights every deck it meets at once (a review found only the deck beside its
+// position lit so, the other 1.8 us late): TNT and emulsion side by side, the plane y = 0 along
+// their bottoms. In the emulsion the first arrival is the sooner of its own straight line, y /
+// D_emulsion, and the head wave from the faster TNT beside it: min over y' of y' / D_TNT +
+// |(s, y - y')| / D_emulsion at a distance s from the boundary (Fermat again). A separate charge
+// of one explosive, lit by its own detonator, keeps the straight line bitwise.
+TEST(DeckedLighting, APlaneDetonatorLightsEveryDeckItMeets) {
+    const double dx = 2.5e-4;
+    const CaseSpec spec = decked(2, "tnt", "emulsion", "[0.0, 0.0]\nnormal = [0.0, 1.0]",
+                                 "{ type = \"box\", min = [-0.01, 0.0], max = [0.0, 0.015] }",
+                                 "{ type = \"box\", min = [0.0, 0.0], max = [0.01, 0.015] }", dx,
+                                 "\n[[region]]\nmaterial = \"tnt\"\nspacing = 2.5e-4\n"
+                                 "shape = { type = \"box\", min = [0.02, 0.0], max = [0.025, 0.005] }\n"
+                                 "\n[[detonator]]\nposition = [0.02, 0.0]\ntime = 1e-6\n");
     const Particles<2> P = setupParticles<2>(spec);
-    for (std::size_t a = 0; a < P.size(); ++a)
-        EXPECT_EQ(P.burnTime[a], P.x[a].norm() / kTntD) << P.x[a].transpose();  // bitwise
+    double worst = 0;
+    int separate = 0;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const double x = P.x[a][0], y = P.x[a][1];
+        if (x > 0.015) {  // the separate charge
+            EXPECT_EQ(P.burnTime[a], 1e-6 + (P.x[a] - Eigen::Vector2d(0.02, 0.0)).norm() / kTntD) << x << ", " << y;
+            ++separate;
+            continue;
+        }
+        if (x < 0) {  // the TNT: the plane's straight line
+            EXPECT_NEAR(P.burnTime[a], y / kTntD, 1e-12 * y / kTntD) << x << ", " << y;
+            continue;
+        }
+        const auto through = [&](double yp) { return yp / kTntD + std::hypot(x, y - yp) / kEmulsionD; };
+        double lo = 0, hi = y;
+        for (int i = 0; i < 200; ++i) {
+            const double m1 = lo + 0.382 * (hi - lo), m2 = lo + 0.618 * (hi - lo);
+            if (through(m1) < through(m2)) hi = m2;
+            else lo = m1;
+        }
+        const double expected = std::min(y / kEmulsionD, through(0.5 * (lo + hi)));
+        worst = std::max(worst, std::abs(P.burnTime[a] - expected));
+    }
+    EXPECT_EQ(separate, 20 * 20);
+    std::printf("plane: worst %.3f ns\n", worst * 1e9);
+    EXPECT_LT(worst, 0.5 * dx / kEmulsionD) << "worst " << worst * 1e9 << " ns";
 }

@@ -966,8 +966,11 @@ vtu = false
 // snapshot is written all the same ("0 and end_time are always written"). A review's restart wrote
 // none into a new folder, and into the run's own folder removed the later snapshot and wrote none.
 TEST(Restart, ACheckpointAtTheEndTimeGivesTheEndSnapshot) {
-    const fs::path d = fresh("end_at_checkpoint"), a = d / "a", b = d / "b";
-    const fs::path whole = variantCase(d, {}, "whole.toml");
+    const fs::path d = fresh("end_at_checkpoint"), a = d / "a", b = d / "b", u = d / "uninterrupted";
+    // gauges sampled every 0.4 us: the checkpoint's step is not the first of its interval, so the
+    // end time's row is the restart's to write (a review found it missing)
+    const Edits sampled = {{"times = [1e-6, 3e-6]", "times = [1e-6, 3e-6]\ngauge_every = 0.4e-6"}};
+    const fs::path whole = variantCase(d, sampled, "whole.toml");
     ASSERT_EQ(sh(exe + " run " + whole.string() + " -o " + a.string() + " -q --threads 1 --checkpoint-every 2.5e-6"), 0);
     std::vector<fs::path> checkpoints;
     for (const auto& e : fs::directory_iterator(a / "checkpoints")) checkpoints.push_back(e.path());
@@ -979,7 +982,10 @@ TEST(Restart, ACheckpointAtTheEndTimeGivesTheEndSnapshot) {
     ASSERT_GT(state.time, 1e-6);
     ASSERT_LT(state.time, 3e-6);
     const fs::path cut = variantCase(d, {{"end_time = 4e-6", fmt::format("end_time = {}", state.time)},
-                                         {"times = [1e-6, 3e-6]", "times = [1e-6]"}}, "cut.toml");
+                                         {"times = [1e-6, 3e-6]", "times = [1e-6]\ngauge_every = 0.4e-6"}}, "cut.toml");
+    ASSERT_EQ(sh(exe + " run " + cut.string() + " -o " + u.string() + " -q --threads 1"), 0);
+    const std::string gaugeRows = slurp(u / "gauges" / "x50mm.csv");
+    ASSERT_NE(gaugeRows.find(fmt::format("\n{},", state.time)), std::string::npos) << "the uninterrupted run's end row";
     for (const fs::path& out : {b, a}) {  // a new folder, then the run's own
         ASSERT_EQ(sh(exe + " run " + cut.string() + " -o " + out.string() + " -q --threads 1 --restart " +
                      checkpoints[0].string()), 0) << out;
@@ -992,6 +998,7 @@ TEST(Restart, ACheckpointAtTheEndTimeGivesTheEndSnapshot) {
         ASSERT_FALSE(times.empty()) << out;
         EXPECT_EQ(times.back(), state.time) << out << ": the end snapshot, and none after it";
         EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"completed\""), std::string::npos) << out;
+        EXPECT_TRUE(slurp(out / "gauges" / "x50mm.csv") == gaugeRows) << out << ": the gauge as the uninterrupted run's";
     }
     // a case ending within rounding of the checkpoint but before it is refused, every digit shown
     const fs::path before = variantCase(d, {{"end_time = 4e-6", fmt::format("end_time = {}", state.time * (1 - 1e-11))},
