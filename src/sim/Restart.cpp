@@ -176,7 +176,8 @@ RestartState<D> readRestart(const fs::path& file, const Particles<D>& set, const
             what = fmt::format("its initial smoothing length: {} m in the checkpoint, {} in the case (h_factor or spacing)", P.h0[a], set.h0[b]);
         else if (!same(P.burnTime[a], set.burnTime[b]))
             what = fmt::format("its burn time: {} s in the checkpoint, {} in the case (a detonator's position or time, "
-                               "or the explosive's D_CJ)", P.burnTime[a], set.burnTime[b]);
+                               "the explosive's D_CJ, or, for a charge of several explosives, a checkpoint written "
+                               "before 2026-12-25, when its decks were lit in straight lines)", P.burnTime[a], set.burnTime[b]);
         else if (!same(P.burnInterval[a], set.burnInterval[b]))
             what = fmt::format("its burn interval: {} s in the checkpoint, {} in the case ([burn] n_b or reaction_zone)",
                                P.burnInterval[a], set.burnInterval[b]);

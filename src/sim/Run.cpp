@@ -312,8 +312,8 @@ static std::string shellWord(const std::string& w) {
 
 /// The command that continues a run from its checkpoint `file`, to paste into a shell (under
 /// mpirun -np N for a distributed run): the executable as it was invoked, the same case, folder,
-/// thread count and checkpoint interval. mpirun's own options (--bind-to, --oversubscribe, --host) are the user's to repeat
-/// (README).
+/// thread count and checkpoint interval. mpirun's own options (--bind-to, --oversubscribe, --host)
+/// are the user's to repeat (README).
 static std::string resumeCommand(const CaseSpec& spec, const RunOptions& opt, const Ranks& ranks, const fs::path& file) {
     const std::string launcher = ranks.distributed() ? fmt::format("mpirun -np {} ", ranks.size()) : "";
     std::string cmd = fmt::format("{}{} run {} -o {} --restart {}", launcher, shellWord(opt.program),

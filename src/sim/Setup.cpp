@@ -289,7 +289,7 @@ Particles<D> setupParticles(const CaseSpec& spec) {
     // charge (the connected explosive particles, sim/Charges.hpp) of the nearest one:
     // t_b = min_k (t_k + d_k(x) / D_CJ) over the detonators of that charge, so separate holes fire
     // at their own times. d_k = |x - x_k| for a point detonator, |(x - x_k) . n_k| for a plane
-    // one. In a charge of several explosives (a decked charge) the straight line lights only the
+    // one. In a charge of explosives of several D_CJ (a decked charge) the straight line lights only the
     // detonator's own deck; the others are lit by the front's first arrival (sim/DeckedLighting.hpp).
     std::vector<Vec3> x;
     std::vector<bool> explosive;
