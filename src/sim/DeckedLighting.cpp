@@ -3,6 +3,7 @@
 #include "sim/DeckedLighting.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <queue>
 #include <utility>
@@ -17,11 +18,21 @@ void firstArrivalTimes(const std::vector<Vec3>& x, const std::vector<double>& sp
     const std::size_t n = x.size();
     std::vector<bool> member(n);
     for (std::size_t a = 0; a < n; ++a) member[a] = deckOf[a] >= 0;
-    std::vector<std::vector<std::size_t>> links(n);
+    // the links of the decked particles in one array (compressed rows: those of a lie in
+    // links[first[a]] .. links[first[a + 1]]), counted in a first pass and filled in a second: a
+    // list per particle held about 290 bytes a decked particle at the set-up's peak, these about 120
+    // in 3D (26 links of 4 bytes; the case has at most 1e8 particles; docs/design.md "Detonators")
+    std::vector<std::size_t> first(n + 1, 0);
+    forEachLink(x, spacing, member, linkFactor, [&](std::size_t a, std::size_t b) { ++first[a + 1], ++first[b + 1]; });
+    for (std::size_t a = 0; a < n; ++a) first[a + 1] += first[a];
+    std::vector<std::uint32_t> links(first[n]);
+    std::vector<std::size_t> filled(first.begin(), first.end() - 1);
     forEachLink(x, spacing, member, linkFactor, [&](std::size_t a, std::size_t b) {
-        links[a].push_back(b);
-        links[b].push_back(a);
+        links[filled[a]++] = static_cast<std::uint32_t>(b);
+        links[filled[b]++] = static_cast<std::uint32_t>(a);
     });
+    filled.clear();
+    filled.shrink_to_fit();
     using Entry = std::pair<double, std::size_t>;  // (time, particle): the earliest first
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> front;
     for (std::size_t a = 0; a < n; ++a)
@@ -31,7 +42,8 @@ void firstArrivalTimes(const std::vector<Vec3>& x, const std::vector<double>& sp
         front.pop();
         if (t > burnTime[a]) continue;  // reached earlier since it was queued
         const int s = sourceOf[a];
-        for (std::size_t b : links[a]) {
+        for (std::size_t i = first[a]; i < first[a + 1]; ++i) {
+            const std::size_t b = links[i];
             double tb;
             int sb = s;
             if (deckOf[b] == sources[static_cast<std::size_t>(s)].deck) {
