@@ -331,11 +331,11 @@ Particles<D> setupParticles(const CaseSpec& spec) {
             sources.push_back(LightingSource{d.position, plane ? Vec3(d.normal) : Vec3::Zero(), d.time, deck});
             for (std::size_t a = 0; a < P.size(); ++a)
                 if (chargeOf[a] == charge && deckOf[a] == deck) {
-                    const Vec3 r = x[a] - d.position;
-                    const double dist = plane ? std::abs(r.dot(d.normal)) : r.norm();
-                    const double Dcj = std::get<Jwl>(spec.materials[P.material[a]].eos).Dcj;
-                    if (d.time + dist / Dcj < P.burnTime[a]) sourceOf[a] = static_cast<int>(sources.size() - 1);
-                    P.burnTime[a] = std::min(P.burnTime[a], d.time + dist / Dcj);
+                    const double t = d.time + sources.back().distance(x[a]) / speed[a];
+                    if (t < P.burnTime[a]) {
+                        P.burnTime[a] = t;
+                        sourceOf[a] = static_cast<int>(sources.size() - 1);
+                    }
                 }
         }
     }
